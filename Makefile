@@ -1,0 +1,53 @@
+# quickhull-lab: `make test` and `make fuzz` bootstrap a fresh machine themselves.
+SHELL := /bin/bash
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+PIP := $(VENV)/bin/pip
+SECONDS_BUDGET ?= 60
+JOBS ?= 2
+SEED ?= 1
+SYS_HEADERS := /usr/include/CGAL/convex_hull_3.h /usr/include/gmp.h /usr/include/mpfr.h /usr/include/boost/version.hpp
+CXX_SOURCES := $(shell find hull_impl oracles -name '*.cpp' -o -name '*.h' -o -name 'CMakeLists.txt' 2>/dev/null) CMakeLists.txt
+
+.PHONY: all setup sysdeps test fuzz bench clean
+
+all: test
+
+sysdeps:
+	@missing=0; for h in $(SYS_HEADERS); do [ -f $$h ] || missing=1; done; \
+	if [ $$missing = 1 ]; then \
+	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null; then \
+	    echo "installing system packages (CGAL, GMP, MPFR, Boost)"; \
+	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libcgal-dev libgmp-dev libmpfr-dev libboost-dev >/dev/null; \
+	  else \
+	    echo "missing system headers for the exact CGAL reference; run as root:"; \
+	    echo "  apt-get install -y libcgal-dev libgmp-dev libmpfr-dev libboost-dev"; exit 1; \
+	  fi; \
+	fi
+
+$(VENV)/.deps: pyproject.toml | sysdeps
+	[ -x $(PY) ] || $(PYTHON) -m venv $(VENV)
+	$(PIP) install -q -U pip
+	$(PIP) install -q "scikit-build-core>=0.10" "pybind11>=2.12" cmake ninja
+	touch $@
+
+$(VENV)/.built: $(VENV)/.deps $(CXX_SOURCES)
+	$(PIP) install -q --no-build-isolation -e .
+	touch $@
+
+setup: sysdeps $(VENV)/.built
+
+test: setup
+	CI=$${CI:-} QHLAB_HYPOTHESIS_PROFILE=$${QHLAB_HYPOTHESIS_PROFILE:-ci} $(PY) -m pytest -q tests
+
+fuzz: setup
+	@stamp=$$(date -u +%Y%m%dT%H%M%SZ); mkdir -p runs; \
+	$(VENV)/bin/qhlab fuzz --seconds $(SECONDS_BUDGET) --jobs $(JOBS) --seed $(SEED) --out runs/$$stamp && \
+	ln -sfn $$stamp runs/latest && echo "report: runs/latest/report.html"
+
+bench: setup
+	for b in bench/*.py; do $(PY) $$b || exit 1; done
+
+clean:
+	rm -rf build $(VENV)

@@ -1,0 +1,1 @@
+"""quickhull-lab."""
