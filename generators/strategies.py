@@ -3,7 +3,7 @@
 Each strategy draws, in this order, ``n`` (small integers first), the seed, then every parameter
 as ``one_of(just(default), <range>)`` so that shrinking moves toward fewer points, seed 0 and
 each parameter's default (its simplest value); ``log`` parameters are drawn as a decimal exponent
-so shrinking moves toward the low end of the range in orders of magnitude. Examples are ``Case``
+so a non-default value shrinks to a round power of ten. Examples are ``Case``
 objects (``.points`` is the (N,3) float64 array; the rest replays it with ``make_points``).
 """
 from __future__ import annotations
