@@ -4,6 +4,8 @@ features and must not become vertices.
 """
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 from ..registry import Param, register
@@ -32,29 +34,43 @@ def box_grid(n: int, seed: int, *, size_x: float, size_y: float, size_z: float) 
     return pts * np.array([size_x, size_y, size_z])
 
 
+@lru_cache(maxsize=None)
+def _unit_features(polytope: str) -> tuple[np.ndarray, list[np.ndarray], np.ndarray]:
+    """(edges, faces, triangles) of a unit polytope; each face fan-triangulated in angular order
+    about its centroid (triangles as vertex index triples)."""
+    verts = POLYTOPES[polytope]
+    edges = np.array(polytope_edges(verts))
+    faces = polytope_faces(verts)
+    tris = []
+    for f in faces:
+        c = verts[f].mean(axis=0)
+        nrm = np.cross(verts[f[1]] - verts[f[0]], verts[f[2]] - verts[f[0]])
+        a = verts[f[0]] - c
+        b = np.cross(nrm, a)
+        ang = np.arctan2((verts[f] - c) @ b, (verts[f] - c) @ a)
+        ring = f[np.argsort(ang)]
+        tris += [(ring[0], ring[i], ring[i + 1]) for i in range(1, len(ring) - 1)]
+    return edges, faces, np.array(tris)
+
+
 def polytope_features(n: int, seed: int, *, polytope: str, edge_fraction: float,
                       corners: bool, size: float) -> tuple[np.ndarray, np.ndarray, list[np.ndarray]]:
     """Returns (points, vertices, faces): corners (optional) then points at uniform positions
-    along seeded edges (``edge_fraction`` of them) and inside seeded faces (the rest, uniform
-    barycentric on a fan triangle of the face)."""
+    along seeded edges (``edge_fraction`` of them) and inside seeded faces (the rest: a seeded
+    triangle of the faces' fan triangulations, uniform barycentric weights; so exactly on a face
+    plane up to rounding)."""
     rng = rng_for(seed)
     verts = POLYTOPES[polytope] * size
-    edges = np.array(polytope_edges(verts))
-    faces = polytope_faces(verts)
+    edges, faces, tris = _unit_features(polytope)
     k = max(1, n - (len(verts) if corners else 0))
     ne = int(round(k * edge_fraction))
     nf = k - ne
     e = edges[rng.integers(0, len(edges), ne)]
     t = rng.random((ne, 1))
     on_edges = verts[e[:, 0]] * (1 - t) + verts[e[:, 1]] * t
-    fi = rng.integers(0, len(faces), nf)
-    on_faces = np.empty((nf, 3))
-    for row, f in enumerate(fi):
-        face = faces[f]
-        # pick a triangle of a fan over the face polygon's points (any 3 of its vertices span it)
-        tri = verts[rng.choice(face, 3, replace=False)]
-        w = rng.dirichlet(np.ones(3))
-        on_faces[row] = w @ tri
+    tri = tris[rng.integers(0, len(tris), nf)]
+    w = rng.dirichlet(np.ones(3), nf)
+    on_faces = np.einsum("ij,ijk->ik", w, verts[tri])
     parts = ([verts] if corners else []) + [on_edges, on_faces]
     return np.vstack(parts), verts, faces
 

@@ -182,11 +182,9 @@ def prism_rings(k: int, layers: int, radius: float, height: float, twist: float,
     """``layers`` regular k-gons about the z axis at evenly spread heights; layer i turned by
     i·twist."""
     z = np.linspace(-height / 2.0, height / 2.0, layers)
-    parts = []
-    for i, zi in enumerate(z):
-        a = phase + i * twist + 2.0 * np.pi * np.arange(k) / k
-        parts.append(np.column_stack([radius * np.cos(a), radius * np.sin(a), np.full(k, zi)]))
-    return np.concatenate(parts)
+    a = phase + np.arange(layers)[:, None] * twist + 2.0 * np.pi * np.arange(k)[None, :] / k
+    zz = np.broadcast_to(z[:, None], a.shape)
+    return np.stack([radius * np.cos(a), radius * np.sin(a), zz], axis=-1).reshape(-1, 3)
 
 
 @register("prism", description="regular k-gon prism (stacked k-gon layers, optional twist)",
