@@ -88,7 +88,19 @@ def polytope_edges_family(n: int, seed: int, **params) -> np.ndarray:
     return polytope_features(n, seed, **params)[0]
 
 
+@lru_cache(maxsize=None)
+def _icosphere_cached(level: int) -> np.ndarray:
+    pts = _icosphere_build(level)
+    pts.setflags(write=False)
+    return pts
+
+
 def icosphere_points(level: int) -> np.ndarray:
+    """A fresh copy of the (cached) level-``level`` icosphere vertices, see _icosphere_build."""
+    return _icosphere_cached(level).copy()
+
+
+def _icosphere_build(level: int) -> np.ndarray:
     """Vertices of an icosahedron subdivided ``level`` times (each triangle into 4), normalised
     to the unit sphere: N = 10·4^level + 2."""
     from scipy.spatial import ConvexHull
