@@ -1,3 +1,331 @@
+// quickhull-lab exact reference: the convex hull of the INPUT points (doubles taken as exact
+// rationals), its faces as maximal coplanar polygons of input indices (CCW seen from outside),
+// and its face planes rounded from exact values.
+//
+// Why this shape (DESIGN.md section 5, measured on CGAL 5.5.1):
+//  * convex_hull_3 into a Surface_mesh picks Convex_hull_traits_3 with exact (filtered) predicates.
+//    The triangle-soup overload uses plain Epick constructions and crashed on a rotated grid.
+//  * The collinear branch of convex_hull_3 keeps the first point and the one farthest from it, not
+//    the two extremes, so dimensions 0, 1 and 2 are decided and built here with exact predicates.
+//  * Coplanar hull triangles are merged with the exact orientation predicate, so a face of the
+//    reference is a maximal planar facet and its vertices are the true extreme points.
+//
+// Everything is one translation unit on purpose: compiling Convex_hull_3 costs ~35 s and 1.4 GB.
+// Licence: this file links CGAL's Convex_hull_3 (GPL-3.0-or-later).
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Exact_rational.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/convex_hull_3.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+#include <string>
+#include <vector>
+
 namespace py = pybind11;
-PYBIND11_MODULE(_cgal, m) { m.doc() = "quickhull-lab exact reference (being built)"; }
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using P3 = K::Point_3;
+using P2 = K::Point_2;
+using Mesh = CGAL::Surface_mesh<P3>;
+using Q = CGAL::Exact_rational;
+
+enum class Status { ok, bad_input, cgal_error };
+
+struct ExactResult {
+  Status status = Status::ok;
+  std::string message;
+  int dimension = -1;
+  std::vector<int32_t> vertex_ids;           // sorted unique input indices
+  std::vector<int32_t> face_offsets{0};      // CSR: face f is face_index[off[f]:off[f+1]]
+  std::vector<int32_t> face_index;
+  std::vector<std::array<double, 4>> planes; // unit outward n, d with n.x = d
+};
+
+namespace {
+
+// Lexicographic order of doubles; equal coordinates (including -0.0 == 0.0) are one point.
+struct Lex {
+  const std::vector<P3>* p;
+  bool operator()(int32_t a, int32_t b) const {
+    const P3& u = (*p)[a];
+    const P3& v = (*p)[b];
+    if (u.x() != v.x()) return u.x() < v.x();
+    if (u.y() != v.y()) return u.y() < v.y();
+    if (u.z() != v.z()) return u.z() < v.z();
+    return a < b;  // stable: the smallest input index represents a set of duplicates
+  }
+};
+
+bool same(const P3& u, const P3& v) { return u.x() == v.x() && u.y() == v.y() && u.z() == v.z(); }
+
+// Plane through a, b, c (not collinear) with the normal (b-a)x(c-a), evaluated in exact rationals
+// and rounded once at the end: n is within a few ulps of the true unit normal and d within a few
+// ulps of |d| (to_double of an exact rational is correctly rounded).
+std::array<double, 4> exact_plane(const P3& a, const P3& b, const P3& c) {
+  const Q ax(a.x()), ay(a.y()), az(a.z());
+  const Q ux = Q(b.x()) - ax, uy = Q(b.y()) - ay, uz = Q(b.z()) - az;
+  const Q vx = Q(c.x()) - ax, vy = Q(c.y()) - ay, vz = Q(c.z()) - az;
+  const Q nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+  const Q d = nx * ax + ny * ay + nz * az;
+  const double len = std::sqrt(CGAL::to_double(nx * nx + ny * ny + nz * nz));
+  return {CGAL::to_double(nx) / len, CGAL::to_double(ny) / len, CGAL::to_double(nz) / len,
+          CGAL::to_double(d) / len};
+}
+
+void push_face(ExactResult& r, const std::vector<int32_t>& poly) {
+  r.face_index.insert(r.face_index.end(), poly.begin(), poly.end());
+  r.face_offsets.push_back(static_cast<int32_t>(r.face_index.size()));
+}
+
+// Exact 2-D hull of coplanar points (Andrew's monotone chain, Computational Geometry: Algorithms
+// and Applications, de Berg et al., ch. 1) on the axis projection that keeps the plane
+// non-degenerate; only strict turns are kept, so collinear boundary points are not vertices.
+std::vector<int32_t> hull_2d(const std::vector<P3>& pts, std::vector<int32_t> ids, int drop) {
+  auto proj = [&](int32_t i) {
+    const P3& p = pts[i];
+    if (drop == 0) return P2(p.y(), p.z());
+    if (drop == 1) return P2(p.z(), p.x());
+    return P2(p.x(), p.y());
+  };
+  std::sort(ids.begin(), ids.end(), [&](int32_t a, int32_t b) {
+    const P2 u = proj(a), v = proj(b);
+    if (u.x() != v.x()) return u.x() < v.x();
+    return u.y() < v.y();
+  });
+  std::vector<int32_t> h(2 * ids.size() + 1);
+  size_t k = 0;
+  for (size_t i = 0; i < ids.size(); ++i) {
+    while (k >= 2 && CGAL::orientation(proj(h[k - 2]), proj(h[k - 1]), proj(ids[i])) != CGAL::LEFT_TURN) --k;
+    h[k++] = ids[i];
+  }
+  for (size_t i = ids.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && CGAL::orientation(proj(h[k - 2]), proj(h[k - 1]), proj(ids[i])) != CGAL::LEFT_TURN) --k;
+    h[k++] = ids[i];
+  }
+  h.resize(k - 1);  // the last point repeats the first
+  return h;
+}
+
+struct UnionFind {
+  std::vector<int32_t> parent;
+  explicit UnionFind(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  int32_t find(int32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  void unite(int32_t a, int32_t b) { parent[find(a)] = find(b); }
+};
+
+void hull_3d(const std::vector<P3>& pts, const std::vector<int32_t>& uniq, ExactResult& r) {
+  std::vector<P3> up;
+  up.reserve(uniq.size());
+  for (int32_t i : uniq) up.push_back(pts[i]);
+  Mesh m;
+  CGAL::convex_hull_3(up.begin(), up.end(), m);
+
+  // Mesh vertex -> input index: the mesh holds copies of the unique points, so an exact binary
+  // search in the lexicographically sorted `uniq` finds each one.
+  std::vector<int32_t> vid(m.number_of_vertices(), -1);
+  for (auto v : m.vertices()) {
+    const P3& p = m.point(v);
+    auto it = std::lower_bound(uniq.begin(), uniq.end(), -1, [&](int32_t a, int32_t) {
+      const P3& u = pts[a];
+      if (u.x() != p.x()) return u.x() < p.x();
+      if (u.y() != p.y()) return u.y() < p.y();
+      return u.z() < p.z();
+    });
+    if (it == uniq.end() || !same(pts[*it], p)) {
+      r.status = Status::cgal_error;
+      r.message = "CGAL returned a hull vertex that is not an input point";
+      return;
+    }
+    vid[v.idx()] = *it;
+  }
+
+  // Merge triangles across exactly coplanar edges.
+  UnionFind uf(m.number_of_faces());
+  for (auto e : m.edges()) {
+    auto h = m.halfedge(e), o = m.opposite(h);
+    const P3& a = m.point(m.source(h));
+    const P3& b = m.point(m.target(h));
+    const P3& c = m.point(m.target(m.next(h)));
+    const P3& d = m.point(m.target(m.next(o)));
+    if (CGAL::orientation(a, b, c, d) == CGAL::COPLANAR) uf.unite(m.face(h).idx(), m.face(o).idx());
+  }
+  // Boundary half-edges of each merged group, keyed by their source vertex: a facet of a convex
+  // polytope is a convex polygon, so each of its vertices starts exactly one boundary edge.
+  std::vector<std::vector<std::pair<int32_t, Mesh::Halfedge_index>>> bnd(m.number_of_faces());
+  for (auto h : m.halfedges()) {
+    if (m.is_border(h)) continue;
+    int32_t g = uf.find(m.face(h).idx());
+    int32_t go = uf.find(m.face(m.opposite(h)).idx());
+    if (g != go) bnd[g].push_back({static_cast<int32_t>(m.source(h).idx()), h});
+  }
+  std::vector<int32_t> poly, clean;
+  std::vector<int32_t> next_of(m.number_of_vertices(), -1);
+  for (size_t g = 0; g < bnd.size(); ++g) {
+    if (bnd[g].empty()) continue;
+    for (auto& [s, h] : bnd[g]) next_of[s] = static_cast<int32_t>(m.target(h).idx());
+    poly.clear();
+    int32_t start = bnd[g][0].first, v = start;
+    do {
+      poly.push_back(v);
+      v = next_of[v];
+    } while (v != start && v >= 0 && poly.size() <= bnd[g].size());
+    for (auto& [s, h] : bnd[g]) next_of[s] = -1;
+    if (v != start || poly.size() != bnd[g].size()) {
+      r.status = Status::cgal_error;
+      r.message = "merged coplanar facet has a broken boundary";
+      return;
+    }
+    // Drop vertices lying on a straight part of the boundary (exactly collinear neighbours):
+    // they are not extreme points.
+    clean.clear();
+    const size_t n = poly.size();
+    for (size_t i = 0; i < n; ++i) {
+      const P3& a = m.point(Mesh::Vertex_index(poly[(i + n - 1) % n]));
+      const P3& b = m.point(Mesh::Vertex_index(poly[i]));
+      const P3& c = m.point(Mesh::Vertex_index(poly[(i + 1) % n]));
+      if (!CGAL::collinear(a, b, c)) clean.push_back(poly[i]);
+    }
+    if (clean.size() < 3) {
+      r.status = Status::cgal_error;
+      r.message = "merged coplanar facet has fewer than 3 corners";
+      return;
+    }
+    r.planes.push_back(exact_plane(m.point(Mesh::Vertex_index(clean[0])),
+                                   m.point(Mesh::Vertex_index(clean[1])),
+                                   m.point(Mesh::Vertex_index(clean[2]))));
+    for (auto& x : clean) x = vid[x];
+    push_face(r, clean);
+  }
+  r.vertex_ids = r.face_index;
+  std::sort(r.vertex_ids.begin(), r.vertex_ids.end());
+  r.vertex_ids.erase(std::unique(r.vertex_ids.begin(), r.vertex_ids.end()), r.vertex_ids.end());
+}
+
+}  // namespace
+
+ExactResult exact_hull(const std::vector<P3>& pts) {
+  ExactResult r;
+  const int32_t n = static_cast<int32_t>(pts.size());
+  if (n == 0) {
+    r.status = Status::bad_input;
+    r.message = "points: need at least one point";
+    return r;
+  }
+  for (const auto& p : pts) {
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) {
+      r.status = Status::bad_input;
+      r.message = "points: NaN or infinite coordinate";
+      return r;
+    }
+  }
+  std::vector<int32_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), Lex{&pts});
+  std::vector<int32_t> uniq;
+  for (int32_t i : order)
+    if (uniq.empty() || !same(pts[uniq.back()], pts[i])) uniq.push_back(i);
+
+  if (uniq.size() == 1) {
+    r.dimension = 0;
+    r.vertex_ids = {uniq[0]};
+    return r;
+  }
+  const P3 &p0 = pts[uniq[0]], &p1 = pts[uniq[1]];
+  int32_t q = -1, s = -1;
+  for (int32_t i : uniq)
+    if (!CGAL::collinear(p0, p1, pts[i])) { q = i; break; }
+  if (q < 0) {
+    // Collinear: lexicographic order is monotone along a line, so the extremes are first and last.
+    r.dimension = 1;
+    r.vertex_ids = {uniq.front(), uniq.back()};
+    std::sort(r.vertex_ids.begin(), r.vertex_ids.end());
+    return r;
+  }
+  for (int32_t i : uniq)
+    if (!CGAL::coplanar(p0, p1, pts[q], pts[i])) { s = i; break; }
+  if (s < 0) {
+    r.dimension = 2;
+    int drop = 2;
+    for (int k = 0; k < 3; ++k) {
+      auto pr = [&](const P3& p) {
+        if (k == 0) return P2(p.y(), p.z());
+        if (k == 1) return P2(p.z(), p.x());
+        return P2(p.x(), p.y());
+      };
+      if (!CGAL::collinear(pr(p0), pr(p1), pr(pts[q]))) { drop = k; break; }
+    }
+    std::vector<int32_t> poly = hull_2d(pts, uniq, drop);
+    if (poly.size() < 3) {
+      r.status = Status::cgal_error;
+      r.message = "coplanar hull has fewer than 3 corners";
+      return r;
+    }
+    // Two-sided: the polygon and its reverse, each with its own outward plane.
+    auto pl = exact_plane(pts[poly[0]], pts[poly[1]], pts[poly[2]]);
+    push_face(r, poly);
+    r.planes.push_back(pl);
+    std::vector<int32_t> rev(poly.rbegin(), poly.rend());
+    push_face(r, rev);
+    r.planes.push_back({-pl[0], -pl[1], -pl[2], -pl[3]});
+    r.vertex_ids = poly;
+    std::sort(r.vertex_ids.begin(), r.vertex_ids.end());
+    return r;
+  }
+  r.dimension = 3;
+  try {
+    hull_3d(pts, uniq, r);
+  } catch (const std::exception& e) {
+    r.status = Status::cgal_error;
+    r.message = std::string("CGAL: ") + e.what();
+  }
+  return r;
+}
+
+PYBIND11_MODULE(_cgal, m) {
+  m.doc() = "quickhull-lab exact reference: CGAL convex_hull_3 with exact predicates";
+  m.def(
+      "exact_hull",
+      [](py::array_t<double, py::array::c_style | py::array::forcecast> a) {
+        if (a.ndim() != 2 || a.shape(1) != 3)
+          throw py::value_error("points: expected an (N, 3) array");
+        if (a.shape(0) > INT32_MAX) throw py::value_error("points: too many points for int32 ids");
+        std::vector<P3> pts;
+        pts.reserve(a.shape(0));
+        auto u = a.unchecked<2>();
+        for (py::ssize_t i = 0; i < a.shape(0); ++i) pts.emplace_back(u(i, 0), u(i, 1), u(i, 2));
+        ExactResult r;
+        {
+          py::gil_scoped_release release;  // the hull is pure C++; let other threads run
+          r = exact_hull(pts);
+        }
+        if (r.status == Status::bad_input) throw py::value_error(r.message);
+        if (r.status != Status::ok) throw std::runtime_error(r.message);
+        py::dict out;
+        out["dimension"] = r.dimension;
+        out["vertex_ids"] = py::array_t<int32_t>(r.vertex_ids.size(), r.vertex_ids.data());
+        out["face_offsets"] = py::array_t<int32_t>(r.face_offsets.size(), r.face_offsets.data());
+        out["face_index"] = py::array_t<int32_t>(r.face_index.size(), r.face_index.data());
+        py::array_t<double> planes({static_cast<py::ssize_t>(r.planes.size()), py::ssize_t(4)});
+        auto pw = planes.mutable_unchecked<2>();
+        for (size_t f = 0; f < r.planes.size(); ++f)
+          for (int k = 0; k < 4; ++k) pw(f, k) = r.planes[f][k];
+        out["planes"] = planes;
+        return out;
+      },
+      py::arg("points"),
+      "Exact convex hull of (N,3) float64 points: dict(dimension, vertex_ids, face_offsets, "
+      "face_index, planes). Faces are maximal coplanar polygons of input indices, CCW from "
+      "outside; duplicates map to their smallest index. dimension < 3: 0 -> one id, 1 -> the two "
+      "extremes, 2 -> the polygon and its reverse (two-sided).");
+}
