@@ -1,0 +1,72 @@
+"""Oracle ``convexity``: every edge is convex, as the talk defines it.
+
+For an edge between faces f and g, with face planes (Newell, see geometry.py) and face centres
+c = mean of the corners: s_fg = n_f·c_g − d_f and s_gf = n_g·c_f − d_g, s = max(s_fg, s_gf).
+The edge is convex iff s < −ε (both centres below the other face's plane by more than ε);
+concave if s > ε; coplanar if −ε ≤ s ≤ ε.
+
+- ``strict``: concave and coplanar edges are both errors (a coplanar pair is an unmerged face,
+  which the talk's invariant forbids). measure = (s + ε)/ε, how far past the −ε threshold.
+- ``weak`` (for libraries that triangulate): only concave edges are errors, measure = (s − ε)/ε.
+Edges not shared by exactly two faces are left to ``integrity``.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .findings import Finding, preview
+from .geometry import FacePlanes
+from .inputs import Polygons
+
+MODES = ("strict", "weak")
+
+
+def edge_face_pairs(polys: Polygons, n_points: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Faces on both sides of each manifold edge: (f, g, slot of the f-side half-edge)."""
+    a, b = polys.flat, polys.flat[polys.nxt]
+    fo = polys.face_of
+    key = a * n_points + b
+    rkey = b * n_points + a
+    order = np.argsort(key, kind="stable")
+    ks = key[order]
+    pos = np.clip(np.searchsorted(ks, rkey), 0, len(ks) - 1)
+    has = ks[pos] == rkey
+    uniq, counts = np.unique(key, return_counts=True)
+    single = counts[np.searchsorted(uniq, key)] == 1
+    rsingle = np.zeros_like(single)
+    rsingle[has] = counts[np.searchsorted(uniq, rkey[has])] == 1
+    take = has & single & rsingle & (a < b)
+    slots = np.flatnonzero(take)
+    return fo[slots], fo[order[pos[slots]]], slots
+
+
+def check_convexity(polys: Polygons, fp: FacePlanes, n_points: int, eps: float,
+                    mode: str = "strict") -> list[Finding]:
+    if mode not in MODES:
+        raise ValueError(f"convexity: expected 'strict' or 'weak', got {mode!r}")
+    if polys.n_faces < 2:
+        return []
+    f, g, slots = edge_face_pairs(polys, n_points)
+    ok = (fp.area[f] > 0) & (fp.area[g] > 0)
+    f, g, slots = f[ok], g[ok], slots[ok]
+    s_fg = np.einsum("ij,ij->i", fp.normal[f], fp.centroid[g]) - fp.d[f]
+    s_gf = np.einsum("ij,ij->i", fp.normal[g], fp.centroid[f]) - fp.d[g]
+    s = np.maximum(s_fg, s_gf)
+    out = []
+    concave = s > eps
+    if concave.any():
+        faces = np.unique(np.concatenate([f[concave], g[concave]]))
+        worst = float(s[concave].max())
+        m = (worst + eps) / eps if mode == "strict" else (worst - eps) / eps
+        out.append(Finding("convexity", "error",
+                           f"{int(concave.sum())} concave edge(s), worst centre {worst / eps:.3g}ε "
+                           f"above the neighbour plane; faces {preview(faces)}", m, faces))
+    if mode == "strict":
+        flat = (s >= -eps) & ~concave
+        if flat.any():
+            faces = np.unique(np.concatenate([f[flat], g[flat]]))
+            worst = float(s[flat].max())
+            out.append(Finding("convexity", "error",
+                               f"{int(flat.sum())} coplanar (unmerged) edge(s): centre within ε of "
+                               f"the neighbour plane; faces {preview(faces)}", (worst + eps) / eps, faces))
+    return out

@@ -1,0 +1,65 @@
+"""Oracle ``degenerate_status``: the ok/degenerate verdict agrees with the exact input.
+
+- status "ok" (a 3-D hull) while the exact input is flat (exact dimension < 3): error, measure 1.
+- status "degenerate" with claimed dimension d (2 when not given) while the exact input is thicker
+  than k·ε in the sense of d: error, measure = thickness/ε. Thickness, computed on the exact hull
+  vertices (all that matters for distances to a flat):
+  * d = 2: half the minimum width over the exact facet normals (and the principal axis of least
+    spread) — the deviation from the best mid-plane in that direction, an upper bound of the
+    optimum within the factor the face-vertex/edge-edge width theorem allows (≤ 2);
+  * d = 1: max distance from the principal line through the vertices' centroid;
+  * d = 0: max distance from the bounding-box centre.
+  Flagged only when the exact dimension exceeds d as well.
+- status "failed": nothing to judge.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .findings import Finding
+
+STATUSES = ("ok", "degenerate", "failed")
+
+
+def thickness(points: np.ndarray, exact, d: int) -> float:
+    v = points[np.asarray(exact.vertex_ids, np.int64)]
+    if d <= 0:
+        c = 0.5 * (v.min(axis=0) + v.max(axis=0))
+        return float(np.linalg.norm(v - c, axis=1).max())
+    c = v.mean(axis=0)
+    _, _, vt = np.linalg.svd(v - c, full_matrices=False)
+    if d == 1:
+        r = (v - c) - np.outer((v - c) @ vt[0], vt[0])
+        return float(np.linalg.norm(r, axis=1).max())
+    dirs = [vt[-1]]
+    if len(exact.planes):
+        dirs.extend(np.asarray(exact.planes)[:, :3])
+    dirs = np.asarray(dirs)
+    proj = v @ dirs.T
+    return float(0.5 * (proj.max(axis=0) - proj.min(axis=0)).min())
+
+
+def check_degenerate_status(points: np.ndarray, status: str, dimension, eps: float, k: float,
+                            exact) -> list[Finding]:
+    if status not in STATUSES:
+        raise ValueError(f"status: expected one of {STATUSES}, got {status!r}")
+    if exact is None or status == "failed":
+        return []
+    if status == "ok":
+        if exact.dimension < 3:
+            return [Finding("degenerate_status", "error",
+                            f"status ok (3-D hull) but the exact input is {exact.dimension}-dimensional",
+                            1.0, [])]
+        return []
+    d = 2 if dimension is None else int(dimension)
+    if d not in (0, 1, 2):
+        raise ValueError(f"dimension: a degenerate result has dimension 0, 1 or 2, got {dimension!r}")
+    if exact.dimension <= d:
+        return []
+    t = thickness(points, exact, d)
+    if t > k * eps:
+        return [Finding("degenerate_status", "error",
+                        f"status degenerate (dimension {d}) but the exact input is "
+                        f"{exact.dimension}-dimensional and {t / eps:.3g}ε thick (> {k:g}ε)",
+                        t / eps, [int(i) for i in exact.vertex_ids[:16]])]
+    return []

@@ -1,0 +1,117 @@
+"""Vectorised polygon geometry shared by the oracles (float64, numpy).
+
+Face planes use Newell's method about the face centroid (the talk's "Face Merging: Newell Plane";
+moving the polygon to the origin first keeps the normal accurate): n = Σ (v_i − c) × (v_{i+1} − c),
+unit-normalised, d = n·c. For a planar CCW polygon |n_raw|/2 is its area. Distances n·p − d are
+evaluated in float64; their rounding error is a few ulps of max|coord| (plus the normal's own error
+times the distance along the face), which the ε floor of ``inputs.as_epsilon`` stays above.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .inputs import Polygons
+
+# Above this many (query × plane) pairs the dense evaluation switches to nearest-vertex candidates.
+DENSE_LIMIT = 4_000_000
+KNN = 12
+
+
+@dataclass
+class FacePlanes:
+    normal: np.ndarray    # (F, 3) unit (zero rows for zero-area faces)
+    d: np.ndarray         # (F,)
+    centroid: np.ndarray  # (F, 3) mean of the corners
+    area: np.ndarray      # (F,)
+
+    @property
+    def planes(self) -> np.ndarray:
+        return np.column_stack([self.normal, self.d])
+
+
+def face_planes(points: np.ndarray, polys: Polygons) -> FacePlanes:
+    """Newell planes of all faces at once. Faces must have valid indices (checked by ``polygon``)."""
+    F = polys.n_faces
+    if F == 0:
+        z = np.zeros((0, 3))
+        return FacePlanes(z, np.zeros(0), z, np.zeros(0))
+    sizes = polys.sizes
+    starts = polys.offsets[:-1]
+    v = points[polys.flat]
+    centroid = np.add.reduceat(v, starts, axis=0) / sizes[:, None]
+    rel = v - np.repeat(centroid, sizes, axis=0)
+    raw = np.add.reduceat(np.cross(rel, rel[polys.nxt]), starts, axis=0)
+    length = np.linalg.norm(raw, axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        normal = np.where(length[:, None] > 0, raw / length[:, None], 0.0)
+    d = np.einsum("ij,ij->i", normal, centroid)
+    return FacePlanes(normal, d, centroid, 0.5 * length)
+
+
+def corner_distances(points: np.ndarray, polys: Polygons, fp: FacePlanes) -> np.ndarray:
+    """Signed distance of every corner (slot of ``polys.flat``) to its own face plane."""
+    fo = polys.face_of
+    return np.einsum("ij,ij->i", points[polys.flat], fp.normal[fo]) - fp.d[fo]
+
+
+def _incidence(polys: Polygons, n_points: int) -> tuple[np.ndarray, np.ndarray]:
+    """Vertex → faces, padded: (vertex ids (V,), faces (V, Dmax) with -1 padding)."""
+    fo = polys.face_of
+    order = np.argsort(polys.flat, kind="stable")
+    verts, start, counts = np.unique(polys.flat[order], return_index=True, return_counts=True)
+    dmax = int(counts.max())
+    pad = np.full((len(verts), dmax), -1, dtype=np.int64)
+    col = np.arange(len(order)) - np.repeat(start, counts)
+    pad[np.repeat(np.arange(len(verts)), counts), col] = fo[order]
+    return verts, pad
+
+
+def max_plane_distance(query: np.ndarray, planes: np.ndarray, *, points: np.ndarray | None = None,
+                       polys: Polygons | None = None) -> np.ndarray:
+    """max_f (n_f·q − d_f) for each query point: > 0 outside the polytope of the planes, and for
+    points inside a convex polytope it is minus the distance to its boundary.
+
+    Dense (all planes) while query × planes ≤ DENSE_LIMIT. Beyond that, and when the polygons are
+    given, each query is tested against the faces incident to its KNN nearest polytope vertices
+    (scipy cKDTree). That can only *under*-estimate the maximum, so it never invents a violation;
+    for a convex polytope the face attaining the maximum for a point near the surface is incident
+    to one of its nearest vertices except in contrived cases.
+    """
+    q = np.asarray(query, dtype=np.float64).reshape(-1, 3)
+    P = np.asarray(planes, dtype=np.float64).reshape(-1, 4)
+    if len(P) == 0:
+        return np.full(len(q), -np.inf)
+    n, d = P[:, :3], P[:, 3]
+    if len(q) * len(P) <= DENSE_LIMIT or polys is None or points is None:
+        out = np.empty(len(q))
+        step = max(1, DENSE_LIMIT // max(len(P), 1))
+        for s in range(0, len(q), step):
+            out[s:s + step] = (q[s:s + step] @ n.T - d).max(axis=1)
+        return out
+    from scipy.spatial import cKDTree
+
+    verts, inc = _incidence(polys, len(points))
+    tree = cKDTree(points[verts])
+    k = min(KNN, len(verts))
+    _, nb = tree.query(q, k=k)
+    nb = np.asarray(nb).reshape(len(q), k)
+    out = np.full(len(q), -np.inf)
+    for j in range(k):
+        cand = inc[nb[:, j]]                        # (Q, Dmax) face ids, -1 padded
+        valid = cand >= 0
+        c = np.where(valid, cand, 0)
+        dist = np.einsum("qj,qdj->qd", q, n[c]) - d[c]
+        dist[~valid] = -np.inf
+        np.maximum(out, dist.max(axis=1), out=out)
+    return out
+
+
+def polyhedron_volume(points: np.ndarray, polys: Polygons, fp: FacePlanes | None = None) -> float:
+    """Signed volume by the divergence theorem (positive for outward-oriented closed surfaces)."""
+    if polys.n_faces == 0:
+        return 0.0
+    fp = fp or face_planes(points, polys)
+    origin = points[polys.flat].mean(axis=0)
+    return float(np.sum(fp.area * (fp.d - fp.normal @ origin)) / 3.0)

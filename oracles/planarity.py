@@ -1,0 +1,33 @@
+"""Oracle ``planarity``: every polygon is flat within the plane thickness.
+
+dev_f = max over corners v of |n_f·v − d_f| with the face's Newell plane through its centroid
+(geometry.py). dev > k·ε is an error (the polygon is not a face of any fat hull); ε < dev ≤ k·ε is a
+warning (bent more than the nominal thickness but within the slack that merging and re-fitting a
+plane can accumulate). measure = dev/ε. Triangles are flat by construction.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .findings import Finding, preview
+from .geometry import FacePlanes, corner_distances
+from .inputs import Polygons
+
+
+def check_planarity(points: np.ndarray, polys: Polygons, fp: FacePlanes, eps: float,
+                    k: float) -> list[Finding]:
+    if polys.n_faces == 0 or (polys.sizes <= 3).all():
+        return []
+    dev = np.maximum.reduceat(np.abs(corner_distances(points, polys, fp)), polys.offsets[:-1])
+    dev[polys.sizes <= 3] = 0.0
+    out = []
+    bad = dev > k * eps
+    warn = (dev > eps) & ~bad
+    for mask, sev, what in ((bad, "error", f"more than {k:g}ε"), (warn, "warning", f"between ε and {k:g}ε")):
+        ids = np.flatnonzero(mask)
+        if len(ids):
+            out.append(Finding("planarity", sev,
+                               f"{len(ids)} polygon(s) bent {what} off their plane (worst "
+                               f"{dev[ids].max() / eps:.3g}ε): faces {preview(ids)}",
+                               dev[ids].max() / eps, ids))
+    return out

@@ -1,0 +1,72 @@
+"""Quality measures of a hull against the exact one (``qhlab compare``).
+
+quality(points, faces, epsilon, reference=None, k=2.0) -> dict:
+- exact_faces, exact_vertices: size of the exact hull (facets are maximal coplanar polygons;
+  0 faces when the input is flat).
+- containment_eps: worst out(p) over input points, in units of ε, clipped at 0 (0 = every point
+  inside or on the output); containment_mean_eps: mean of the clipped out(v)/ε over exact hull
+  vertices; containment_abs: the worst in input units. (By convexity the worst input point is an
+  exact hull vertex, so exact vertices are what is evaluated.)
+- volume_rel_err: (V_output − V_exact)/V_exact (signed; fat hulls are usually a little larger,
+  dropped vertices make it negative); NaN when the exact volume is 0.
+- slivers: number of output faces whose inradius-like width 2·area/perimeter is below 1e-3 times
+  their longest edge (SLIVER_RATIO), or below ε — faces too thin to give stable contact normals.
+- lost: number of exact hull vertices more than k·ε outside the output (as ``lost_vertex``, but
+  counting exact vertices that are output vertices too, which are never outside).
+ε is the same judged value as in ``check`` (raised to the float64 floor).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .geometry import face_planes, max_plane_distance, polyhedron_volume
+from .inputs import as_epsilon, as_points, as_polygons, from_lists
+
+SLIVER_RATIO = 1e-3
+
+
+def exact_volume(points: np.ndarray, exact) -> float:
+    if exact.dimension < 3:
+        return 0.0
+    return polyhedron_volume(points, from_lists(exact.faces))
+
+
+def quality(points, faces, epsilon, reference=None, k: float = 2.0) -> dict:
+    from . import resolve_reference
+
+    p = as_points(points)
+    _, eps = as_epsilon(epsilon, p)
+    polys = as_polygons(faces)
+    if polys.n_faces and ((polys.flat < 0) | (polys.flat >= len(p))).any():
+        raise ValueError("faces: index out of range")
+    exact = resolve_reference(p, True if reference is None else reference)
+    fp = face_planes(p, polys)
+    ok = fp.area > 0
+    sub = polys.subset(ok) if not ok.all() else polys
+    vids = np.asarray(exact.vertex_ids, np.int64)
+    if sub.n_faces:
+        out = max_plane_distance(p[vids], fp.planes[ok], points=p, polys=sub)
+    else:
+        out = np.full(len(vids), np.inf)
+    pos = np.clip(out, 0, None)
+    v_exact = exact_volume(p, exact)
+    v_out = polyhedron_volume(p, sub) if sub.n_faces else 0.0
+    slivers = 0
+    if polys.n_faces:
+        a, b = p[polys.flat], p[polys.flat[polys.nxt]]
+        el = np.linalg.norm(b - a, axis=1)
+        starts = polys.offsets[:-1]
+        per = np.add.reduceat(el, starts)
+        longest = np.maximum.reduceat(el, starts)
+        width = np.where(per > 0, 2 * fp.area / np.where(per > 0, per, 1), 0.0)
+        slivers = int(np.sum((width < SLIVER_RATIO * longest) | (width < eps)))
+    return {
+        "exact_faces": len(exact.faces) if exact.dimension == 3 else 0,
+        "exact_vertices": int(len(vids)),
+        "containment_eps": float(pos.max() / eps) if len(pos) else 0.0,
+        "containment_mean_eps": float(pos.mean() / eps) if len(pos) else 0.0,
+        "containment_abs": float(pos.max()) if len(pos) else 0.0,
+        "volume_rel_err": float((v_out - v_exact) / v_exact) if v_exact > 0 else float("nan"),
+        "slivers": slivers,
+        "lost": int(np.sum(out > k * eps)),
+    }
