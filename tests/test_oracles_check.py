@@ -1,0 +1,249 @@
+"""Every oracle both ways: quiet on correct hulls from independent sources, firing on hulls broken
+on purpose (each broken kind of issue 3)."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from qhlab.oracles import ORACLES, Finding, check
+
+try:
+    from .test_oracles_cases import (SHAPES, SOURCES, FakeHull, concave_tent, cube, dropped_extreme,
+                                     duplicated_face, flipped_face, merged_nonplanar, missing_face,
+                                     ours_polygons, prism, pulled_vertex, qhull_polygons, qhull_triangles,
+                                     vertex_on_edge)
+except ImportError:
+    from test_oracles_cases import (SHAPES, SOURCES, FakeHull, concave_tent, cube, dropped_extreme,
+                                    duplicated_face, flipped_face, merged_nonplanar, missing_face,
+                                    ours_polygons, prism, pulled_vertex, qhull_polygons, qhull_triangles,
+                                    vertex_on_edge)
+
+
+def fired(findings, severity="error"):
+    return {f.oracle for f in findings if f.severity == severity}
+
+
+# --- quiet on correct hulls -------------------------------------------------------------------
+
+@pytest.mark.parametrize("source", sorted(SOURCES))
+@pytest.mark.parametrize("shape", sorted(SHAPES))
+def test_quiet_on_correct_polygon_hulls(shape, source):
+    p = SHAPES[shape]()
+    faces = SOURCES[source](p)
+    assert check(p, faces, epsilon=None) == []
+
+
+@pytest.mark.parametrize("shape", sorted(SHAPES))
+def test_quiet_on_correct_hull_with_half_edge_mesh(shape):
+    p = SHAPES[shape]()
+    h = FakeHull(qhull_polygons(p))
+    assert check(p, epsilon=None, hull=h) == []
+
+
+@pytest.mark.parametrize("shape", ["ball", "cube"])
+def test_triangulated_hull_quiet_in_weak_mode_and_flagged_coplanar_in_strict(shape):
+    p = SHAPES[shape]()
+    tris = qhull_triangles(p)
+    assert check(p, tris, epsilon=None, convexity="weak") == []
+    strict = check(p, tris, epsilon=None, convexity="strict")
+    if shape == "cube":   # the cube's square faces come as two coplanar triangles each
+        assert fired(strict) == {"convexity"}
+        (f,) = strict
+        assert "coplanar" in f.message and len(f.elements) == 12
+    else:                 # random ball points: no coplanar pairs
+        assert strict == []
+
+
+@pytest.mark.parametrize("shape", sorted(SHAPES))
+def test_quiet_on_our_quickhull(shape):
+    p = SHAPES[shape]()
+    h = ours_polygons(p)
+    findings = check(p, h.faces, epsilon=h.epsilon, hull=h)
+    assert [f for f in findings if f.severity == "error"] == []
+
+
+def test_quiet_on_a_fat_hull_at_its_own_epsilon():
+    """A hull built with a merge radius: corners jittered by less than ε stay one quad per face."""
+    rng = np.random.default_rng(5)
+    p = cube(30)
+    eps = 1e-6
+    p[:8] += rng.uniform(-0.2 * eps, 0.2 * eps, size=(8, 3))
+    faces = qhull_polygons(cube(0))          # topology of the unjittered cube: 6 quads
+    findings = check(p, faces, epsilon=eps)
+    assert [f for f in findings if f.severity == "error"] == []
+
+
+# --- fires on broken hulls --------------------------------------------------------------------
+
+@pytest.fixture(params=["cube", "prism"])
+def hull(request):
+    p = SHAPES[request.param]()
+    return p, qhull_polygons(p)
+
+
+def test_flipped_face(hull):
+    p, faces = hull
+    got = fired(check(p, flipped_face(faces), epsilon=None))
+    assert {"integrity", "orientation"} <= got
+
+
+def test_missing_face(hull):
+    p, faces = hull
+    got = fired(check(p, missing_face(faces), epsilon=None))
+    assert {"integrity", "euler"} <= got
+
+
+def test_duplicated_face(hull):
+    p, faces = hull
+    got = fired(check(p, duplicated_face(faces), epsilon=None))
+    assert {"integrity", "euler"} <= got
+
+
+def test_dropped_extreme_point():
+    p = cube(50)
+    lost, faces = dropped_extreme(p)
+    findings = check(p, faces, epsilon=None)
+    got = {f.oracle: f for f in findings}
+    assert {"lost_vertex", "containment"} <= set(got)
+    assert got["lost_vertex"].elements == [lost]
+    assert lost in got["containment"].elements
+    assert got["lost_vertex"].measure > 2
+
+
+def test_concave_tent_with_interior_apex():
+    p = np.vstack([cube(0), [[0.0, 0.0, 0.2]]])   # index 8: well inside
+    faces = qhull_polygons(p)
+    findings = check(p, concave_tent(p, faces, 8), epsilon=None)
+    got = fired(findings)
+    assert {"convexity", "interior_vertex"} <= got
+    iv = next(f for f in findings if f.oracle == "interior_vertex")
+    assert iv.elements == [8] and iv.measure > 1e10
+
+
+def test_vertex_pulled_inward_leaves_a_point_outside():
+    p = np.vstack([cube(0), [[0.7, 0.7, 0.7]]])   # index 8 inside, near corner 7 = (1, 1, 1)
+    tris = qhull_triangles(p)
+    broken = pulled_vertex(tris, 7, 8)
+    findings = check(p, broken, epsilon=None, convexity="weak")
+    got = {f.oracle: f for f in findings}
+    assert "containment" in got and 7 in got["containment"].elements
+    assert "lost_vertex" in got
+
+
+def test_vertex_left_on_an_edge():
+    p = np.vstack([cube(0), [[1.0, 1.0, 0.0]]])   # midpoint of the edge (1,1,-1)-(1,1,1)
+    faces = qhull_polygons(p)
+    a = int(np.flatnonzero((p == [1, 1, -1]).all(1))[0])
+    b = int(np.flatnonzero((p == [1, 1, 1]).all(1))[0])
+    broken = vertex_on_edge(faces, a, b, 8)
+    findings = check(p, broken, epsilon=None)
+    vd = [f for f in findings if f.oracle == "vertex_degree"]
+    assert len(vd) == 1 and vd[0].elements == [8]
+    assert fired(findings) == {"vertex_degree"}
+
+
+def test_nonplanar_merged_polygon(hull):
+    p, faces = hull
+    findings = check(p, merged_nonplanar(faces), epsilon=None)
+    assert "planarity" in fired(findings)
+    pl = next(f for f in findings if f.oracle == "planarity")
+    assert pl.elements == [0] and pl.measure > 1e6
+
+
+def test_slightly_bent_polygon_is_a_warning_not_an_error():
+    p = cube(0)
+    faces = qhull_polygons(p)
+    eps = 1e-6
+    top = next(f for f in faces if (p[f][:, 2] == 1).all())
+    p = p.copy()
+    p[top[0], 2] += 3 * eps      # opposite corners up: ±1.5ε around the Newell plane
+    p[top[2], 2] += 3 * eps
+    findings = check(p, faces, epsilon=eps, oracles=["planarity"])
+    assert findings and all(f.severity == "warning" for f in findings)
+
+
+def test_bad_polygons():
+    p = cube(0)
+    faces = qhull_polygons(p)
+    findings = check(p, faces + [np.array([0, 1])], epsilon=None)
+    assert "polygon" in fired(findings)
+    findings = check(p, [np.array([0, 1, 99])] + faces[1:], epsilon=None)
+    pf = [f for f in findings if f.oracle == "polygon"]
+    assert pf and pf[0].elements == [0]
+    findings = check(p, [np.array([0, 1, 1, 3])] + faces[1:], epsilon=None)
+    assert "polygon" in fired(findings)
+    assert fired(check(p, [], epsilon=None)) == {"polygon"}
+
+
+def test_half_edge_mesh_corruption_fires_integrity():
+    p = cube(0)
+    h = FakeHull(qhull_polygons(p))
+    h.mesh["edge_twin"] = h.mesh["edge_twin"].copy()
+    h.mesh["edge_twin"][[0, 1]] = h.mesh["edge_twin"][[1, 0]]
+    got = [f for f in check(p, epsilon=None, hull=h) if f.oracle == "integrity"]
+    assert got and all(f.message.startswith("mesh:") for f in got)
+    h2 = FakeHull(qhull_polygons(p))
+    h2.mesh["edge_next"] = h2.mesh["edge_next"].copy()
+    h2.mesh["edge_next"][0] = h2.mesh["edge_next"][1]
+    assert "integrity" in fired(check(p, epsilon=None, hull=h2))
+
+
+def test_degenerate_status_both_ways():
+    cubep = cube(10)
+    flat = np.column_stack([np.random.default_rng(3).uniform(-1, 1, (40, 2)), np.zeros(40)])
+    # a degenerate claim on a solid cube fires; on truly flat input it is quiet
+    f = check(cubep, [], epsilon=None, status="degenerate", dimension=2)
+    assert fired(f) == {"degenerate_status"} and f[0].measure > 1e10
+    assert check(flat, [], epsilon=None, status="degenerate", dimension=2) == []
+    # an ok 3-D hull of flat input fires
+    tent = [np.array([0, 1, 2]), np.array([0, 2, 1])]
+    assert "degenerate_status" in fired(check(flat, tent, epsilon=None))
+    # within tolerance: a slab thinner than ε is fine to call flat, a thicker one is not
+    thin = flat.copy()
+    thin[:, 2] = np.random.default_rng(4).uniform(-1e-7, 1e-7, 40)
+    assert check(thin, [], epsilon=1e-6, status="degenerate", dimension=2) == []
+    assert fired(check(thin, [], epsilon=1e-9, status="degenerate", dimension=2)) == {"degenerate_status"}
+    # collinear claim on coplanar input; point claim on collinear input
+    assert fired(check(flat, [], epsilon=None, status="degenerate", dimension=1)) == {"degenerate_status"}
+    line = np.outer(np.linspace(0, 1, 9), [1.0, 2.0, 3.0])
+    assert check(line, [], epsilon=None, status="degenerate", dimension=1) == []
+    assert fired(check(line, [], epsilon=None, status="degenerate", dimension=0)) == {"degenerate_status"}
+    assert check(np.ones((5, 3)), [], epsilon=None, status="degenerate", dimension=0) == []
+    assert check(cubep, [], epsilon=None, status="failed") == []
+
+
+def test_every_oracle_is_exercised_by_some_broken_kind():
+    """The broken kinds above together fire every oracle name."""
+    p = np.vstack([cube(0), [[0.0, 0.0, 0.2]], [[1.0, 1.0, 0.0]]])
+    faces = qhull_polygons(p[:8])
+    seen = set()
+    seen |= fired(check(p, flipped_face(faces), epsilon=None))
+    seen |= fired(check(p, missing_face(faces), epsilon=None))
+    seen |= fired(check(p, concave_tent(p, faces, 8), epsilon=None))
+    seen |= fired(check(p, merged_nonplanar(faces), epsilon=None))
+    seen |= fired(check(p, faces + [np.array([0, 1])], epsilon=None))
+    a = int(np.flatnonzero((p == [1, 1, -1]).all(1))[0])
+    b = int(np.flatnonzero((p == [1, 1, 1]).all(1))[0])
+    seen |= fired(check(p, vertex_on_edge(faces, a, b, 9), epsilon=None))
+    seen |= fired(check(p, pulled_vertex(qhull_triangles(p[:9]), 7, 8), epsilon=None))
+    seen |= fired(check(p, [], epsilon=None, status="degenerate", dimension=2))
+    assert seen == set(ORACLES)
+
+
+def test_findings_are_dataclasses_with_measures():
+    p = cube(0)
+    f = check(p, flipped_face(qhull_polygons(p)), epsilon=None)
+    assert f and all(isinstance(x, Finding) and np.isfinite(x.measure) and x.measure > 0 for x in f)
+    assert all(set(x.to_dict()) == {"oracle", "severity", "message", "measure", "elements"} for x in f)
+
+
+def test_k_is_the_slack_for_containment():
+    p = cube(0)
+    faces = qhull_polygons(p)
+    q = p.copy()
+    q[0] *= 1 + 3e-6                # corner 0 pushed 3e-6 = 3ε out of three faces
+    q = np.vstack([q, p[0]])
+    base = dict(epsilon=1e-6, oracles=["containment"])
+    faces_inner = [np.where(f == 0, 8, f) for f in faces]   # hull uses the unpushed copy
+    assert check(q, faces_inner, k=2.0, **base)
+    assert check(q, faces_inner, k=4.0, **base) == []
