@@ -17,6 +17,13 @@ from .inputs import Polygons
 # Above this many (query × plane) pairs the dense evaluation switches to nearest-vertex candidates.
 DENSE_LIMIT = 4_000_000
 KNN = 12
+CHUNK = 1 << 15
+
+
+try:  # the same loop in C++ (no (Q, F) temporaries); numpy below when the extension is absent
+    from ._cgal import max_plane_distance as _kernel
+except ImportError:  # pragma: no cover
+    _kernel = None
 
 
 @dataclass
@@ -85,8 +92,10 @@ def max_plane_distance(query: np.ndarray, planes: np.ndarray, *, points: np.ndar
         return np.full(len(q), -np.inf)
     n, d = P[:, :3], P[:, 3]
     if len(q) * len(P) <= DENSE_LIMIT or polys is None or points is None:
+        if _kernel is not None:
+            return _kernel(q, P)
         out = np.empty(len(q))
-        step = max(1, DENSE_LIMIT // max(len(P), 1))
+        step = max(1, CHUNK // len(P))  # blocks that stay in cache
         for s in range(0, len(q), step):
             out[s:s + step] = (q[s:s + step] @ n.T - d).max(axis=1)
         return out

@@ -86,23 +86,33 @@ def as_polygons(faces) -> Polygons:
     if faces is None:
         raise ValueError("faces: expected polygons of input indices, got None")
     if isinstance(faces, np.ndarray) and faces.ndim == 2:
-        arrs = list(faces)
-    else:
-        try:
-            arrs = [np.asarray(f) for f in faces]
-        except TypeError:
-            raise ValueError("faces: expected a sequence of index sequences") from None
-    out = []
-    for i, a in enumerate(arrs):
-        if a.ndim != 1:
-            raise ValueError(f"faces[{i}]: expected a 1-D sequence of indices, got shape {a.shape}")
-        if a.size and not np.issubdtype(a.dtype, np.integer):
-            if np.issubdtype(a.dtype, np.floating) and np.all(np.isfinite(a)) and np.all(a == np.round(a)):
-                a = a.astype(np.int64)
-            else:
-                raise ValueError(f"faces[{i}]: indices must be integers, got dtype {a.dtype}")
-        out.append(a.astype(np.int64))
-    return from_lists(out)
+        if faces.size and not np.issubdtype(faces.dtype, np.integer):
+            raise ValueError(f"faces: indices must be integers, got dtype {faces.dtype}")
+        F, m = faces.shape
+        offsets = np.arange(F + 1, dtype=np.int64) * m
+        return Polygons(faces.astype(np.int64).ravel(), offsets, _cyclic_next(offsets))
+    try:
+        arrs = [f if isinstance(f, np.ndarray) else np.asarray(f) for f in faces]
+    except TypeError:
+        raise ValueError("faces: expected a sequence of index sequences") from None
+    except ValueError as e:
+        raise ValueError(f"faces: cannot read a face as indices ({e})") from None
+    if not arrs:
+        return from_lists([])
+    ndims = np.array([a.ndim for a in arrs])
+    if (ndims != 1).any():
+        i = int(np.flatnonzero(ndims != 1)[0])
+        raise ValueError(f"faces[{i}]: expected a 1-D sequence of indices, got shape {arrs[i].shape}")
+    sizes = np.array([a.shape[0] for a in arrs], dtype=np.int64)
+    offsets = np.zeros(len(arrs) + 1, dtype=np.int64)
+    np.cumsum(sizes, out=offsets[1:])
+    flat = np.concatenate(arrs) if offsets[-1] else np.zeros(0, np.int64)
+    if flat.size and not np.issubdtype(flat.dtype, np.integer):
+        ok = np.issubdtype(flat.dtype, np.floating) and np.isfinite(flat).all() and (flat == np.round(flat)).all()
+        if not ok:
+            i = next(i for i, a in enumerate(arrs) if a.size and not np.issubdtype(a.dtype, np.integer))
+            raise ValueError(f"faces[{i}]: indices must be integers, got dtype {arrs[i].dtype}")
+    return Polygons(flat.astype(np.int64), offsets, _cyclic_next(offsets))
 
 
 def talk_epsilon(points: np.ndarray, machine_eps: float = DBL_EPSILON) -> float:

@@ -14,18 +14,18 @@ from .findings import Finding, preview
 from .inputs import Polygons
 
 
-def undirected_edges(polys: Polygons) -> np.ndarray:
-    """(E, 2) distinct undirected edges (min, max) of the polygons."""
+def n_undirected_edges(polys: Polygons) -> int:
+    """Number of distinct undirected edges {a, b} of the polygons."""
     a, b = polys.flat, polys.flat[polys.nxt]
-    e = np.column_stack([np.minimum(a, b), np.maximum(a, b)])
-    return np.unique(e, axis=0) if len(e) else e
+    n = int(max(a.max(), b.max())) + 1 if len(a) else 1
+    return len(np.unique(np.minimum(a, b) * n + np.maximum(a, b)))
 
 
 def check_euler(polys: Polygons) -> list[Finding]:
     if polys.n_faces == 0:
         return []
     V = len(np.unique(polys.flat))
-    E = len(undirected_edges(polys))
+    E = n_undirected_edges(polys)
     F = polys.n_faces
     out = []
     chi = V - E + F

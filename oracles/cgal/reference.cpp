@@ -18,6 +18,7 @@
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Exact_rational.h>
+#include <CGAL/Interval_nt.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/convex_hull_3.h>
 
@@ -25,6 +26,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numeric>
 #include <string>
 #include <vector>
@@ -66,10 +68,32 @@ struct Lex {
 
 bool same(const P3& u, const P3& v) { return u.x() == v.x() && u.y() == v.y() && u.z() == v.z(); }
 
-// Plane through a, b, c (not collinear) with the normal (b-a)x(c-a), evaluated in exact rationals
-// and rounded once at the end: n is within a few ulps of the true unit normal and d within a few
-// ulps of |d| (to_double of an exact rational is correctly rounded).
+// Plane through a, b, c (not collinear) with the normal (b-a)x(c-a), rounded once from exact
+// values: n is within a few ulps of the true unit normal and d within a few ulps of |d|.
+// Interval arithmetic first (cheap, and enough whenever the intervals come out tight relative to
+// the normal's length); exact rationals only when it is not (nearly degenerate triangles).
 std::array<double, 4> exact_plane(const P3& a, const P3& b, const P3& c) {
+  {
+    using I = CGAL::Interval_nt<>;
+    CGAL::Protect_FPU_rounding<true> guard;
+    const I ax(a.x()), ay(a.y()), az(a.z());
+    const I ux = I(b.x()) - ax, uy = I(b.y()) - ay, uz = I(b.z()) - az;
+    const I vx = I(c.x()) - ax, vy = I(c.y()) - ay, vz = I(c.z()) - az;
+    const I nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+    const I d = nx * ax + ny * ay + nz * az;
+    const I n2 = nx * nx + ny * ny + nz * nz;
+    const double len = std::sqrt(n2.inf());
+    const double scale_d = len * (std::abs(a.x()) + std::abs(a.y()) + std::abs(a.z()));
+    const double tight = 4.0 * std::numeric_limits<double>::epsilon();
+    if (len > 0 && nx.sup() - nx.inf() <= tight * len && ny.sup() - ny.inf() <= tight * len &&
+        nz.sup() - nz.inf() <= tight * len && d.sup() - d.inf() <= tight * scale_d &&
+        n2.sup() - n2.inf() <= tight * n2.inf()) {
+      CGAL::Protect_FPU_rounding<false> nearest;  // back to round-to-nearest for the final divisions
+      const double l = std::sqrt(0.5 * (n2.inf() + n2.sup()));
+      return {0.5 * (nx.inf() + nx.sup()) / l, 0.5 * (ny.inf() + ny.sup()) / l,
+              0.5 * (nz.inf() + nz.sup()) / l, 0.5 * (d.inf() + d.sup()) / l};
+    }
+  }
   const Q ax(a.x()), ay(a.y()), az(a.z());
   const Q ux = Q(b.x()) - ax, uy = Q(b.y()) - ay, uz = Q(b.z()) - az;
   const Q vx = Q(c.x()) - ax, vy = Q(c.y()) - ay, vz = Q(c.z()) - az;
@@ -292,6 +316,21 @@ ExactResult exact_hull(const std::vector<P3>& pts) {
   return r;
 }
 
+// max_f (n_f . q - d_f) per query: the dense kernel behind the containment oracles. Plain double
+// arithmetic (same rounding as numpy's), a cache-friendly loop instead of an (Q, F) temporary.
+void max_plane_distance(const double* q, size_t nq, const double* pl, size_t np, double* out) {
+  for (size_t i = 0; i < nq; ++i) {
+    const double x = q[3 * i], y = q[3 * i + 1], z = q[3 * i + 2];
+    double best = -std::numeric_limits<double>::infinity();
+    for (size_t f = 0; f < np; ++f) {
+      const double* p = pl + 4 * f;
+      const double s = p[0] * x + p[1] * y + p[2] * z - p[3];
+      best = s > best ? s : best;
+    }
+    out[i] = best;
+  }
+}
+
 PYBIND11_MODULE(_cgal, m) {
   m.doc() = "quickhull-lab exact reference: CGAL convex_hull_3 with exact predicates";
   m.def(
@@ -328,4 +367,24 @@ PYBIND11_MODULE(_cgal, m) {
       "face_index, planes). Faces are maximal coplanar polygons of input indices, CCW from "
       "outside; duplicates map to their smallest index. dimension < 3: 0 -> one id, 1 -> the two "
       "extremes, 2 -> the polygon and its reverse (two-sided).");
+  m.def(
+      "max_plane_distance",
+      [](py::array_t<double, py::array::c_style | py::array::forcecast> q,
+         py::array_t<double, py::array::c_style | py::array::forcecast> planes) {
+        if (q.ndim() != 2 || q.shape(1) != 3) throw py::value_error("query: expected an (Q, 3) array");
+        if (planes.ndim() != 2 || planes.shape(1) != 4)
+          throw py::value_error("planes: expected an (F, 4) array");
+        py::array_t<double> out(q.shape(0));
+        const double* qp = q.data();
+        const double* pp = planes.data();
+        double* op = out.mutable_data();
+        const size_t nq = q.shape(0), np_ = planes.shape(0);
+        {
+          py::gil_scoped_release release;
+          max_plane_distance(qp, nq, pp, np_, op);
+        }
+        return out;
+      },
+      py::arg("query"), py::arg("planes"),
+      "max over planes (n, d) of n.q - d for each query point (-inf when there are no planes).");
 }
