@@ -1,0 +1,256 @@
+"""Adapters give correct hulls on easy input and expose each library's known behaviour."""
+from __future__ import annotations
+
+import importlib
+import itertools
+import sys
+import types
+
+import numpy as np
+import pytest
+
+from qhlab.harness.adapters import (affine_dimension, get_adapter, list_impls, map_to_inputs,
+                                    orient_triangles)
+
+CUBE = np.array(list(itertools.product([0.0, 2.0], repeat=3)))
+
+
+def _cube_cloud(seed: int = 0) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    return np.vstack([CUBE, rng.uniform(0.1, 1.9, size=(200, 3))])
+
+
+def _ball(seed: int = 1, n: int = 300) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    p = rng.normal(size=(n, 3))
+    return p / np.linalg.norm(p, axis=1, keepdims=True) * rng.uniform(0, 1, size=(n, 1)) ** (1 / 3)
+
+
+def _check_hull(points: np.ndarray, faces: list[np.ndarray], tol: float = 1e-9) -> set[int]:
+    """Own numpy checks: closed, consistently wound outward, every point inside every face plane.
+
+    Returns the set of vertex indices used by the faces.
+    """
+    assert faces, "no faces"
+    centroid = points.mean(axis=0)
+    directed = []
+    for f in faces:
+        f = np.asarray(f)
+        assert len(f) >= 3
+        a, b, c = points[f[0]], points[f[1]], points[f[2]]
+        n = np.cross(b - a, c - a)
+        assert np.linalg.norm(n) > 0, f"zero-area face {f}"
+        n /= np.linalg.norm(n)
+        assert n @ (a - centroid) > 0, f"face {f} is wound inward"
+        d = points @ n - n @ a
+        assert d.max() <= tol, f"point {int(d.argmax())} is {d.max():.3g} outside face {f}"
+        directed += [(int(f[i]), int(f[(i + 1) % len(f)])) for i in range(len(f))]
+    # Closed 2-manifold: every directed edge once, its reverse once.
+    assert len(set(directed)) == len(directed)
+    assert set(directed) == {(b, a) for a, b in directed}
+    return {v for f in faces for v in np.asarray(f).tolist()}
+
+
+def _vertex_points(points: np.ndarray, ids: set[int]) -> set[tuple]:
+    return {tuple(points[i]) for i in ids}
+
+
+def test_list_impls_names_every_adapter_with_a_description():
+    impls = list_impls()
+    assert {"qhlab", "qhull", "manifold3d", "cgal"} <= set(impls)
+    assert any(k.startswith("user:") for k in impls)
+    assert all(isinstance(v, str) and v and "\n" not in v for v in impls.values())
+
+
+def test_unknown_impl_is_a_clear_error():
+    with pytest.raises(ValueError, match="unknown --impl"):
+        get_adapter("nope")
+    with pytest.raises(ValueError, match="user:MODULE:FUNCTION"):
+        get_adapter("user:only_module")
+    with pytest.raises(ValueError, match="cannot load"):
+        get_adapter("user:qhlab_no_such_module:f")
+
+
+@pytest.mark.parametrize("name", ["qhull", "qhull:QJ", "qhull:C-1e-6", "manifold3d"])
+def test_peer_cube_is_the_eight_corners(name):
+    p = _cube_cloud()
+    a = get_adapter(name)
+    r = a.build(p)
+    assert r.status == "ok"
+    ids = _check_hull(p, r.faces, tol=1e-9 if name != "qhull:QJ" else 1e-6)
+    assert _vertex_points(p, ids) == {tuple(c) for c in CUBE}
+    assert a.triangulated and a.convexity == "weak" and a.vertices_are_inputs
+    assert all(len(f) == 3 for f in r.faces)
+    assert len(r.faces) == 12
+
+
+@pytest.mark.parametrize("name", ["qhull", "manifold3d"])
+def test_peer_ball_is_a_correct_hull(name):
+    from scipy.spatial import ConvexHull
+
+    p = _ball()
+    r = get_adapter(name).build(p)
+    assert r.status == "ok"
+    ids = _check_hull(p, r.faces)
+    # Random points in general position: the extreme points are exactly Qhull's vertices.
+    assert ids == set(ConvexHull(p).vertices.tolist())
+
+
+def test_qhull_options_reach_qhull_and_set_its_tolerance():
+    a = get_adapter("qhull", options="C-1e-3")
+    assert a.name == "qhull:C-1e-3" and a.tolerance == pytest.approx(1e-3)
+    assert get_adapter("qhull", options={"qhull_options": "QJ"}).name == "qhull:QJ"
+    assert get_adapter("qhull").tolerance is None
+    with pytest.raises(Exception, match="QH"):   # Qhull rejects an unknown option itself
+        get_adapter("qhull:Qnonsense-option").build(_cube_cloud())
+
+
+def test_qhull_flat_input_is_reported_degenerate_with_its_dimension():
+    rng = np.random.default_rng(3)
+    flat = np.c_[rng.uniform(size=(30, 2)), np.zeros(30)]
+    r = get_adapter("qhull").build(flat)
+    assert r.status == "degenerate" and r.dimension == 2
+    assert "QH6154" in r.message
+    line = np.outer(np.linspace(0, 1, 20), [1.0, 2.0, 3.0])
+    r = get_adapter("qhull").build(line)
+    assert r.status == "degenerate" and r.dimension == 1
+    r = get_adapter("qhull").build(CUBE[:3])
+    assert r.status == "degenerate" and r.dimension == 2 and "QH6214" in r.message
+
+
+def test_qhull_joggle_builds_flat_input():
+    rng = np.random.default_rng(3)
+    flat = np.c_[rng.uniform(size=(30, 2)), np.zeros(30)]
+    r = get_adapter("qhull:QJ").build(flat)
+    assert r.status == "ok" and len(r.faces) > 0
+
+
+def test_manifold_keeps_a_non_extreme_point_on_an_edge():
+    # Found by a random search: (0,1,2) lies on the edge (0,0,2)-(0,2,2) and is no hull vertex.
+    p = np.array([[2, 0, 0], [2, 1, 0], [0, 1, 2], [1, 2, 0], [0, 2, 2], [0, 0, 2], [1, 1, 0]],
+                 dtype=float)
+    r = get_adapter("manifold3d").build(p)
+    assert r.status == "ok"
+    used = {v for f in r.faces for v in f.tolist()}
+    assert 2 in used                                   # the defect, visible through the adapter
+    qh = get_adapter("qhull").build(p)
+    assert 2 not in {v for f in qh.faces for v in f.tolist()}
+
+
+def test_manifold_collinear_input_gives_a_tetra_with_interior_points():
+    p = np.outer(np.linspace(0, 1, 50), [1.0, 2.0, 3.0])
+    r = get_adapter("manifold3d").build(p)
+    used = {v for f in r.faces for v in f.tolist()}
+    assert r.status == "ok" and len(r.faces) == 4 and len(used) == 4
+    interior = used - {0, 49}
+    assert interior, "expected manifold3d to keep interior points of the segment"
+
+
+def test_manifold_single_point_shows_duplicated_vertices():
+    r = get_adapter("manifold3d").build(np.array([[1.0, 2.0, 3.0]]))
+    assert r.stats["duplicate_vertices"] > 0
+    assert all(set(f.tolist()) == {0} for f in r.faces)
+
+
+def test_map_to_inputs_exact_then_nearest():
+    p = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0]])
+    idx, dist = map_to_inputs(p, np.array([[1.0, 0, 0], [0, 1.0 + 1e-9, 0]]))
+    assert idx.tolist() == [1, 2]
+    assert dist[0] == 0 and dist[1] == pytest.approx(1e-9)
+
+
+def test_orient_triangles_flips_inward_ones():
+    p = CUBE
+    t = np.array([[0, 1, 3], [0, 3, 1]])
+    n = np.array([[-1.0, 0, 0], [-1.0, 0, 0]])
+    out = orient_triangles(p, t, n)
+    for tri in out:
+        a, b, c = p[tri]
+        assert np.cross(b - a, c - a) @ n[0] > 0
+
+
+def test_affine_dimension():
+    assert affine_dimension(np.zeros((5, 3))) == 0
+    assert affine_dimension(np.outer(np.arange(5.0), [1, 1, 0])) == 1
+    assert affine_dimension(np.c_[np.random.rand(9, 2), np.zeros(9)]) == 2
+    assert affine_dimension(CUBE) == 3
+
+
+def test_bad_points_are_value_errors():
+    for name in ["qhull", "manifold3d"]:
+        a = get_adapter(name)
+        with pytest.raises(ValueError, match="shape"):
+            a.build(np.zeros((4, 2)))
+        with pytest.raises(ValueError, match="NaN"):
+            a.build(np.array([[0, 0, np.nan]] * 4))
+
+
+def _fake_reference(monkeypatch, fn):
+    mod = types.ModuleType("qhlab.oracles.reference")
+    mod.reference_faces = fn
+    monkeypatch.setitem(sys.modules, "qhlab.oracles.reference", mod)
+
+
+def test_cgal_adapter_maps_reference_results(monkeypatch):
+    from scipy.spatial import ConvexHull
+
+    def fake(points):
+        if np.ptp(points[:, 2]) == 0:
+            raise ValueError("degenerate input: dimension 2")
+        h = ConvexHull(points)
+        return orient_triangles(points, h.simplices, h.equations[:, :3])
+
+    _fake_reference(monkeypatch, fake)
+    a = get_adapter("cgal")
+    assert not a.triangulated and a.convexity == "strict" and a.tolerance == 0.0
+    r = a.build(_cube_cloud())
+    assert r.status == "ok" and r.epsilon == 0.0 and len(r.faces) == 12
+    flat = np.c_[np.random.default_rng(0).uniform(size=(9, 2)), np.zeros(9)]
+    r = a.build(flat)
+    assert r.status == "degenerate" and r.dimension == 2
+    assert a.build(CUBE[:2]).status == "degenerate"
+
+
+def _real_reference():
+    try:
+        mod = importlib.import_module("qhlab.oracles.reference")
+        return getattr(mod, "reference_faces")
+    except (ImportError, AttributeError):
+        pytest.skip("qhlab.oracles.reference.reference_faces is not built in this tree")
+
+
+@pytest.mark.parametrize("cloud", ["cube", "ball"])
+def test_cgal_adapter_on_the_real_reference(cloud):
+    _real_reference()
+    p = _cube_cloud() if cloud == "cube" else _ball()
+    r = get_adapter("cgal").build(p)
+    assert r.status == "ok"
+    ids = _check_hull(p, r.faces)
+    if cloud == "cube":
+        assert _vertex_points(p, ids) == {tuple(c) for c in CUBE}
+        assert len(r.faces) == 6          # merged coplanar polygons, not triangles
+
+
+def test_qhlab_adapter_on_cube():
+    try:
+        from qhlab.hull_impl import quickhull  # noqa: F401
+    except ImportError:
+        pytest.skip("qhlab.hull_impl.quickhull is not built in this tree")
+    p = _cube_cloud()
+    a = get_adapter("qhlab", strategy="talk", precision="float64")
+    r = a.build(p)
+    assert r.status == "ok" and a.convexity == "strict"
+    assert _vertex_points(p, _check_hull(p, r.faces, tol=1e-6)) == {tuple(c) for c in CUBE}
+
+
+def test_user_adapter_calls_the_function(tmp_path, monkeypatch):
+    (tmp_path / "qhlab_user_hull.py").write_text(
+        "import numpy as np\n"
+        "from scipy.spatial import ConvexHull\n"
+        "def hull(p):\n"
+        "    return ConvexHull(p).simplices\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    a = get_adapter("user:qhlab_user_hull:hull")
+    r = a.build(_cube_cloud())
+    assert r.status == "ok" and len(r.faces) == 12 and a.convexity == "weak"
+    assert all(f.dtype == np.int32 for f in r.faces)
