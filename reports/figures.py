@@ -32,8 +32,7 @@ def heatmap(rows: list[str], cols: list[str], rate: np.ndarray, counts: np.ndarr
     """
     rate = np.asarray(rate, float)
     fig, ax = plt.subplots(figsize=(1.6 + 1.1 * len(cols), 0.9 + 0.45 * len(rows)))
-    cmap = matplotlib.colormaps["Reds"].copy()
-    cmap.set_bad("#dddddd")
+    cmap = matplotlib.colormaps["Reds"].with_extremes(bad="#dddddd")
     im = ax.imshow(np.ma.masked_invalid(rate), cmap=cmap, vmin=0, vmax=max(0.05, np.nanmax(rate, initial=0)),
                    aspect="auto")
     ax.set_xticks(range(len(cols)), cols, rotation=30, ha="right")
