@@ -87,7 +87,9 @@ def _cell_labels(rows: list[tuple[str, str, str]]) -> dict[tuple[str, str, str],
     vary = [len({r[i] for r in rows}) > 1 for i in range(3)]
     if not any(vary):
         vary = [False, True, False]
-    return {r: "/".join(str(r[i]) for i in range(3) if vary[i]) for r in rows}
+    # A peer's strategy/precision is "-": leave it out of the label rather than print "qhull/-/-".
+    return {r: "/".join(str(r[i]) for i in range(3) if vary[i] and r[i] not in ("-", ""))
+            or str(r[0]) for r in rows}
 
 
 @dataclass
