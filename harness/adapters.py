@@ -179,9 +179,13 @@ def map_to_inputs(points: np.ndarray, verts: np.ndarray) -> tuple[np.ndarray, np
     that is not an input point.
     """
     verts = np.ascontiguousarray(verts, np.float64).reshape(-1, 3)
+    points = np.ascontiguousarray(points, np.float64).reshape(-1, 3)
+    # Only rows whose x equals some output vertex's x can match (np.isin is a C sort-merge), so the
+    # Python dict sees a handful of candidates, not the (possibly million-point) input.
+    cand = np.flatnonzero(np.isin(points[:, 0], verts[:, 0])) if len(points) else np.array([], int)
     lookup: dict[bytes, int] = {}
-    for i, row in enumerate(np.ascontiguousarray(points, np.float64)):
-        lookup.setdefault(row.tobytes(), i)
+    for i in cand.tolist():
+        lookup.setdefault(points[i].tobytes(), i)
     idx = np.array([lookup.get(v.tobytes(), -1) for v in verts], dtype=np.int64)
     dist = np.zeros(len(verts))
     miss = idx < 0

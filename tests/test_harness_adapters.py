@@ -157,6 +157,9 @@ def test_map_to_inputs_exact_then_nearest():
     idx, dist = map_to_inputs(p, np.array([[1.0, 0, 0], [0, 1.0 + 1e-9, 0]]))
     assert idx.tolist() == [1, 2]
     assert dist[0] == 0 and dist[1] == pytest.approx(1e-9)
+    dup = np.array([[5.0, 5, 5], [1, 2, 3], [1, 2, 4], [1, 2, 3]])
+    idx, dist = map_to_inputs(dup, np.array([[1.0, 2, 3], [1.0, 2, 4]]))
+    assert idx.tolist() == [1, 2] and not dist.any()          # first occurrence, exact
 
 
 def test_orient_triangles_flips_inward_ones():
