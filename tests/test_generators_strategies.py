@@ -65,3 +65,19 @@ def test_unknown_family():
         strategy_for("nope")
     with pytest.raises(ValueError, match="nope"):
         any_case(["nope"])
+
+
+@FAST
+@given(st.data())
+def test_fan_bound_holds_for_any_drawn_params(data):
+    """Property: whatever parameters the strategies draw, planar points stay within k·ε."""
+    from qhlab.generators.families import fans
+    from qhlab.generators.registry import get_family
+    from qhlab.generators.units import DBL_EPSILON
+
+    fam = get_family("triangle_fan")
+    params = {pn: data.draw(param_strategy(p), label=pn) for pn, p in fam.params.items()}
+    n = data.draw(st.integers(*fam.n_range), label="n")
+    s = fans.triangle_fan_shape(n, data.draw(st.integers(0, 2**31 - 2)), **params)
+    dist = np.abs(s.points[s.planar] @ s.normal - s.d)
+    assert np.all(dist <= params["perturb_eps"] * s.epsilon + 16 * DBL_EPSILON * np.abs(s.points).max())
