@@ -4,7 +4,7 @@ import pytest
 
 from qhlab.generators import generate, list_families
 from qhlab.generators.families import clusters, cylinders, fans, kettner, polytopes, rbox
-from qhlab.generators.families._common import POLYTOPES, polytope_faces
+from qhlab.generators.families._common import POLYTOPES
 from qhlab.generators.units import DBL_EPSILON, talk_epsilon
 
 FAMILIES = [f.name for f in list_families()]

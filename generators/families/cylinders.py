@@ -5,6 +5,7 @@ makes a coplanar fan, and a radius that is tiny next to the distance from the or
 from __future__ import annotations
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 from ..registry import Param, register
 from ._common import rng_for
@@ -17,8 +18,6 @@ def _frame(rng: np.random.Generator, tilt: float, offset: float) -> tuple[np.nda
     away from the origin in a seeded direction."""
     az = rng.uniform(0.0, 2.0 * np.pi)
     axis = np.array([np.cos(az), np.sin(az), 0.0])
-    from scipy.spatial.transform import Rotation
-
     rot = Rotation.from_rotvec(axis * tilt).as_matrix()
     d = rng.standard_normal(3)
     d /= np.linalg.norm(d)

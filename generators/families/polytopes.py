@@ -109,7 +109,6 @@ def _icosphere_build(level: int) -> np.ndarray:
     tris = ConvexHull(verts).simplices
     pts = [tuple(v) for v in verts]
     for _ in range(level):
-        index = {p: i for i, p in enumerate(pts)}
         new_tris = []
         cache: dict[tuple[int, int], int] = {}
 
@@ -126,7 +125,6 @@ def _icosphere_build(level: int) -> np.ndarray:
             ab, bc, ca = mid(a, b), mid(b, c), mid(c, a)
             new_tris += [(a, ab, ca), (b, bc, ab), (c, ca, bc), (ab, bc, ca)]
         tris = np.array(new_tris)
-        del index
     return np.array(pts, dtype=np.float64)
 
 
