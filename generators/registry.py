@@ -188,3 +188,8 @@ def generate(name: str, n: int, seed: int, **params: Any) -> np.ndarray:
     if not np.all(np.isfinite(pts)):
         raise RuntimeError(f"family {name!r} returned non-finite coordinates")
     return pts
+
+
+def describe_families() -> list[dict]:
+    """JSON-able description of every family (what ``qhlab list generators`` prints)."""
+    return [f.to_dict() for f in list_families()]

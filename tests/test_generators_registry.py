@@ -70,3 +70,14 @@ def test_generate_fills_defaults_and_returns_contiguous_float64():
     p = generate("prism", 30, 3)
     assert p.dtype == np.float64 and p.flags.c_contiguous and p.shape == (30, 3)
     assert np.array_equal(p, generate("prism", 30, 3, k=6, radius=1.0, height=1.0, twist=0.0))
+
+
+def test_describe_families_is_json():
+    import json
+
+    from qhlab.generators import describe_families
+
+    d = json.loads(json.dumps(describe_families()))
+    assert len(d) == len(list_families())
+    cyl = next(x for x in d if x["name"] == "cylinder")
+    assert cyl["params"]["segments"]["kind"] == "int" and cyl["degeneracy"]
