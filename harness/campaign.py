@@ -1,0 +1,349 @@
+"""The campaign engine: cases × cells through isolated workers, findings to disk, shrinking.
+
+``run_campaign(cfg) -> CampaignResult`` is the whole engine; ``fuzz`` (one cell), ``compare``
+(strategy × precision cells) and any other multi-cell command are configurations of it.
+
+Per task (case_index, cell) the order of effects is fixed, so ``kill -9`` at any point loses no
+finding and a rerun with the same ``out`` resumes:
+1. the worker result arrives (or the pool turns a dead/stuck worker into a crash/hang result);
+2. if it has findings: ``out/findings/<case>-<cell>.npy`` then ``.json`` are written atomically;
+3. each finding whose signature is new gets its original corpus entry (atomic) and a shrink job;
+4. the case row and finding rows are committed to ``results.sqlite`` — from then on the task is
+   done and a rerun skips it.
+Shrink trials run in the same workers (a crash case shrinks too) with priority over new cases;
+each shrink job is bounded by ``shrink_seconds``; when it ends the minimized entry is written
+beside the original (``minimized_from``).
+
+Cases are seed-addressed: case ``i`` of seed ``K`` comes from ``case_source(K, i, generators)``,
+a pure function, so any machine can run any slice of a campaign.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import sys
+import time
+import uuid
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from qhlab.harness import atomic, corpus
+from qhlab.harness.cells import HARNESS_ORACLES, Cell, signature
+from qhlab.harness.pool import WorkerPool
+from qhlab.harness.shrink import ShrinkJob
+from qhlab.harness.store import Store
+from qhlab.harness.worker import DEFAULT_CHECKER, load_function
+
+DEFAULT_CASE_SOURCE = "qhlab.generators.cases:draw_case"
+
+
+@dataclass
+class CampaignConfig:
+    """Everything a campaign needs; ``out`` is its run folder (created; reused to resume)."""
+
+    out: Path
+    seed: int = 1
+    seconds: float = 60.0              # budget for drawing new cases (shrinking may run past it)
+    cases: int | None = None           # stop after this many case indices (None: time only)
+    jobs: int = 2
+    cells: list[Cell] = field(default_factory=lambda: [Cell()])
+    generators: list[str] | None = None
+    timeout: float = 10.0              # per task; longer is a hang
+    shrink: bool = True
+    shrink_seconds: float = 20.0       # per new signature
+    case_source: str = DEFAULT_CASE_SOURCE
+    checker: str = DEFAULT_CHECKER
+    kind: str = "fuzz"
+    quality: bool = False              # ask the worker for quality measures (compare)
+    known: list[Path] = field(default_factory=list)  # corpora whose signatures are not new
+    report: bool = True
+    sys_path: list[str] = field(default_factory=list)
+
+    def validate(self) -> None:
+        if not self.cells:
+            raise ValueError("a campaign needs at least one cell (impl, strategy, precision)")
+        keys = [c.key for c in self.cells]
+        if len(set(keys)) != len(keys):
+            raise ValueError(f"duplicate cells: {keys}")
+        if self.cases is None and not self.seconds > 0:
+            raise ValueError(f"--seconds must be > 0 (got {self.seconds}) unless --cases is given")
+        if self.cases is not None and self.cases < 0:
+            raise ValueError(f"--cases must be >= 0, got {self.cases}")
+        if int(self.jobs) < 1:
+            raise ValueError(f"--jobs must be >= 1, got {self.jobs}")
+        if not self.timeout > 0:
+            raise ValueError(f"--timeout must be > 0, got {self.timeout}")
+        for spec in (self.case_source, self.checker):
+            load_function(spec)  # fail early, in the parent, with a clear message
+
+    def identity(self) -> dict:
+        """What must match for a rerun into the same folder to be a resume."""
+        return {"kind": self.kind, "seed": self.seed, "cells": [c.key for c in self.cells],
+                "generators": self.generators, "case_source": self.case_source,
+                "checker": self.checker}
+
+
+@dataclass
+class CampaignResult:
+    out: Path
+    run_id: str
+    cases: int                 # distinct case indices recorded (all runs into ``out``)
+    tasks: int                 # (case, cell) rows recorded
+    findings: int
+    signatures: dict           # signature -> {"count", "oracle", "new", "corpus"}
+    new_signatures: list
+    seconds: float
+    summary: dict
+    report: Path | None = None
+
+
+def _case_dict(case: object, index: int) -> dict:
+    g = lambda k, d=None: getattr(case, k, d) if not isinstance(case, dict) else case.get(k, d)
+    points = np.asarray(g("points"), dtype=np.float64)
+    return {"case_index": index, "generator": str(g("generator", "unknown")),
+            "n": int(g("n", len(points)) or len(points)), "params": g("params", {}) or {},
+            "transforms": list(g("transforms", []) or []), "case_seed": g("case_seed"),
+            "points": points}
+
+
+def _cell_tag(cell: Cell) -> str:
+    return hashlib.sha1(cell.key.encode()).hexdigest()[:8]
+
+
+class _Campaign:
+    def __init__(self, cfg: CampaignConfig, on_progress: Callable[[dict], None] | None) -> None:
+        self.cfg = cfg
+        self.on_progress = on_progress
+        self.out = Path(cfg.out)
+        self.corpus_dir = self.out / "corpus"
+        self.find_dir = self.out / "findings"
+        self.run_id = time.strftime("%Y%m%dT%H%M%S") + "-" + uuid.uuid4().hex[:6]
+        self.source = load_function(cfg.case_source)
+        self.known = corpus.signatures(self.corpus_dir)
+        for k in cfg.known:
+            self.known |= corpus.signatures(k)
+        self.shrinks: dict[str, dict] = {}     # signature -> {job, meta, outstanding}
+        self.stats = {"cases": 0, "tasks": 0, "findings": 0, "new": [], "shrunk": 0}
+
+    # -- set-up -----------------------------------------------------------------------------
+    def _check_identity(self) -> None:
+        ident_path = self.out / "campaign.json"
+        ident = self.cfg.identity()
+        if ident_path.exists():
+            old = json.loads(ident_path.read_text())
+            if old != ident:
+                diff = {k: (old.get(k), v) for k, v in ident.items() if old.get(k) != v}
+                raise ValueError(f"{self.out} holds a different campaign ({diff}); "
+                                 "use another --out to start a new one")
+        else:
+            atomic.write_json(ident_path, ident)
+
+    def _resume_shrinks(self) -> None:
+        """Signatures whose original is stored but whose shrinking was cut short."""
+        if not self.cfg.shrink or not self.corpus_dir.is_dir():
+            return
+        for folder in sorted(p for p in self.corpus_dir.iterdir() if p.is_dir()):
+            metas = []
+            for js in folder.glob("*.json"):
+                try:
+                    metas.append((js, json.loads(js.read_text())))
+                except ValueError:
+                    continue
+            if len(metas) == 1 and metas[0][1].get("minimized_from") is None \
+                    and metas[0][1].get("role") == "original":
+                points, meta = corpus.load_entry(metas[0][0])
+                self._start_shrink(folder.name, points, meta)
+
+    # -- helpers ----------------------------------------------------------------------------
+    def _payload(self, points: np.ndarray, cell: Cell) -> dict:
+        return {"points": points, "cell": cell.to_dict(), "checker": self.cfg.checker,
+                "quality": self.cfg.quality}
+
+    def _entry_meta(self, sig: str, case: dict, cell: Cell, findings: list[dict]) -> dict:
+        meta = {"signature": sig, "findings": findings, "generator": case["generator"],
+                "params": case["params"], "seed": case["case_seed"],
+                "transforms": case["transforms"], "strategy": cell.strategy,
+                "precision": cell.precision, "impl": cell.impl, "tolerance": cell.tolerance,
+                "campaign_seed": self.cfg.seed, "case_index": case["case_index"],
+                "n": case["n"], "oracle": sig.split("-", 1)[0], "role": "original"}
+        if self.cfg.checker != DEFAULT_CHECKER:
+            meta["checker"] = self.cfg.checker
+        return meta
+
+    def _start_shrink(self, sig: str, points: np.ndarray, meta: dict) -> None:
+        if not self.cfg.shrink or sig in self.shrinks or len(points) == 0:
+            return
+        job = ShrinkJob(points, time.monotonic() + self.cfg.shrink_seconds)
+        if job.done:
+            return
+        self.shrinks[sig] = {"job": job, "meta": meta, "outstanding": False,
+                             "cell": Cell.from_dict(meta)}
+
+    def _finish_shrink(self, sig: str) -> None:
+        s = self.shrinks.pop(sig)
+        job, meta = s["job"], s["meta"]
+        if len(job.best) < len(job.original) or not np.array_equal(job.best, job.original):
+            m = {**meta, "role": "minimized", "minimized_from": corpus.points_sha1(job.original),
+                 "shrink": {"trials": job.trials, "original_points": int(len(job.original)),
+                            "points": int(len(job.best))}}
+            corpus.write_entry(self.corpus_dir, job.best, m)
+            self.stats["shrunk"] += 1
+
+    def _progress(self, **extra) -> None:
+        if self.on_progress:
+            self.on_progress({**self.stats, "shrinking": len(self.shrinks), **extra})
+
+    # -- handling results -------------------------------------------------------------------
+    def _handle_case(self, case: dict, cell: Cell, result: dict) -> None:
+        findings = result["findings"]
+        cd = {k: v for k, v in case.items() if k != "points"}
+        if findings:
+            stem = f"{case['case_index']:07d}-{_cell_tag(cell)}"
+            atomic.write_npy(self.find_dir / f"{stem}.npy", case["points"])
+            atomic.write_json(self.find_dir / f"{stem}.json",
+                              {"case": cd, "cell": cell.to_dict(), "result": result,
+                               "run_id": self.run_id})
+        rows = []
+        for f in findings:
+            sig = signature(f["oracle"], cell, case["generator"])
+            new = sig not in self.known
+            path = None
+            if new:
+                self.known.add(sig)
+                same = [g for g in findings if g["oracle"] == f["oracle"]]
+                meta = self._entry_meta(sig, case, cell, same)
+                path = str(corpus.write_entry(self.corpus_dir, case["points"], meta))
+                self.stats["new"].append(sig)
+                self._start_shrink(sig, case["points"], meta)
+            rows.append({**f, "signature": sig, "new": new, "corpus_path": path})
+        self.store.add_case(self.run_id, case["case_index"], cd, cell.to_dict(), result, rows)
+        self.stats["tasks"] += 1
+        self.stats["findings"] += len(rows)
+
+    def _handle_trial(self, sig: str, result: dict) -> None:
+        s = self.shrinks[sig]
+        s["outstanding"] = False
+        oracle = s["meta"]["oracle"]
+        s["job"].feed(any(f["oracle"] == oracle for f in result["findings"]))
+        if s["job"].done:
+            self._finish_shrink(sig)
+
+    # -- the loop ---------------------------------------------------------------------------
+    def run(self) -> CampaignResult:
+        cfg = self.cfg
+        cfg.validate()
+        self.out.mkdir(parents=True, exist_ok=True)
+        self._check_identity()
+        self.store = Store(self.out / "results.sqlite")
+        started = time.time()
+        t0 = time.monotonic()
+        self.store.start_run(self.run_id, cfg.kind, started, cfg.seed,
+                             {**cfg.identity(), "seconds": cfg.seconds, "cases": cfg.cases,
+                              "jobs": cfg.jobs, "timeout": cfg.timeout})
+        done = self.store.done_tasks()
+        self._resume_shrinks()
+        deadline = t0 + cfg.seconds if cfg.seconds and cfg.seconds > 0 else float("inf")
+        queue: list[tuple[dict, Cell]] = []
+        cases_open: dict[int, int] = {}   # case_index -> tasks in flight or queued
+        next_index = 0
+        in_flight: dict[tuple, tuple] = {}
+        pool = WorkerPool(cfg.jobs, cfg.timeout, list(cfg.sys_path))
+        try:
+            while True:
+                drawing = (time.monotonic() < deadline and
+                           (cfg.cases is None or next_index < cfg.cases))
+                # fill idle workers: shrink trials first, then case tasks
+                for sig, s in self.shrinks.items():
+                    if pool.idle == 0:
+                        break
+                    if not s["outstanding"]:
+                        pool.submit(("trial", sig), self._payload(s["job"].candidate, s["cell"]))
+                        s["outstanding"] = True
+                while pool.idle and (queue or drawing):
+                    if not queue:
+                        i = next_index
+                        next_index += 1
+                        todo = [c for c in cfg.cells if (i, c.key) not in done]
+                        if todo:
+                            case = _case_dict(self.source(cfg.seed, i, cfg.generators), i)
+                            queue.extend((case, c) for c in todo)
+                            cases_open[i] = len(todo)
+                        drawing = (time.monotonic() < deadline and
+                                   (cfg.cases is None or next_index < cfg.cases))
+                        continue
+                    case, cell = queue.pop(0)
+                    tid = ("case", case["case_index"], cell.key)
+                    in_flight[tid] = (case, cell)
+                    pool.submit(tid, self._payload(case["points"], cell))
+                if pool.busy == 0 and not queue and not drawing and not self.shrinks:
+                    break
+                for tid, result in pool.poll(0.2):
+                    if tid[0] == "case":
+                        case, cell = in_flight.pop(tid)
+                        self._handle_case(case, cell, result)
+                        cases_open[case["case_index"]] -= 1
+                        if cases_open[case["case_index"]] == 0:
+                            del cases_open[case["case_index"]]
+                            self.stats["cases"] += 1
+                    else:
+                        self._handle_trial(tid[1], result)
+                self._progress(elapsed=time.monotonic() - t0, seconds=cfg.seconds,
+                               next_index=next_index, respawns=pool.respawns)
+        finally:
+            pool.close()
+            seconds = time.monotonic() - t0
+            self.store.finish_run(self.run_id, seconds)
+        summary = build_summary(self.out, self.store, cfg, self.stats["new"])
+        atomic.write_json(self.out / "summary.json", summary)
+        self.store.close()
+        report = _write_report(self.out) if cfg.report else None
+        return CampaignResult(self.out, self.run_id, summary["cases"], summary["tasks"],
+                              summary["findings"], summary["by_signature"],
+                              list(self.stats["new"]), seconds, summary, report)
+
+
+def build_summary(out: Path, store: Store, cfg: CampaignConfig, new: list[str]) -> dict:
+    """``summary.json`` (DESIGN §7 keys first); counts cover every run into ``out``."""
+    q = store.query
+    cases = q("SELECT COUNT(DISTINCT case_index) FROM cases")[0][0]
+    tasks = q("SELECT COUNT(*) FROM cases")[0][0]
+    findings = q("SELECT COUNT(*) FROM findings")[0][0]
+    seconds = q("SELECT COALESCE(SUM(seconds), 0) FROM runs")[0][0]
+    by_sig = {}
+    for sig, oracle, n in q("SELECT signature, oracle, COUNT(*) FROM findings GROUP BY signature"):
+        entries = sorted(str(p) for p in (out / "corpus" / sig).glob("*.json"))
+        by_sig[sig] = {"count": n, "oracle": oracle, "new": sig in new, "corpus": entries}
+    by_oracle = dict(q("SELECT oracle, COUNT(*) FROM findings GROUP BY oracle"))
+    by_gen = {g: {"tasks": n, "findings": 0, "seconds": s}
+              for g, n, s in q("SELECT generator, COUNT(*), SUM(seconds) FROM cases GROUP BY generator")}
+    for g, n in q("SELECT generator, COUNT(*) FROM findings GROUP BY generator"):
+        by_gen.setdefault(g, {"tasks": 0, "seconds": 0.0})["findings"] = n
+    impls = list(dict.fromkeys(c.impl for c in cfg.cells))
+    return {"cases": cases, "findings": findings, "signatures": len(by_sig), "seconds": seconds,
+            "impl": impls[0] if len(impls) == 1 else impls, "seed": cfg.seed, "kind": cfg.kind,
+            "tasks": tasks, "cells": [c.to_dict() for c in cfg.cells],
+            "strategies": list(dict.fromkeys(c.strategy for c in cfg.cells)),
+            "precisions": list(dict.fromkeys(c.precision for c in cfg.cells)),
+            "generators": cfg.generators, "new_signatures": list(new),
+            "crashes": by_oracle.get("crash", 0), "hangs": by_oracle.get("hang", 0),
+            "errors": by_oracle.get("error", 0), "by_oracle": by_oracle, "by_generator": by_gen,
+            "by_signature": by_sig, "cases_per_second": cases / seconds if seconds else 0.0,
+            "runs": q("SELECT COUNT(*) FROM runs")[0][0]}
+
+
+def _write_report(out: Path) -> Path | None:
+    try:
+        from qhlab.reports import write_report
+    except ImportError:
+        return None
+    return write_report(out)
+
+
+def run_campaign(cfg: CampaignConfig, on_progress: Callable[[dict], None] | None = None
+                 ) -> CampaignResult:
+    """Run (or resume) the campaign described by ``cfg``; see the module docstring."""
+    return _Campaign(cfg, on_progress).run()

@@ -1,0 +1,295 @@
+"""``qhlab``: the command line (typer). Each command is a thin layer over a Python API:
+``fuzz`` -> ``campaign.run_campaign``, ``replay`` -> ``replay.replay``, ``minimize`` ->
+``shrink.minimize_isolated``; ``show`` and ``list`` only read.
+"""
+from __future__ import annotations
+
+import json
+import os
+import sys
+import time
+from pathlib import Path
+from typing import List, Optional
+
+import typer
+from rich.console import Console
+from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+from rich.table import Table
+
+app = typer.Typer(add_completion=False, no_args_is_help=True,
+                  help="quickhull-lab: fuzz 3D Quickhull, shrink failures, keep and replay a corpus.")
+console = Console() if sys.stdout.isatty() else Console(width=160)
+
+STRATEGIES_FALLBACK = ["talk", "qhull", "extent", "scaled", "absolute", "margin", "exact"]
+PRECISIONS_FALLBACK = ["float32", "float64"]
+IMPLS = ["qhlab", "qhull", "manifold3d", "cgal", "user:MODULE:FUNCTION"]
+
+
+def _strategies() -> tuple[list[str], list[str]]:
+    try:
+        from qhlab.hull_impl import PRECISIONS, STRATEGIES
+
+        return list(STRATEGIES), list(PRECISIONS)
+    except ImportError:
+        return STRATEGIES_FALLBACK, PRECISIONS_FALLBACK
+
+
+def _cells(impls: list[str], strategies: list[str], precisions: list[str], tolerance):
+    from qhlab.harness.cells import Cell
+
+    cells = []
+    for impl in impls:
+        if impl == "qhlab":
+            cells += [Cell("qhlab", s, p, tolerance) for s in strategies for p in precisions]
+        else:
+            cells.append(Cell(impl, "-", "-"))
+    return cells
+
+
+def _run_with_progress(cfg, title: str):
+    from qhlab.harness.campaign import run_campaign
+
+    columns = [TextColumn("[bold]{task.description}"), BarColumn(), TextColumn("{task.fields[info]}"),
+               TimeElapsedColumn()]
+    with Progress(*columns, console=console, transient=False, disable=not console.is_terminal) as prog:
+        total = cfg.cases if cfg.cases is not None and not cfg.seconds else cfg.seconds
+        task = prog.add_task(title, total=total, info="starting workers")
+
+        def update(s: dict) -> None:
+            done = s["next_index"] if total == cfg.cases else min(s["elapsed"], cfg.seconds)
+            prog.update(task, completed=done,
+                        info=f"cases {s['cases']} · findings {s['findings']} · new signatures "
+                             f"{len(s['new'])} · shrinking {s['shrinking']} · respawns {s['respawns']}")
+
+        return run_campaign(cfg, on_progress=update)
+
+
+def _summary_table(summary: dict, title: str) -> Table:
+    t = Table(title=title)
+    for col in ("signature", "oracle", "findings", "new", "corpus entries"):
+        t.add_column(col)
+    for sig, d in sorted(summary.get("by_signature", {}).items()):
+        t.add_row(sig, d["oracle"], str(d["count"]), "yes" if d["new"] else "", str(len(d["corpus"])))
+    t.caption = (f"{summary['cases']} cases · {summary['tasks']} runs · {summary['findings']} findings · "
+                 f"{summary['signatures']} signatures · {summary['seconds']:.1f} s · seed {summary['seed']}")
+    return t
+
+
+def _extend_path() -> None:
+    """Like ``python -m``: the current folder is importable (for ``user:`` hulls)."""
+    if os.getcwd() not in sys.path:
+        sys.path.insert(0, os.getcwd())
+
+
+@app.command()
+def fuzz(
+    seconds: float = typer.Option(60.0, help="Budget in seconds for drawing new cases; shrinking "
+                                  "of the last new signatures may run up to --shrink-seconds past it."),
+    jobs: int = typer.Option(2, help="Worker processes (each runs one hull at a time)."),
+    seed: int = typer.Option(1, help="Campaign seed: case i of seed K is the same on any machine."),
+    out: Path = typer.Option(..., help="Run folder; rerunning with the same folder resumes it."),
+    impl: List[str] = typer.Option(["qhlab"], help="Hull to test: qhlab, qhull, manifold3d, cgal or "
+                                   "user:MODULE:FUNCTION (repeat to test several)."),
+    generator: List[str] = typer.Option([], help="Generator family to draw from (repeat; default: all)."),
+    strategy: List[str] = typer.Option(["talk"], help="Epsilon strategy for --impl qhlab (repeat)."),
+    precision: List[str] = typer.Option(["float32"], help="float32 or float64 for --impl qhlab (repeat)."),
+    tolerance: Optional[float] = typer.Option(None, help="Tolerance for the absolute/margin strategies."),
+    cases: Optional[int] = typer.Option(None, help="Stop after this many cases (default: time only)."),
+    timeout: float = typer.Option(10.0, help="Seconds one hull (plus its oracles) may take before "
+                                  "it is a hang finding and its worker is replaced."),
+    shrink: bool = typer.Option(True, help="Minimize every new signature."),
+    shrink_seconds: float = typer.Option(20.0, help="Time bound for shrinking one signature."),
+    known: List[Path] = typer.Option([], help="Corpus whose signatures are not new (repeat)."),
+    case_source: str = typer.Option("qhlab.generators.cases:draw_case",
+                                    help="MODULE:FUNCTION(seed, index, families) -> case."),
+    checker: str = typer.Option("qhlab.oracles:check", help="MODULE:FUNCTION judging a hull."),
+    report: bool = typer.Option(True, help="Write OUT/report.html at the end."),
+) -> None:
+    """Run a fuzz campaign: draw cases, build hulls in isolated workers, judge, shrink, store."""
+    from qhlab.harness.campaign import CampaignConfig
+
+    _extend_path()
+    try:
+        cfg = CampaignConfig(out=out, seed=seed, seconds=seconds, cases=cases, jobs=jobs,
+                             cells=_cells(impl, strategy, precision, tolerance),
+                             generators=list(generator) or None, timeout=timeout, shrink=shrink,
+                             shrink_seconds=shrink_seconds, case_source=case_source,
+                             checker=checker, known=list(known), report=report,
+                             sys_path=[os.getcwd()])
+        result = _run_with_progress(cfg, "fuzz")
+    except ValueError as e:
+        console.print(f"[red]error:[/red] {e}")
+        raise typer.Exit(2)
+    console.print(_summary_table(result.summary, f"qhlab fuzz → {out}"))
+    if result.report:
+        console.print(f"report: {result.report}")
+
+
+@app.command()
+def replay(
+    corpus: List[Path] = typer.Argument(..., help="Corpus folders or entry .json files."),
+    impl: Optional[str] = typer.Option(None, help="Replay against this hull instead of each entry's own."),
+    strategy: Optional[str] = typer.Option(None, help="Override the entries' epsilon strategy (qhlab)."),
+    precision: Optional[str] = typer.Option(None, help="Override the entries' precision (qhlab)."),
+    jobs: int = typer.Option(1, help="Worker processes."),
+    timeout: float = typer.Option(30.0, help="Seconds per entry before it counts as a hang."),
+    all_entries: bool = typer.Option(False, "--all", help="Also replay originals that have a "
+                                     "minimized case beside them."),
+) -> None:
+    """Re-run corpus entries; print still-failing / fixed; exit 1 if any still fails."""
+    from qhlab.harness.replay import replay as run_replay
+
+    _extend_path()
+    t = Table(title="qhlab replay")
+    for col in ("entry", "cell", "points", "result", "oracles"):
+        t.add_column(col)
+    try:
+        outcomes = run_replay(list(corpus), impl=impl, strategy=strategy, precision=precision,
+                              jobs=jobs, timeout=timeout, include_superseded=all_entries)
+    except ValueError as e:
+        console.print(f"[red]error:[/red] {e}")
+        raise typer.Exit(2)
+    for o in outcomes:
+        t.add_row(str(o.path), o.cell.key, str(o.n_points),
+                  "[red]still failing[/red]" if o.still_failing else "[green]fixed[/green]",
+                  ", ".join(o.oracles))
+    console.print(t)
+    failing = sum(o.still_failing for o in outcomes)
+    console.print(f"{failing} still failing, {len(outcomes) - failing} fixed")
+    for o in outcomes:
+        for f in o.findings[:3]:
+            console.print(f"  {o.path.name}: {f['oracle']}: {f['message']}", markup=False)
+    raise typer.Exit(1 if failing else 0)
+
+
+@app.command()
+def minimize(
+    case: Path = typer.Argument(..., help="A corpus entry .json (or a .npy of (N,3) points)."),
+    impl: Optional[str] = typer.Option(None, help="Hull (default: the entry's own)."),
+    strategy: Optional[str] = typer.Option(None, help="Epsilon strategy (qhlab)."),
+    precision: Optional[str] = typer.Option(None, help="Precision (qhlab)."),
+    oracle: Optional[str] = typer.Option(None, help="Failure to keep (default: the entry's oracle, "
+                                         "else the first finding)."),
+    seconds: float = typer.Option(60.0, help="Time bound for shrinking."),
+    timeout: float = typer.Option(10.0, help="Seconds per trial before it counts as a hang."),
+    out: Optional[Path] = typer.Option(None, help="Corpus folder to write into (default: the "
+                                       "entry's own corpus)."),
+) -> None:
+    """Shrink one case (delete points, then simplify coordinates) while it still fails."""
+    import numpy as np
+
+    from qhlab.harness import corpus as corpus_mod
+    from qhlab.harness.cells import signature
+    from qhlab.harness.replay import entry_cell, replay_points
+    from qhlab.harness.shrink import minimize_isolated
+
+    _extend_path()
+    try:
+        if case.suffix == ".npy":
+            points, meta = np.load(case, allow_pickle=False).astype(np.float64), {}
+        else:
+            points, meta = corpus_mod.load_entry(case)
+        cell = entry_cell(meta, impl, strategy, precision)
+        checker = meta.get("checker")
+        first = replay_points(points, cell, timeout=timeout, checker=checker or "qhlab.oracles:check")
+        oracles = [f["oracle"] for f in first["findings"]]
+        target = oracle or (meta.get("oracle") if meta.get("oracle") in oracles else None) or \
+            (oracles[0] if oracles else None)
+        if target is None or target not in oracles:
+            console.print(f"[yellow]{case}: does not fail under {cell.key}; nothing to minimize[/yellow]")
+            raise typer.Exit(1)
+        best, trials = minimize_isolated(points, cell, target, seconds=seconds, timeout=timeout,
+                                         checker=checker)
+    except ValueError as e:
+        console.print(f"[red]error:[/red] {e}")
+        raise typer.Exit(2)
+    gen = meta.get("generator", "unknown")
+    sig = signature(target, cell, gen)
+    dest = out or (case.parent.parent if case.suffix == ".json" else Path("corpus"))
+    orig_meta = {**meta, "signature": sig, "impl": cell.impl, "strategy": cell.strategy,
+                 "precision": cell.precision, "oracle": target, "findings":
+                 [f for f in first["findings"] if f["oracle"] == target], "role": "original"}
+    corpus_mod.write_entry(dest, points, orig_meta)
+    js = corpus_mod.write_entry(dest, best, {**orig_meta, "role": "minimized",
+                                             "minimized_from": corpus_mod.points_sha1(points),
+                                             "shrink": {"trials": trials,
+                                                        "original_points": len(points),
+                                                        "points": len(best)}})
+    console.print(f"{len(points)} → {len(best)} points in {trials} trials ({target}); wrote {js}")
+
+
+@app.command()
+def show(path: Path = typer.Argument(..., help="A run folder or a corpus entry .json.")) -> None:
+    """Print a run's summary table, or one corpus entry (findings, points, replay command)."""
+    if path.is_dir() and (path / "summary.json").exists():
+        console.print(_summary_table(json.loads((path / "summary.json").read_text()), str(path)))
+        return
+    if path.suffix == ".json" and path.exists():
+        from qhlab.harness.corpus import load_entry
+
+        try:
+            points, meta = load_entry(path)
+        except ValueError as e:
+            console.print(f"[red]error:[/red] {e}")
+            raise typer.Exit(2)
+        t = Table(title=str(path), show_header=False)
+        for k in ("signature", "impl", "strategy", "precision", "generator", "params", "seed",
+                  "transforms", "minimized_from", "replay", "source", "summary"):
+            if k in meta:
+                t.add_row(k, json.dumps(meta[k]) if not isinstance(meta[k], str) else meta[k])
+        t.add_row("points", f"{len(points)}")
+        for f in meta.get("findings", []):
+            t.add_row(f["oracle"], str(f.get("message", "")))
+        console.print(t)
+        return
+    console.print(f"[red]error:[/red] {path}: neither a run folder (with summary.json) nor an entry .json")
+    raise typer.Exit(2)
+
+
+@app.command("list")
+def list_(what: str = typer.Argument(..., help="generators, strategies, impls or oracles.")) -> None:
+    """List generator families, epsilon strategies (and precisions), hulls, or oracle names."""
+    if what == "generators":
+        try:
+            from qhlab.generators.registry import list_families
+        except ImportError:
+            console.print("[red]qhlab.generators is not installed[/red]")
+            raise typer.Exit(1)
+        for fam in list_families():
+            console.print(f"{getattr(fam, 'name', fam)}  {getattr(fam, 'summary', '') or ''}", markup=False)
+    elif what == "strategies":
+        s, p = _strategies()
+        console.print("strategies: " + ", ".join(s))
+        console.print("precisions: " + ", ".join(p))
+    elif what == "impls":
+        for i in IMPLS:
+            console.print(i)
+    elif what == "oracles":
+        try:
+            from qhlab.oracles import ORACLES
+
+            names = list(ORACLES)
+        except ImportError:
+            names = []
+        console.print(", ".join([*names, "crash", "hang", "error"]))
+    else:
+        console.print(f"[red]error:[/red] unknown list {what!r}: generators, strategies, impls, oracles")
+        raise typer.Exit(2)
+
+
+@app.command("import-corpus")
+def import_corpus(src: Path = typer.Argument(..., help="Folder of public failure JSON files."),
+                  out: Path = typer.Option(Path("corpus"), help="Corpus folder to write.")) -> None:
+    """Convert public failure inputs (JSON with points + provenance) into corpus entries."""
+    from qhlab.harness.corpus import import_public
+
+    for p in import_public(src, out):
+        console.print(str(p))
+
+
+def main() -> None:
+    app()
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,94 @@
+"""Replay corpus entries: re-run each under its cell (or an override) in isolated workers.
+
+An entry *still fails* when its run yields any finding (an oracle, or crash/hang/error): for our
+own findings that is the bug not fixed yet (or a new one on the same input); for the seeded
+public inputs, which broke other libraries, any finding is a failure of ours. *Fixed* means the
+hull passed every oracle.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from qhlab.harness import corpus
+from qhlab.harness.cells import Cell
+from qhlab.harness.pool import WorkerPool
+from qhlab.harness.worker import DEFAULT_CHECKER
+
+
+@dataclass
+class ReplayOutcome:
+    path: Path
+    signature: str
+    cell: Cell
+    n_points: int
+    status: str
+    findings: list = field(default_factory=list)
+
+    @property
+    def still_failing(self) -> bool:
+        return bool(self.findings)
+
+    @property
+    def oracles(self) -> list[str]:
+        return sorted({f["oracle"] for f in self.findings})
+
+
+def entry_cell(meta: dict, impl: str | None = None, strategy: str | None = None,
+               precision: str | None = None) -> Cell:
+    """The cell an entry replays under: its own, with any given override applied."""
+    chosen = impl or meta.get("impl") or "qhlab"
+    if chosen == "qhlab":
+        return Cell("qhlab", strategy or (meta.get("strategy") if meta.get("strategy") not in
+                                          (None, "-") else "talk"),
+                    precision or (meta.get("precision") if meta.get("precision") not in
+                                  (None, "-") else "float64"),
+                    meta.get("tolerance"))
+    return Cell(chosen, "-", "-")
+
+
+def replay(paths: list[str | Path], *, impl: str | None = None, strategy: str | None = None,
+           precision: str | None = None, jobs: int = 1, timeout: float = 30.0,
+           include_superseded: bool = False, checker: str | None = None,
+           on_outcome: Callable[[ReplayOutcome], None] | None = None) -> list[ReplayOutcome]:
+    """Replay every entry under ``paths`` (folders or sidecars); outcomes in path order."""
+    entries: list[Path] = []
+    for p in paths:
+        entries += corpus.list_entries(p, include_superseded=include_superseded)
+    if not entries:
+        raise ValueError(f"no corpus entries under {', '.join(map(str, paths))}")
+    loaded = []
+    for js in entries:
+        points, meta = corpus.load_entry(js)
+        loaded.append((js, points, meta, entry_cell(meta, impl, strategy, precision)))
+    outcomes: dict[int, ReplayOutcome] = {}
+    with WorkerPool(max(1, min(jobs, len(loaded))), timeout) as pool:
+        nxt = 0
+        while len(outcomes) < len(loaded):
+            while pool.idle and nxt < len(loaded):
+                js, points, meta, cell = loaded[nxt]
+                pool.submit(nxt, {"points": points, "cell": cell.to_dict(),
+                                  "checker": checker or meta.get("checker") or DEFAULT_CHECKER})
+                nxt += 1
+            for i, result in pool.poll(0.2):
+                js, points, meta, cell = loaded[i]
+                o = ReplayOutcome(js, meta.get("signature", js.parent.name), cell, len(points),
+                                  result["status"], result["findings"])
+                outcomes[i] = o
+                if on_outcome:
+                    on_outcome(o)
+    return [outcomes[i] for i in range(len(loaded))]
+
+
+def replay_points(points: np.ndarray, cell: Cell, *, timeout: float = 30.0,
+                  checker: str = DEFAULT_CHECKER) -> dict:
+    """One isolated run of ``points`` under ``cell``; the worker's result dict."""
+    with WorkerPool(1, timeout) as pool:
+        pool.submit(0, {"points": np.asarray(points, dtype=np.float64), "cell": cell.to_dict(),
+                        "checker": checker})
+        while True:
+            for _, result in pool.poll(0.2):
+                return result
