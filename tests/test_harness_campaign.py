@@ -1,0 +1,127 @@
+import json
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from qhlab.harness.campaign import CampaignConfig, run_campaign
+from qhlab.harness.cells import Cell
+
+ROOT = Path(__file__).resolve().parent.parent
+QHLAB = [sys.executable, "-m", "qhlab.harness.cli"]
+STANDIN = ["--case-source", "tests.fixtures.standins:draw_case",
+           "--checker", "tests.fixtures.standins:check"]
+
+
+def cfg(out, fn, **kw):
+    base = dict(out=out, seed=1, seconds=60, cases=30, jobs=2, timeout=1.0, shrink_seconds=5,
+                cells=[Cell(f"user:tests.fixtures.bad_hulls:{fn}")], report=False,
+                case_source="tests.fixtures.standins:draw_case",
+                checker="tests.fixtures.standins:check")
+    base.update(kw)
+    return CampaignConfig(**base)
+
+
+def rows(out, sql):
+    with sqlite3.connect(out / "results.sqlite") as db:
+        return db.execute(sql).fetchall()
+
+
+def test_campaign_survives_segfaults_and_hangs(tmp_path):
+    out = tmp_path / "run"
+    r = run_campaign(cfg(out, "segfault_or_hang", shrink=False))
+    ns = [len(np.asarray(__import__("tests.fixtures.standins", fromlist=["x"]).draw_case(1, i).points))
+          for i in range(30)]
+    want_crash = sum(n % 5 == 0 for n in ns)
+    want_hang = sum(n % 5 != 0 and n % 7 == 0 for n in ns)
+    assert want_crash and want_hang  # the fixture seed exercises both
+    s = json.loads((out / "summary.json").read_text())
+    assert s["cases"] == 30 == r.cases
+    assert (s["crashes"], s["hangs"]) == (want_crash, want_hang)
+    assert {"cases", "findings", "signatures", "seconds", "impl", "seed"} <= set(s)
+    statuses = dict(rows(out, "SELECT status, COUNT(*) FROM cases GROUP BY status"))
+    assert statuses["ok"] == 30 - want_crash - want_hang  # cases after each crash still checked
+    for sig, d in s["by_signature"].items():
+        assert d["corpus"], sig  # one corpus entry per new signature
+        meta = json.loads(Path(d["corpus"][0]).read_text())
+        assert meta["signature"] == sig and meta["findings"][0]["oracle"] in ("crash", "hang")
+
+
+def test_planted_failure_is_minimized_and_replay_command_reproduces(tmp_path):
+    out = tmp_path / "run"
+    run_campaign(cfg(out, "drops_far_point", cases=2, case_source="tests.fixtures.standins:big_case"))
+    entries = [json.loads(p.read_text()) for p in (out / "corpus").rglob("*.json")]
+    mins = [e for e in entries if e["minimized_from"]]
+    assert mins, entries
+    for m in mins:
+        orig = [e for e in entries if e["sha1"] == m["minimized_from"]]
+        assert orig and orig[0]["n_points"] == 300
+        assert m["n_points"] <= 10  # much smaller than the 300-point original
+        p = subprocess.run(m["replay"], shell=True, cwd=ROOT, capture_output=True, text=True,
+                           env={**os.environ, "PATH": f"{Path(sys.executable).parent}:{os.environ['PATH']}"})
+        assert p.returncode == 1, p.stdout + p.stderr
+        assert "still failing" in p.stdout and "containment" in p.stdout
+
+
+def test_crash_case_is_shrunk_in_isolated_workers(tmp_path):
+    out = tmp_path / "run"
+    run_campaign(cfg(out, "crash_on_far_point", cases=1, jobs=1,
+                     case_source="tests.fixtures.standins:big_case"))
+    [m] = [json.loads(p.read_text()) for p in (out / "corpus").rglob("*.json")
+           if json.loads(p.read_text())["minimized_from"]]
+    assert m["findings"][0]["oracle"] == "crash" and m["n_points"] == 1
+
+
+def test_rerun_with_other_seed_refuses(tmp_path):
+    out = tmp_path / "run"
+    run_campaign(cfg(out, "segfault_or_hang", cases=2, shrink=False))
+    with pytest.raises(ValueError, match="different campaign"):
+        run_campaign(cfg(out, "segfault_or_hang", cases=2, seed=2, shrink=False))
+    with pytest.raises(ValueError, match="MODULE:FUNCTION|cannot load"):
+        run_campaign(cfg(tmp_path / "x", "good", checker="nope"))
+
+
+def finding_files(out):
+    return {p.name: p.read_bytes() for p in (out / "findings").glob("*.json")}
+
+
+def test_kill_9_loses_no_finding_and_rerun_resumes(tmp_path):
+    import psutil
+
+    out, ref = tmp_path / "run", tmp_path / "ref"
+    args = ["fuzz", "--seconds", "120", "--cases", "60", "--jobs", "2", "--seed", "5",
+            "--impl", "user:tests.fixtures.bad_hulls:slow_drops", "--timeout", "5",
+            "--no-shrink", "--no-report", *STANDIN]
+    proc = subprocess.Popen([*QHLAB, *args, "--out", str(out)], cwd=ROOT,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    t0 = time.monotonic()
+    while len(list((out / "findings").glob("*.json"))) < 4:
+        assert proc.poll() is None, proc.stderr.read()
+        assert time.monotonic() - t0 < 60
+        time.sleep(0.05)
+    children = psutil.Process(proc.pid).children(recursive=True)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    before = finding_files(out)
+    recorded = rows(out, "SELECT COUNT(DISTINCT case_index) FROM cases")[0][0]
+    assert 0 < recorded < 60
+    gone, alive = psutil.wait_procs(children, timeout=10)
+    assert not alive  # no orphaned workers keep running
+    # resume: the same command, the same folder
+    subprocess.run([*QHLAB, *args, "--out", str(out)], cwd=ROOT, check=True, capture_output=True)
+    subprocess.run([*QHLAB, *args, "--out", str(ref)], cwd=ROOT, check=True, capture_output=True)
+    after = finding_files(out)
+    assert set(before) <= set(after)  # nothing written before the kill was lost
+    assert rows(out, "SELECT COUNT(*), COUNT(DISTINCT case_index) FROM cases") == [(60, 60)]
+    assert rows(out, "SELECT COUNT(*) FROM runs")[0][0] == 2
+    key = "SELECT case_index, oracle, signature FROM findings ORDER BY case_index"
+    assert rows(out, key) == rows(ref, key)  # the resumed campaign = an uninterrupted one
+    assert set(after) == set(finding_files(ref))
+    s = json.loads((out / "summary.json").read_text())
+    assert s["cases"] == 60 and s["findings"] == len(rows(ref, key))
