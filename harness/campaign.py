@@ -41,6 +41,27 @@ from qhlab.harness.worker import DEFAULT_CHECKER, load_function
 DEFAULT_CASE_SOURCE = "qhlab.generators.cases:draw_case"
 
 
+def check_cell(cell: Cell) -> None:
+    """ValueError if ``cell`` names an unknown hull, strategy or precision (checked in the
+    parent, before any worker starts, so a typo is one clear message, not N error findings)."""
+    from qhlab.harness.adapters import get_adapter
+
+    if cell.impl == "qhlab":
+        try:
+            from qhlab.hull_impl import PRECISIONS, STRATEGIES
+        except ImportError as e:
+            raise ValueError(f"--impl qhlab: the hull is not importable ({e})") from e
+        if cell.strategy not in STRATEGIES:
+            raise ValueError(f"--strategy {cell.strategy!r}: expected one of {', '.join(STRATEGIES)}")
+        if cell.precision not in PRECISIONS:
+            raise ValueError(f"--precision {cell.precision!r}: expected one of {', '.join(PRECISIONS)}")
+    try:
+        get_adapter(cell.impl, strategy=cell.strategy, precision=cell.precision,
+                    tolerance=cell.tolerance)
+    except ImportError as e:
+        raise ValueError(f"--impl {cell.impl!r}: {e}") from e
+
+
 @dataclass
 class CampaignConfig:
     """Everything a campaign needs; ``out`` is its run folder (created; reused to resume)."""
@@ -77,6 +98,8 @@ class CampaignConfig:
             raise ValueError(f"--jobs must be >= 1, got {self.jobs}")
         if not self.timeout > 0:
             raise ValueError(f"--timeout must be > 0, got {self.timeout}")
+        for c in self.cells:
+            check_cell(c)
         for spec in (self.case_source, self.checker):
             load_function(spec)  # fail early, in the parent, with a clear message
 
@@ -235,7 +258,6 @@ class _Campaign:
     # -- the loop ---------------------------------------------------------------------------
     def run(self) -> CampaignResult:
         cfg = self.cfg
-        cfg.validate()
         self.out.mkdir(parents=True, exist_ok=True)
         self._check_identity()
         self.store = Store(self.out / "results.sqlite")
@@ -346,4 +368,5 @@ def _write_report(out: Path) -> Path | None:
 def run_campaign(cfg: CampaignConfig, on_progress: Callable[[dict], None] | None = None
                  ) -> CampaignResult:
     """Run (or resume) the campaign described by ``cfg``; see the module docstring."""
+    cfg.validate()
     return _Campaign(cfg, on_progress).run()

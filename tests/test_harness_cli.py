@@ -1,0 +1,49 @@
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def cli(*args):
+    return subprocess.run([sys.executable, "-m", "qhlab.harness.cli", *args], cwd=ROOT,
+                          capture_output=True, text=True, env={"COLUMNS": "200", "PATH": "/usr/bin:/bin"})
+
+
+def test_help_explains_every_command_and_fuzz_option():
+    top = cli("--help").stdout
+    for c in ("fuzz", "replay", "minimize", "show", "list"):
+        assert c in top
+    fz = cli("fuzz", "--help").stdout
+    for opt in ("--seconds", "--jobs", "--seed", "--out", "--impl", "--generator", "--strategy",
+                "--precision", "--cases", "--timeout", "--shrink-seconds"):
+        assert opt in fz
+    assert "resumes" in fz and "hang" in fz
+
+
+def test_list_strategies_and_impls():
+    s = cli("list", "strategies").stdout
+    assert "talk" in s and "exact" in s and "float32" in s
+    assert "user:MODULE:FUNCTION" in cli("list", "impls").stdout
+    bad = cli("list", "colours")
+    assert bad.returncode == 2 and "unknown list" in bad.stdout
+
+
+def test_fuzz_bad_arguments_are_clear(tmp_path):
+    p = cli("fuzz", "--out", str(tmp_path / "r"), "--jobs", "0", "--impl", "user:tests.fixtures.bad_hulls:good",
+            "--case-source", "tests.fixtures.standins:draw_case", "--checker", "tests.fixtures.standins:check")
+    assert p.returncode == 2 and "--jobs must be >= 1" in p.stdout
+    p = cli("fuzz", "--out", str(tmp_path / "r"), "--impl", "user:nomodule")
+    assert p.returncode == 2 and "user:MODULE:FUNCTION" in p.stdout
+
+
+def test_fuzz_then_show(tmp_path):
+    out = tmp_path / "r"
+    p = cli("fuzz", "--out", str(out), "--cases", "6", "--seconds", "30", "--seed", "2",
+            "--impl", "user:tests.fixtures.bad_hulls:good", "--no-report",
+            "--case-source", "tests.fixtures.standins:draw_case", "--checker", "tests.fixtures.standins:check")
+    assert p.returncode == 0, p.stdout + p.stderr
+    s = json.loads((out / "summary.json").read_text())
+    assert s["cases"] == 6 and s["findings"] == 0 and s["impl"] == "user:tests.fixtures.bad_hulls:good"
+    assert "6 cases" in cli("show", str(out)).stdout

@@ -1,0 +1,82 @@
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from qhlab.harness import corpus
+from qhlab.harness.replay import entry_cell, replay
+
+ROOT = Path(__file__).resolve().parent.parent
+CHECK = "tests.fixtures.standins:check"
+
+
+def make_corpus(tmp_path):
+    pts = np.random.default_rng(0).uniform(-1, 1, (30, 3))
+    pts[3] = [0.97, 0.1, 0.1]
+    meta = {"signature": "containment-x", "checker": CHECK, "findings": []}
+    bad = corpus.write_entry(tmp_path, pts, {**meta, "impl": "user:tests.fixtures.bad_hulls:drops_far_point"})
+    good = corpus.write_entry(tmp_path, pts, {**meta, "signature": "fixed-x",
+                                              "impl": "user:tests.fixtures.bad_hulls:good"})
+    return bad, good
+
+
+def test_replay_reports_still_failing_and_fixed(tmp_path):
+    bad, good = make_corpus(tmp_path)
+    out = {o.path: o for o in replay([tmp_path], jobs=2)}
+    assert out[bad].still_failing and out[bad].oracles == ["containment"]
+    assert not out[good].still_failing
+    # an --impl override replays every entry against another hull
+    assert not any(o.still_failing for o in replay([tmp_path], impl="user:tests.fixtures.bad_hulls:good"))
+
+
+def test_entry_cell_defaults_and_overrides():
+    assert entry_cell({"impl": "qhlab", "strategy": "qhull", "precision": "float32"}).key == "qhlab|qhull|float32"
+    assert entry_cell({"impl": "qhull"}, impl="qhlab", precision="float32").key == "qhlab|talk|float32"
+    assert entry_cell({"impl": "qhlab"}, impl="manifold3d").key == "manifold3d|-|-"
+
+
+def cli(*args):
+    return subprocess.run([sys.executable, "-m", "qhlab.harness.cli", *args], cwd=ROOT,
+                          capture_output=True, text=True)
+
+
+def test_replay_cli_exit_codes(tmp_path):
+    bad, good = make_corpus(tmp_path)
+    p = cli("replay", str(good))
+    assert p.returncode == 0 and "0 still failing, 1 fixed" in p.stdout
+    p = cli("replay", str(tmp_path))
+    assert p.returncode == 1 and "1 still failing, 1 fixed" in p.stdout
+    p = cli("replay", str(tmp_path / "nothing"))
+    assert p.returncode == 2 and "no such" in p.stdout
+
+
+def test_minimize_cli_writes_smaller_case(tmp_path):
+    pts = np.random.default_rng(1).uniform(-1, 1, (120, 3))
+    pts[50] = [0.99, 0, 0]
+    js = corpus.write_entry(tmp_path, pts, {"signature": "s", "checker": CHECK,
+                                            "impl": "user:tests.fixtures.bad_hulls:drops_far_point"})
+    p = cli("minimize", str(js), "--seconds", "20")
+    assert p.returncode == 0, p.stdout + p.stderr
+    mins = [e for e in corpus.list_entries(tmp_path) if corpus.load_entry(e)[1].get("minimized_from")]
+    assert mins
+    mp, meta = corpus.load_entry(mins[0])
+    assert len(mp) <= 6 and (mp[:, 0] > 0.8).any() and meta["oracle"] == "containment"
+
+
+def test_pytest_plugin_makes_entries_tests(tmp_path):
+    make_corpus(tmp_path)
+    p = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
+                        "--qhlab-corpus", str(tmp_path), "--rootdir", str(ROOT),
+                        str(ROOT / "tests" / "fixtures" / "__init__.py")],
+                       cwd=ROOT, capture_output=True, text=True)
+    assert "1 failed, 1 passed" in p.stdout, p.stdout + p.stderr
+    assert "still fails under user:tests.fixtures.bad_hulls:drops_far_point" in p.stdout
+
+
+def test_plugin_module_is_import_light():
+    code = ("import sys; import qhlab.harness.pytest_plugin; "
+            "bad = [m for m in ('numpy', 'qhlab.harness.campaign', 'rich', 'typer') if m in sys.modules]; "
+            "print(bad); sys.exit(1 if bad else 0)")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert p.returncode == 0, p.stdout + p.stderr
