@@ -151,6 +151,7 @@ class _Campaign:
             self.known |= corpus.signatures(k)
         self.shrinks: dict[str, dict] = {}     # signature -> {job, meta, outstanding}
         self.stats = {"cases": 0, "tasks": 0, "findings": 0, "new": [], "shrunk": 0}
+        self.interrupted = False
 
     # -- set-up -----------------------------------------------------------------------------
     def _check_identity(self) -> None:
@@ -237,15 +238,28 @@ class _Campaign:
             path = None
             if new:
                 self.known.add(sig)
+                self.stats["new"].append(sig)
+            if new and len(case["points"]):  # (a case-source error has no points to keep)
                 same = [g for g in findings if g["oracle"] == f["oracle"]]
                 meta = self._entry_meta(sig, case, cell, same)
                 path = str(corpus.write_entry(self.corpus_dir, case["points"], meta))
-                self.stats["new"].append(sig)
                 self._start_shrink(sig, case["points"], meta)
             rows.append({**f, "signature": sig, "new": new, "corpus_path": path})
         self.store.add_case(self.run_id, case["case_index"], cd, cell.to_dict(), result, rows)
         self.stats["tasks"] += 1
         self.stats["findings"] += len(rows)
+
+    def _source_error(self, index: int, cells: list[Cell], e: Exception) -> None:
+        """The case source raised: one ``error`` finding per cell, generator ``case_source``."""
+        from qhlab.harness.worker import _error
+
+        case = {"case_index": index, "generator": "case_source", "n": 0, "params": {},
+                "transforms": [], "case_seed": None, "points": np.zeros((0, 3))}
+        for cell in cells:
+            result = _error(f"{self.cfg.case_source}({self.cfg.seed}, {index}) raised "
+                            f"{type(e).__name__}: {e}")
+            self._handle_case(case, cell, result)
+        self.stats["cases"] += 1
 
     def _handle_trial(self, sig: str, result: dict) -> None:
         s = self.shrinks[sig]
@@ -291,7 +305,11 @@ class _Campaign:
                         next_index += 1
                         todo = [c for c in cfg.cells if (i, c.key) not in done]
                         if todo:
-                            case = _case_dict(self.source(cfg.seed, i, cfg.generators), i)
+                            try:
+                                case = _case_dict(self.source(cfg.seed, i, cfg.generators), i)
+                            except Exception as e:  # a generator bug must not stop the campaign
+                                self._source_error(i, todo, e)
+                                continue
                             queue.extend((case, c) for c in todo)
                             cases_open[i] = len(todo)
                         drawing = (time.monotonic() < deadline and
@@ -315,11 +333,15 @@ class _Campaign:
                         self._handle_trial(tid[1], result)
                 self._progress(elapsed=time.monotonic() - t0, seconds=cfg.seconds,
                                next_index=next_index, respawns=pool.respawns)
+        except KeyboardInterrupt:  # Ctrl-C / SIGTERM: keep what is done, summarise, resumable
+            self.interrupted = True
         finally:
             pool.close()
             seconds = time.monotonic() - t0
             self.store.finish_run(self.run_id, seconds)
         summary = build_summary(self.out, self.store, cfg, self.stats["new"])
+        summary["interrupted"] = self.interrupted
+        summary["unfinished_shrinks"] = sorted(self.shrinks)
         atomic.write_json(self.out / "summary.json", summary)
         self.store.close()
         report = _write_report(self.out) if cfg.report else None

@@ -46,8 +46,21 @@ def _cells(impls: list[str], strategies: list[str], precisions: list[str], toler
     return cells
 
 
-def _run_with_progress(cfg, title: str):
+def _sigterm_as_interrupt() -> None:
+    """SIGTERM ends a campaign like Ctrl-C: workers stopped, summary written, resumable."""
+    import signal
+
+    def handler(signum, frame):
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGTERM, handler)
+
+
+def _run_with_progress(cfg, title: str, run=None):
     from qhlab.harness.campaign import run_campaign
+
+    run = run or run_campaign
+    _sigterm_as_interrupt()
 
     columns = [TextColumn("[bold]{task.description}"), BarColumn(), TextColumn("{task.fields[info]}"),
                TimeElapsedColumn()]
@@ -61,7 +74,7 @@ def _run_with_progress(cfg, title: str):
                         info=f"cases {s['cases']} · findings {s['findings']} · new signatures "
                              f"{len(s['new'])} · shrinking {s['shrinking']} · respawns {s['respawns']}")
 
-        return run_campaign(cfg, on_progress=update)
+        return run(cfg, on_progress=update)
 
 
 def _summary_table(summary: dict, title: str) -> Table:
@@ -121,6 +134,8 @@ def fuzz(
         console.print(f"[red]error:[/red] {e}")
         raise typer.Exit(2)
     console.print(_summary_table(result.summary, f"qhlab fuzz → {out}"))
+    if result.summary.get("interrupted"):
+        console.print(f"[yellow]interrupted; rerun with the same --out {out} to resume[/yellow]")
     if result.report:
         console.print(f"report: {result.report}")
 

@@ -125,3 +125,27 @@ def test_kill_9_loses_no_finding_and_rerun_resumes(tmp_path):
     assert set(after) == set(finding_files(ref))
     s = json.loads((out / "summary.json").read_text())
     assert s["cases"] == 60 and s["findings"] == len(rows(ref, key))
+
+
+def test_case_source_error_is_a_finding_and_campaign_goes_on(tmp_path):
+    out = tmp_path / "run"
+    r = run_campaign(cfg(out, "good", cases=6, case_source="tests.fixtures.standins:flaky_source"))
+    assert r.cases == 6
+    [(idx, oracle, msg)] = rows(out, "SELECT case_index, oracle, message FROM findings")
+    assert idx == 3 and oracle == "error" and "planted generator bug" in msg
+
+
+def test_sigterm_stops_cleanly_with_summary_and_resumes(tmp_path):
+    out = tmp_path / "run"
+    args = [*QHLAB, "fuzz", "--seconds", "120", "--cases", "200", "--jobs", "1", "--seed", "2",
+            "--impl", "user:tests.fixtures.bad_hulls:slow_drops", "--no-shrink", "--no-report",
+            "--out", str(out), *STANDIN]
+    proc = subprocess.Popen(args, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    t0 = time.monotonic()
+    while not (out / "results.sqlite").exists() or rows(out, "SELECT COUNT(*) FROM cases")[0][0] < 3:
+        assert time.monotonic() - t0 < 60 and proc.poll() is None
+        time.sleep(0.05)
+    proc.terminate()
+    stdout, _ = proc.communicate(timeout=30)
+    s = json.loads((out / "summary.json").read_text())
+    assert s["interrupted"] and 3 <= s["cases"] < 200 and "resume" in stdout
