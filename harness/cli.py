@@ -270,15 +270,27 @@ def list_(what: str = typer.Argument(..., help="generators, strategies, impls or
         except ImportError:
             console.print("[red]qhlab.generators is not installed[/red]")
             raise typer.Exit(1)
+        t = Table(title="generator families")
+        for col in ("name", "theme", "degeneracy", "description"):
+            t.add_column(col)
         for fam in list_families():
-            console.print(f"{getattr(fam, 'name', fam)}  {getattr(fam, 'summary', '') or ''}", markup=False)
+            d = fam.to_dict()
+            t.add_row(d["name"], str(d.get("theme", "")), str(d.get("degeneracy", "")),
+                      str(d.get("description", "")))
+        console.print(t)
     elif what == "strategies":
         s, p = _strategies()
         console.print("strategies: " + ", ".join(s))
         console.print("precisions: " + ", ".join(p))
     elif what == "impls":
-        for i in IMPLS:
-            console.print(i)
+        try:
+            from qhlab.harness.adapters import list_impls
+
+            impls = list_impls()
+        except ImportError:
+            impls = {i: "" for i in IMPLS}
+        for name, desc in impls.items():
+            console.print(f"{name:24s} {desc}", markup=False)
     elif what == "oracles":
         try:
             from qhlab.oracles import ORACLES

@@ -107,7 +107,8 @@ def run_task(payload: dict) -> dict:
     try:
         check = load_function(payload.get("checker") or DEFAULT_CHECKER)
         found = check(points, faces, epsilon=eps, hull=r.hull,
-                      convexity="weak" if adapter.triangulated else "strict",
+                      convexity=getattr(adapter, "convexity",
+                                        "weak" if adapter.triangulated else "strict"),
                       status=r.status, dimension=r.dimension)
         result["findings"] = [_finding_dict(f) for f in found]
     except Exception as e:
