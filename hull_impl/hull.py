@@ -1,0 +1,146 @@
+"""The ``quickhull`` entry point and the ``Hull`` result (DESIGN.md §4, CONTRACTS.md ``Hull``)."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from qhlab.hull_impl import _core
+from qhlab.hull_impl.strategies import DEFAULT_TOLERANCE, PRECISIONS, STRATEGIES
+
+MAX_POINTS = 150_000_000
+
+
+@dataclass
+class Hull:
+    """A convex hull built by :func:`quickhull`.
+
+    Invariants when ``status == "ok"`` (checked by the C++ ``validate()`` before returning):
+    ``faces`` form a closed 2-manifold of convex polygons (V − E + F = 2, ≥ 3 faces per vertex),
+    each face CCW seen from outside, every plane outward, every edge convex up to ``epsilon``,
+    every face vertex within 2·``epsilon`` of its face plane.
+
+    Fields: ``status`` "ok" | "degenerate" | "failed"; ``dimension`` 3 when ok, 0/1/2 when
+    degenerate (coincident/collinear/coplanar within epsilon), -1 when failed; ``faces`` list of
+    int32 arrays of indices into the input; ``vertex_ids`` sorted unique int32 input indices;
+    ``planes`` (F, 4) float64 unit outward normal n and d with n·x = d (input units);
+    ``epsilon`` the plane thickness used (input units); ``stats`` counters; ``mesh`` compacted
+    half-edge arrays (CONTRACTS.md) or None; ``trace`` per-iteration records or None.
+
+    Degenerate results have no faces, no planes and ``mesh = None``; ``vertex_ids`` holds the
+    extreme points of the lower-dimensional hull: one point (dimension 0), the two ends of the
+    segment (1), or the vertices of the convex polygon (2, whose CCW order around the normal of
+    the fitted plane is in ``stats["outline"]``).
+    """
+
+    status: str
+    dimension: int
+    message: str
+    faces: list[np.ndarray]
+    vertex_ids: np.ndarray
+    planes: np.ndarray
+    epsilon: float
+    strategy: str
+    precision: str
+    stats: dict = field(default_factory=dict)
+    mesh: dict | None = None
+    trace: list[dict] | None = None
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "ok"
+
+
+def as_points(points) -> np.ndarray:
+    """Validates ``points`` and returns a C-contiguous (N, 3) float64 copy-or-view.
+
+    Raises ValueError for: non-numeric data (strings, objects, complex, bool), ragged lists,
+    wrong shape (anything but (N, 3); a single (3,) point is also rejected), no points, NaN or
+    inf. Integer and float32 input is converted exactly (int64 beyond 2**53 rounds); strided or
+    Fortran-order arrays are copied to C order.
+    """
+    try:
+        arr = np.asarray(points)
+    except (ValueError, TypeError) as exc:  # ragged nested lists
+        raise ValueError(f"points must be an (N, 3) array of reals: {exc}") from None
+    if arr.dtype.kind not in "iuf":
+        raise ValueError(f"points must be real numbers, got dtype {arr.dtype}")
+    if arr.ndim != 2 or arr.shape[1] != 3:
+        raise ValueError(f"points must have shape (N, 3), got {arr.shape}")
+    if arr.shape[0] == 0:
+        raise ValueError("points is empty (need at least one point)")
+    if arr.shape[0] > MAX_POINTS:
+        raise ValueError(f"too many points ({arr.shape[0]} > {MAX_POINTS})")
+    arr = np.ascontiguousarray(arr, dtype=np.float64)
+    finite = np.isfinite(arr)
+    if not finite.all():
+        row = int(np.argmin(finite.all(axis=1)))
+        raise ValueError(f"points contain NaN or inf (first at row {row}: {arr[row].tolist()})")
+    return arr
+
+
+def quickhull(points, *, epsilon: str = "talk", precision: str = "float32",
+              tolerance: float | None = None, trace: bool = False,
+              merge_larger: bool = True, keep_plane: bool = False) -> Hull:
+    """Convex hull of ``points`` by the talk's Quickhull (fat planes, face merging).
+
+    Parameters
+    ----------
+    points: array-like (N, 3) of reals, any dtype or memory order; see :func:`as_points` for
+        what raises ValueError (NaN/inf, wrong shape, non-numeric, empty).
+    epsilon: plane-thickness strategy, one of :data:`STRATEGIES` (formulas there).
+    precision: "float32" (default; the rescaled input is rounded to float) or "float64".
+    tolerance: input units; for "absolute" (default 1e-4) and "margin" (default 1e-3); must be
+        finite and > 0; ignored by the other strategies.
+    trace: record every iteration (eye, horizon, new faces, merges, repairs) and validate the
+        whole hull after each one; the first invalid iteration ends the build as "failed".
+    merge_larger: the talk's large-merge-cycle remedy: a first merge pass judges convexity
+        against the larger face's plane (Lloyd's NONCONVEX_WRT_LARGER_FACE).
+    keep_plane: the talk's other remedy: a merged face keeps whichever plane has the smaller
+        maximum distance to the other face's vertices instead of a rebuilt Newell plane.
+
+    Defined answers: 1 point or all duplicates → "degenerate", dimension 0; 2 points or
+    collinear within ε → dimension 1; 3 points or coplanar within ε → dimension 2. Coordinates
+    of any magnitude (1e300, subnormal) are rescaled by an exact power of two first; epsilon and
+    planes are reported in input units. A precision failure caught by the self-check gives
+    "failed" with a message, never a broken hull marked ok.
+    """
+    if epsilon not in STRATEGIES:
+        raise ValueError(f"unknown epsilon strategy {epsilon!r}; choose one of {sorted(STRATEGIES)}")
+    if precision not in PRECISIONS:
+        raise ValueError(f"unknown precision {precision!r}; choose one of {list(PRECISIONS)}")
+    if tolerance is None:
+        tol = DEFAULT_TOLERANCE.get(epsilon, 1e-4)
+    else:
+        try:
+            tol = float(tolerance)
+        except (TypeError, ValueError):
+            raise ValueError(f"tolerance must be a positive real, got {tolerance!r}") from None
+        if not (math.isfinite(tol) and tol > 0):
+            raise ValueError(f"tolerance must be finite and > 0, got {tolerance!r}")
+    pts = as_points(points)
+    raw = _core.build(pts, epsilon, precision, tol, bool(trace), bool(merge_larger), bool(keep_plane))
+    sizes = raw["face_sizes"]
+    flat = raw["face_indices"]
+    faces = np.split(flat, np.cumsum(sizes)[:-1]) if len(sizes) else []
+    stats = dict(raw["stats"])
+    stats["faces"] = len(sizes)
+    stats["vertices"] = int(len(raw["vertex_ids"]))
+    if raw["dimension"] == 2:
+        stats["outline"] = raw["outline"].tolist()
+    ok = raw["status"] == "ok"
+    return Hull(
+        status=raw["status"],
+        dimension=int(raw["dimension"]),
+        message=raw["message"],
+        faces=list(faces),
+        vertex_ids=raw["vertex_ids"],
+        planes=raw["planes"],
+        epsilon=float(raw["epsilon"]),
+        strategy=epsilon,
+        precision=precision,
+        stats=stats,
+        mesh=dict(raw["mesh"]) if ok else None,
+        trace=raw["trace"],
+    )

@@ -1,0 +1,169 @@
+// Initial hull (the talk, "Quickhull 2D/3D: Initial Hull"): the extreme points along each
+// cardinal axis; of those the pair farthest apart; the point farthest from the line through them;
+// the point farthest from the plane of those three; a tetrahedron. The same search detects
+// degenerate input: all points within eps of one point (dimension 0), of a line (1) or of a plane
+// (2). With `exact` (eps = 0) "within" means exactly, decided by exact orient3d for the plane.
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "classify.h"
+#include "mesh.h"
+#include "newell.h"
+
+namespace qh {
+
+struct InitialResult {
+  int dimension = 3;
+  std::vector<int32_t> ids;  // degenerate: extreme points of the lower-dimensional hull (in order for 2D)
+  int32_t faces[4] = {-1, -1, -1, -1};
+};
+
+// Convex polygon (CCW seen from +n) of points projected on the plane through a with normal n;
+// Andrew's monotone chain in double; exactly collinear boundary points are dropped.
+template <class T>
+std::vector<int32_t> polygon_2d(const State<T>& S, Vec3<double> a, Vec3<double> n, Vec3<double> u) {
+  const Vec3<double> w = cross(n, u);
+  struct P { double x, y; int32_t i; };
+  std::vector<P> q(S.n);
+  for (int32_t i = 0; i < S.n; ++i) {
+    Vec3<double> d = convert<double>(S.p[i]) - a;
+    q[i] = {dot(d, u), dot(d, w), i};
+  }
+  std::sort(q.begin(), q.end(), [](const P& l, const P& r) { return l.x < r.x || (l.x == r.x && l.y < r.y); });
+  q.erase(std::unique(q.begin(), q.end(), [](const P& l, const P& r) { return l.x == r.x && l.y == r.y; }), q.end());
+  if (q.size() < 3) {
+    std::vector<int32_t> r;
+    for (auto& x : q) r.push_back(x.i);
+    return r;
+  }
+  auto crs = [](const P& o, const P& a2, const P& b) { return (a2.x - o.x) * (b.y - o.y) - (a2.y - o.y) * (b.x - o.x); };
+  std::vector<P> h(2 * q.size());
+  size_t k = 0;
+  for (size_t i = 0; i < q.size(); ++i) {
+    while (k >= 2 && crs(h[k - 2], h[k - 1], q[i]) <= 0) --k;
+    h[k++] = q[i];
+  }
+  for (size_t i = q.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && crs(h[k - 2], h[k - 1], q[i - 1]) <= 0) --k;
+    h[k++] = q[i - 1];
+  }
+  std::vector<int32_t> r;
+  for (size_t i = 0; i + 1 < k; ++i) r.push_back(h[i].i);
+  return r;
+}
+
+template <class T>
+int32_t make_triangle(State<T>& S, int32_t i, int32_t j, int32_t k) {
+  const int32_t f = S.new_face();
+  const int32_t e0 = S.new_edge(), e1 = S.new_edge(), e2 = S.new_edge();
+  if (f < 0 || e0 < 0 || e1 < 0 || e2 < 0) return -1;
+  S.e_head[e0] = j; S.e_head[e1] = k; S.e_head[e2] = i;  // i->j, j->k, k->i
+  S.e_next[e0] = e1; S.e_next[e1] = e2; S.e_next[e2] = e0;
+  S.e_prev[e0] = e2; S.e_prev[e1] = e0; S.e_prev[e2] = e1;
+  S.e_face[e0] = S.e_face[e1] = S.e_face[e2] = f;
+  S.e_twin[e0] = S.e_twin[e1] = S.e_twin[e2] = -1;
+  S.f_edge[f] = e0;
+  S.f_tri[3 * f] = i; S.f_tri[3 * f + 1] = j; S.f_tri[3 * f + 2] = k;
+  return f;
+}
+
+template <class T>
+InitialResult initial_hull(State<T>& S) {
+  InitialResult R;
+  const int32_t n = S.n;
+  const double eps = double(S.eps);
+  // extreme points per axis
+  int32_t ext[6] = {0, 0, 0, 0, 0, 0};
+  for (int32_t i = 1; i < n; ++i) {
+    const Vec3<T> q = S.p[i];
+    if (q.x < S.p[ext[0]].x) ext[0] = i;
+    if (q.x > S.p[ext[1]].x) ext[1] = i;
+    if (q.y < S.p[ext[2]].y) ext[2] = i;
+    if (q.y > S.p[ext[3]].y) ext[3] = i;
+    if (q.z < S.p[ext[4]].z) ext[4] = i;
+    if (q.z > S.p[ext[5]].z) ext[5] = i;
+  }
+  // farthest pair among them
+  int32_t a = ext[0], b = ext[0];
+  double best = -1;
+  for (int s = 0; s < 6; ++s)
+    for (int t = s + 1; t < 6; ++t) {
+      double d2 = length2(convert<double>(S.p[ext[s]]) - convert<double>(S.p[ext[t]]));
+      if (d2 > best) { best = d2; a = ext[s]; b = ext[t]; }
+    }
+  if (!(std::sqrt(best) > eps)) { R.dimension = 0; R.ids = {std::min(a, b)}; return R; }
+  // farthest from the line
+  const Vec3<double> A = convert<double>(S.p[a]), B = convert<double>(S.p[b]);
+  const Vec3<double> dir = B - A;
+  const double dl2 = length2(dir);
+  int32_t c = -1;
+  best = -1;
+  for (int32_t i = 0; i < n; ++i) {
+    double d2 = length2(cross(convert<double>(S.p[i]) - A, dir));
+    if (d2 > best) { best = d2; c = i; }
+  }
+  if (!(std::sqrt(best / dl2) > eps)) {
+    R.dimension = 1;
+    R.ids = {std::min(a, b), std::max(a, b)};
+    return R;
+  }
+  // farthest from the plane
+  const Vec3<double> C = convert<double>(S.p[c]);
+  Vec3<double> nn = cross(dir, C - A);
+  nn = nn * (1.0 / length(nn));
+  int32_t d = -1;
+  best = -1;
+  for (int32_t i = 0; i < n; ++i) {
+    double h = std::fabs(dot(nn, convert<double>(S.p[i]) - A));
+    if (h > best) { best = h; d = i; }
+  }
+  bool flat = !(best > eps);
+  if (S.exact) {
+    flat = true;
+    auto side = [&](int32_t i) {
+      return exact::orient3d(S.pd + 3 * size_t(a), S.pd + 3 * size_t(b), S.pd + 3 * size_t(c), S.pd + 3 * size_t(i));
+    };
+    if (side(d) != 0) flat = false;
+    for (int32_t i = 0; i < n && flat; ++i)
+      if (side(i) != 0) { d = i; flat = false; }
+  }
+  if (flat) {
+    R.dimension = 2;
+    R.ids = polygon_2d(S, A, nn, dir * (1.0 / std::sqrt(dl2)));
+    return R;
+  }
+  // tetrahedron with d below the CCW triangle (a, b, c)
+  bool above = S.exact ? exact::orient3d(S.pd + 3 * size_t(a), S.pd + 3 * size_t(b), S.pd + 3 * size_t(c), S.pd + 3 * size_t(d)) > 0
+                       : dot(nn, convert<double>(S.p[d]) - A) > 0;
+  if (above) std::swap(b, c);
+  R.faces[0] = make_triangle(S, a, b, c);
+  R.faces[1] = make_triangle(S, b, a, d);
+  R.faces[2] = make_triangle(S, c, b, d);
+  R.faces[3] = make_triangle(S, a, c, d);
+  for (int k = 0; k < 4; ++k)
+    if (R.faces[k] < 0) { R.dimension = -1; return R; }
+  // twins: match i->j with j->i among the 12 edges
+  for (int k = 0; k < 4; ++k) {
+    int32_t e = S.f_edge[R.faces[k]];
+    for (int s = 0; s < 3; ++s, e = S.e_next[e]) {
+      for (int m = 0; m < 4; ++m) {
+        if (m == k) continue;
+        int32_t x = S.f_edge[R.faces[m]];
+        for (int t = 0; t < 3; ++t, x = S.e_next[x])
+          if (S.e_head[x] == S.tail(e) && S.tail(x) == S.e_head[e]) S.e_twin[e] = x;
+      }
+    }
+  }
+  for (int k = 0; k < 4; ++k) compute_plane(S, R.faces[k]);
+  S.interior = (S.p[a] + S.p[b] + S.p[c] + S.p[d]) * T(0.25);
+  // conflict lists: each remaining point goes to the face it is farthest above; the rest is dropped
+  for (int32_t i = 0; i < n; ++i) {
+    if (i == a || i == b || i == c || i == d) continue;
+    partition_point(S, R.faces, 4, i);
+  }
+  return R;
+}
+
+}  // namespace qh

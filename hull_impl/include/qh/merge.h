@@ -1,0 +1,197 @@
+// Face merging across non-convex edges, and the topological repairs it needs.
+//
+// The talk, "Quickhull 3D: Invariants": an edge is convex when the centroid of each adjacent face
+// lies below the other face's fat plane (both tests, distance < -eps); otherwise it is concave or
+// coplanar and the two faces are merged into one convex polygon ("Merging Coplanar Faces"). The
+// half-edge surgery is the talk's "Face Merging" slide (set edge reference, absorb face, link
+// edges), extended as in J. Lloyd's QuickHull3D (Face.mergeAdjacentFace) to faces that share a run
+// of several consecutive edges.
+//
+// Topological repair ("Fixing Topological Errors (1)-(4)"): after a merge, a vertex v where the
+// merged face's incoming and outgoing edges have the same opposite face O has only two faces.
+//  - O is a triangle: O is redundant; delete it and v, and let the merged face's edge cross to
+//    O's third edge's twin (case 1/2).
+//  - O has more vertices: extend O's edge over v and delete the other one, deleting v (case 3/4).
+// Either way the face planes involved are rebuilt and the edge loops stay closed.
+//
+// Large merge cycles ("Large Merge Cycles (2)"): with merge_larger, a first pass merges only what
+// is non-convex with respect to the larger face's plane (the most stable one), a second pass
+// merges anything non-convex either way. With keep_plane, a merged face keeps whichever of the two
+// planes has the smaller maximum distance to the other face's vertices instead of a rebuilt one.
+#pragma once
+#include <cmath>
+
+#include "classify.h"
+#include "mesh.h"
+#include "newell.h"
+
+namespace qh {
+
+enum class MergeTest { LargerFace, Either };
+
+// Max |distance| of face g's vertices to face f's plane.
+template <class T>
+T max_offset(const State<T>& S, int32_t f, int32_t g) {
+  T m = 0;
+  int32_t e = S.f_edge[g];
+  do {
+    T d = std::fabs(S.dist(f, S.e_head[e]));
+    if (d > m) m = d;
+    e = S.e_next[e];
+  } while (e != S.f_edge[g]);
+  return m;
+}
+
+template <class T>
+T tri_area2(const State<T>& S, const int32_t* t) {
+  return length2(cross(S.p[t[1]] - S.p[t[0]], S.p[t[2]] - S.p[t[0]]));
+}
+
+// Links hp -> h at their shared vertex v, repairing v when it is left with two faces.
+template <class T>
+void connect_edges(State<T>& S, int32_t hp, int32_t h) {
+  const int32_t O = S.opposite_face(h);
+  if (S.opposite_face(hp) != O) {
+    S.e_next[hp] = h;
+    S.e_prev[h] = hp;
+    return;
+  }
+  const int32_t f = S.e_face[h];
+  if (S.f_edge[f] == hp) S.f_edge[f] = h;
+  const int32_t th = S.e_twin[h], thp = S.e_twin[hp];
+  int32_t hopp;
+  if (S.face_size(O) == 3) {
+    // case 1: O = (twin h, twin hp, third); h takes over the third edge's twin.
+    const int32_t third = S.e_prev[th];
+    hopp = S.e_twin[third];
+    S.kill_face(O);
+    S.free_edge(th); S.free_edge(thp); S.free_edge(third);
+    ++S.count.repairs_triangle;
+  } else {
+    // case 2: extend twin(hp) backwards over v, dropping twin(h) from O.
+    hopp = thp;  // == next(th)
+    if (S.f_edge[O] == th) S.f_edge[O] = hopp;
+    const int32_t pp = S.e_prev[th];
+    S.e_prev[hopp] = pp;
+    S.e_next[pp] = hopp;
+    S.free_edge(th);
+    ++S.count.repairs_edge;
+    compute_plane(S, O);
+    S.dump_conflicts(O);  // its plane moved: let its points be repartitioned
+    S.add_work(O);
+  }
+  // h now starts where hp started.
+  const int32_t pp = S.e_prev[hp];
+  S.e_prev[h] = pp;
+  S.e_next[pp] = h;
+  S.e_twin[h] = hopp;
+  S.e_twin[hopp] = h;
+  S.free_edge(hp);
+}
+
+// Merges the face across edge hadj into face f (the talk's "Face Merging" slide).
+template <class T>
+void merge_adjacent(State<T>& S, int32_t f, int32_t hadj) {
+  const int32_t g = S.opposite_face(hadj);
+  const int32_t hopp = S.e_twin[hadj];
+  // keep_plane: choose the plane before the topology changes
+  bool take_g_plane = false;
+  if (S.keep_plane && !S.exact) take_g_plane = max_offset(S, g, f) < max_offset(S, f, g);
+  Vec3<T> gn = S.f_n[g];
+  int32_t gtri[3] = {S.f_tri[3 * g], S.f_tri[3 * g + 1], S.f_tri[3 * g + 2]};
+
+  int32_t adj_prev = S.e_prev[hadj], adj_next = S.e_next[hadj];
+  int32_t opp_prev = S.e_prev[hopp], opp_next = S.e_next[hopp];
+  int32_t guard = 0;
+  while (S.opposite_face(adj_prev) == g && guard++ < S.ecap) {
+    adj_prev = S.e_prev[adj_prev];
+    opp_next = S.e_next[opp_next];
+  }
+  while (S.opposite_face(adj_next) == g && guard++ < S.ecap) {
+    opp_prev = S.e_prev[opp_prev];
+    adj_next = S.e_next[adj_next];
+  }
+  // shared run in f: next(adj_prev) .. prev(adj_next), twins in g
+  int32_t ns = 0;
+  for (int32_t e = S.e_next[adj_prev]; e != adj_next; e = S.e_next[e]) {
+    S.shared[ns++] = e;
+    S.shared[ns++] = S.e_twin[e];
+  }
+  for (int32_t e = opp_next; e != S.e_next[opp_prev]; e = S.e_next[e]) S.e_face[e] = f;
+  S.f_edge[f] = adj_next;
+  // g's conflicts are orphans now; g disappears (its edges are re-owned or freed below)
+  S.dump_conflicts(g);
+  S.f_alive[g] = 0;
+  S.ffree.release(g);
+
+  connect_edges(S, opp_prev, adj_next);
+  connect_edges(S, adj_prev, opp_next);
+  for (int32_t k = 0; k < ns; ++k) S.free_edge(S.shared[k]);
+  ++S.count.merges;
+
+  Vec3<T> fn = S.f_n[f];
+  compute_plane(S, f);
+  if (S.keep_plane && !S.exact) S.f_n[f] = take_g_plane ? gn : fn;  // centroid is the merged one
+  if (S.exact) {
+    int32_t* ft = S.f_tri + 3 * size_t(f);
+    if (tri_area2(S, gtri) > tri_area2(S, ft)) { ft[0] = gtri[0]; ft[1] = gtri[1]; ft[2] = gtri[2]; }
+  }
+  S.dump_conflicts(f);
+  S.add_work(f);
+}
+
+// Exact non-convexity of edge e of face f: is a vertex of the opposite face (off the edge) on or
+// above f's plane? (Both ways, as in the fat test.)
+template <class T>
+bool exact_nonconvex(State<T>& S, int32_t e) {
+  const int32_t f = S.e_face[e], tw = S.e_twin[e], g = S.e_face[tw];
+  const int32_t vg = S.e_head[S.e_next[tw]];
+  const int32_t vf = S.e_head[S.e_next[e]];
+  return exact_side(S, f, vg) >= 0 || exact_side(S, g, vf) >= 0;
+}
+
+// Checks the edges of f and merges across the first non-convex one; true if it merged.
+// (Lloyd's doAdjacentMerge.)
+template <class T>
+bool merge_one(State<T>& S, int32_t f, MergeTest test) {
+  const int32_t e0 = S.f_edge[f];
+  int32_t e = e0;
+  do {
+    const int32_t g = S.opposite_face(e);
+    bool merge = false;
+    if (S.exact) {
+      merge = exact_nonconvex(S, e);
+    } else {
+      const T d1 = S.dist_point(f, S.f_c[g]);  // g's centroid against f's plane
+      const T d2 = S.dist_point(g, S.f_c[f]);  // f's centroid against g's plane
+      if (test == MergeTest::Either) {
+        merge = d1 > -S.eps || d2 > -S.eps;
+      } else {
+        merge = S.f_area[f] > S.f_area[g] ? d1 > -S.eps : d2 > -S.eps;
+      }
+    }
+    if (merge) {
+      merge_adjacent(S, f, e);
+      return true;
+    }
+    e = S.e_next[e];
+  } while (e != e0);
+  return false;
+}
+
+// Merges until every edge of every face in the work list is convex.
+template <class T>
+void merge_faces(State<T>& S) {
+  const int passes = S.merge_larger && !S.exact ? 2 : 1;
+  for (int pass = 0; pass < passes; ++pass) {
+    const MergeTest test = (pass == 0 && passes == 2) ? MergeTest::LargerFace : MergeTest::Either;
+    for (int32_t k = 0; k < S.nwork; ++k) {  // nwork grows when repairs touch old faces
+      const int32_t f = S.work[k];
+      int32_t guard = 0;
+      while (S.f_alive[f] && guard++ < S.fcap && merge_one(S, f, test)) {
+      }
+    }
+  }
+}
+
+}  // namespace qh

@@ -1,0 +1,166 @@
+// Exact orientation predicate for the `exact` strategy.
+//
+// orient3d(a, b, c, d) = (d - a) . ((b - a) x (c - a)): positive when d lies above the plane of the
+// counter-clockwise triangle (a, b, c) (the side its right-handed normal points to), negative
+// below, zero exactly when the four points are coplanar. (Shewchuk's orient3d has the opposite
+// sign convention.)
+//
+// Two stages in the spirit of J. R. Shewchuk, "Adaptive Precision Floating-Point Arithmetic and
+// Fast Robust Geometric Predicates", Discrete & Computational Geometry 18 (1997):
+//  1. a double-precision evaluation with his static error bound o3derrboundA = (7 + 56u)u times
+//     the permanent; if |det| exceeds it the sign is certain;
+//  2. otherwise an exact evaluation with floating-point expansions (Two-Sum, Two-Product by FMA,
+//     Grow-Expansion, Scale-Expansion with zero elimination), whose sign is that of the largest
+//     component. Inputs are doubles (floats convert exactly). Products of subnormal differences can
+//     underflow; the caller rescales inputs to max|coord| in [0.5, 1) so this needs differences
+//     below 2^-500, which no fat-plane decision depends on.
+#pragma once
+#include <cmath>
+
+namespace qh {
+namespace exact {
+
+inline void two_sum(double a, double b, double& x, double& y) {
+  x = a + b;
+  double bv = x - a, av = x - bv;
+  y = (a - av) + (b - bv);
+}
+inline void fast_two_sum(double a, double b, double& x, double& y) {  // needs |a| >= |b|
+  x = a + b;
+  y = b - (x - a);
+}
+inline void two_diff(double a, double b, double& x, double& y) {
+  x = a - b;
+  double bv = a - x, av = x + bv;
+  y = (a - av) + (bv - b);
+}
+inline void two_product(double a, double b, double& x, double& y) {
+  x = a * b;
+  y = std::fma(a, b, -x);
+}
+
+// h = e + b; e non-overlapping, increasing magnitude; returns length of h (zero-eliminated).
+inline int grow_expansion(int elen, const double* e, double b, double* h) {
+  double q = b;
+  int n = 0;
+  for (int i = 0; i < elen; ++i) {
+    double s, t;
+    two_sum(q, e[i], s, t);
+    q = s;
+    if (t != 0.0) h[n++] = t;
+  }
+  if (q != 0.0 || n == 0) h[n++] = q;
+  return n;
+}
+
+// h = e + f by repeated Grow-Expansion (Shewchuk's Expansion-Sum). h may not alias e or f.
+inline int expansion_sum(int elen, const double* e, int flen, const double* f, double* h) {
+  double tmp[512];
+  int n = elen;
+  for (int i = 0; i < elen; ++i) h[i] = e[i];
+  for (int j = 0; j < flen; ++j) {
+    n = grow_expansion(n, h, f[j], tmp);
+    for (int i = 0; i < n; ++i) h[i] = tmp[i];
+  }
+  return n;
+}
+
+// h = b * e (Scale-Expansion with zero elimination).
+inline int scale_expansion(int elen, const double* e, double b, double* h) {
+  double q, t;
+  int n = 0;
+  two_product(e[0], b, q, t);
+  if (t != 0.0) h[n++] = t;
+  for (int i = 1; i < elen; ++i) {
+    double p1, p0, s;
+    two_product(e[i], b, p1, p0);
+    two_sum(q, p0, s, t);
+    if (t != 0.0) h[n++] = t;
+    fast_two_sum(p1, s, q, t);
+    if (t != 0.0) h[n++] = t;
+  }
+  if (q != 0.0 || n == 0) h[n++] = q;
+  return n;
+}
+
+// h = e * f.
+inline int expansion_product(int elen, const double* e, int flen, const double* f, double* h) {
+  double part[512], acc[512];
+  int n = 0;
+  acc[0] = 0.0;
+  n = 1;
+  for (int j = 0; j < flen; ++j) {
+    int m = scale_expansion(elen, e, f[j], part);
+    n = expansion_sum(n, acc, m, part, h);
+    for (int i = 0; i < n; ++i) acc[i] = h[i];
+  }
+  for (int i = 0; i < n; ++i) h[i] = acc[i];
+  return n;
+}
+
+inline int negate(int n, double* e) {
+  for (int i = 0; i < n; ++i) e[i] = -e[i];
+  return n;
+}
+
+inline double sign_of(int n, const double* e) { return e[n - 1]; }
+
+// Exact sign of (d - a) . ((b - a) x (c - a)), each argument a pointer to 3 doubles.
+inline int orient3d_exact(const double* a, const double* b, const double* c, const double* d) {
+  double u[3][2], v[3][2], w[3][2];  // exact differences as 2-component expansions
+  for (int k = 0; k < 3; ++k) {
+    two_diff(b[k], a[k], u[k][1], u[k][0]);
+    two_diff(c[k], a[k], v[k][1], v[k][0]);
+    two_diff(d[k], a[k], w[k][1], w[k][0]);
+  }
+  auto len2 = [](double (&x)[2], double* out) {
+    int n = 0;
+    if (x[0] != 0.0) out[n++] = x[0];
+    if (x[1] != 0.0 || n == 0) out[n++] = x[1];
+    return n;
+  };
+  double U[3][2], V[3][2], W[3][2];
+  int nu[3], nv[3], nw[3];
+  for (int k = 0; k < 3; ++k) {
+    nu[k] = len2(u[k], U[k]);
+    nv[k] = len2(v[k], V[k]);
+    nw[k] = len2(w[k], W[k]);
+  }
+  // cross component i = u_j v_k - u_k v_j with (i, j, k) cyclic
+  double total[512];
+  int nt = 1;
+  total[0] = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    int j = (i + 1) % 3, k = (i + 2) % 3;
+    double p1[16], p2[16], cr[32], term[128], tmp[512];
+    int n1 = expansion_product(nu[j], U[j], nv[k], V[k], p1);
+    int n2 = expansion_product(nu[k], U[k], nv[j], V[j], p2);
+    negate(n2, p2);
+    int nc = expansion_sum(n1, p1, n2, p2, cr);
+    int nterm = expansion_product(nc, cr, nw[i], W[i], term);
+    nt = expansion_sum(nt, total, nterm, term, tmp);
+    for (int q = 0; q < nt; ++q) total[q] = tmp[q];
+  }
+  double s = sign_of(nt, total);
+  return (s > 0) - (s < 0);
+}
+
+// Filtered orient3d: the double evaluation decides whenever its error bound allows.
+inline int orient3d(const double* a, const double* b, const double* c, const double* d) {
+  const double ux = b[0] - a[0], uy = b[1] - a[1], uz = b[2] - a[2];
+  const double vx = c[0] - a[0], vy = c[1] - a[1], vz = c[2] - a[2];
+  const double wx = d[0] - a[0], wy = d[1] - a[1], wz = d[2] - a[2];
+  const double cx = uy * vz - uz * vy, cy = uz * vx - ux * vz, cz = ux * vy - uy * vx;
+  const double det = wx * cx + wy * cy + wz * cz;
+  const double perm = std::fabs(wx) * (std::fabs(uy * vz) + std::fabs(uz * vy)) +
+                      std::fabs(wy) * (std::fabs(uz * vx) + std::fabs(ux * vz)) +
+                      std::fabs(wz) * (std::fabs(ux * vy) + std::fabs(uy * vx));
+  const double u = 1.1102230246251565e-16;  // 2^-53
+  const double bound = (7.0 + 56.0 * u) * u * perm;
+  if (det > bound) return 1;
+  if (-det > bound) return -1;
+  return orient3d_exact(a, b, c, d);
+}
+
+}  // namespace exact
+}  // namespace qh

@@ -1,0 +1,291 @@
+// Quickhull (C. B. Barber, D. P. Dobkin, H. Huhdanpaa, "The Quickhull Algorithm for Convex Hulls",
+// ACM TOMS 22(4), 1996) as presented in D. Gregorius, "The 3D Quickhull Algorithm" (GDC 2014):
+//   build initial hull; while some conflict list is non-empty:
+//     eye = the farthest conflict point; horizon (horizon.h); new faces fanned from the eye to the
+//     horizon; merge non-convex edges (merge.h); repartition orphaned points to the new faces.
+// Templated on the arithmetic type (float as physics engines use, or double).
+//
+// Magnitudes: the input is multiplied by an exact power of two 2^-k so that max|coord| lies in
+// [0.5, 1); 1e300 cannot overflow and subnormals cannot underflow in the plane arithmetic.
+// Epsilon and planes are reported back in input units (times 2^k). For float the rescaled input
+// is then rounded to float.
+#pragma once
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "epsilon.h"
+#include "horizon.h"
+#include "initial.h"
+#include "merge.h"
+#include "mesh.h"
+#include "newell.h"
+#include "pool.h"
+#include "validate.h"
+
+namespace qh {
+
+enum class Status { Ok = 0, Degenerate = 1, Failed = 2 };
+
+struct Options {
+  Strategy strategy = Strategy::Talk;
+  double tolerance = 1e-4;  // input units; used by Absolute and Margin
+  bool merge_larger = true;
+  bool keep_plane = false;
+  bool trace = false;
+};
+
+struct TraceEntry {
+  int32_t iteration = 0, eye = -1, new_faces = 0;
+  int64_t merges = 0, repairs = 0;
+  std::vector<int32_t> horizon;
+  bool valid = true;
+  std::string message;
+};
+
+struct Result {
+  Status status = Status::Failed;
+  int dimension = -1;
+  std::string message;
+  double epsilon = 0;
+  std::vector<int32_t> face_sizes, face_indices;  // polygons of input indices, CCW from outside
+  std::vector<double> planes;                     // F x 4: n, d with n . x = d (input units)
+  std::vector<int32_t> vertex_ids;                // sorted
+  std::vector<int32_t> outline;                   // degenerate dimension 2: polygon in order
+  // compacted half-edge mesh
+  std::vector<int32_t> edge_tail, edge_twin, edge_next, edge_prev, edge_face, face_edge;
+  Counters count;
+  int64_t pool_bytes = 0;
+  int scale_exponent = 0;
+  double seconds = 0, max_vertex_offset_eps = 0, max_concavity_eps = 0;
+  std::vector<TraceEntry> trace;
+};
+
+template <class T>
+class Quickhull {
+ public:
+  // pts: n x 3 doubles, row-major, all finite (checked by the caller).
+  Result build(const double* pts, int32_t n, const Options& opt) {
+    auto t0 = std::chrono::steady_clock::now();
+    Result R;
+    run(pts, n, opt, R);
+    R.count = S.count;
+    R.pool_bytes = int64_t(arena.bytes());
+    R.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return R;
+  }
+
+ private:
+  State<T> S;
+  Arena arena;
+  std::vector<double> pd_store;
+
+  void run(const double* pts, int32_t n, const Options& opt, Result& R) {
+    if (n <= 0) { R.message = "no points"; return; }
+    // exact power-of-two rescale
+    double M = 0;
+    for (int64_t i = 0; i < int64_t(n) * 3; ++i) M = std::max(M, std::fabs(pts[i]));
+    int ex = 0;
+    if (M > 0) std::frexp(M, &ex);
+    R.scale_exponent = ex;
+    const double scale_in = std::ldexp(1.0, -ex);  // exact
+
+    S.n = n;
+    S.exact = opt.strategy == Strategy::Exact;
+    S.merge_larger = opt.merge_larger;
+    S.keep_plane = opt.keep_plane;
+    S.ecap = int32_t(12 * int64_t(n) + 64);  // 2 x (2 x (3N - 6)) half-edges
+    S.fcap = int32_t(4 * int64_t(n) + 32);   // 2 x (2N - 4) faces
+    arena.begin_measure();
+    S.carve(arena);
+    arena.take<Vec3<T>>(n);
+    if (S.exact) arena.take<double>(3 * size_t(n));
+    if (!arena.allocate()) { R.message = "out of memory for the pool"; return; }
+    S.carve(arena);
+    S.p = arena.take<Vec3<T>>(n);
+    double* pd = S.exact ? arena.take<double>(3 * size_t(n)) : nullptr;
+    Extents X;
+    double mx[3] = {0, 0, 0}, lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (int32_t i = 0; i < n; ++i) {
+      T c[3];
+      for (int k = 0; k < 3; ++k) {
+        c[k] = T(std::ldexp(pts[3 * size_t(i) + k], -ex));
+        const double v = double(c[k]);
+        if (pd) pd[3 * size_t(i) + k] = v;
+        mx[k] = std::max(mx[k], std::fabs(v));
+        lo[k] = std::min(lo[k], v);
+        hi[k] = std::max(hi[k], v);
+      }
+      S.p[i] = {c[0], c[1], c[2]};
+      S.v_mark[i] = -1;
+    }
+    S.pd = pd;
+    X.M = std::max(mx[0], std::max(mx[1], mx[2]));
+    X.S = mx[0] + mx[1] + mx[2];
+    X.diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) + (hi[2] - lo[2]) * (hi[2] - lo[2]));
+    const double eps_w = strategy_epsilon(opt.strategy, X, sizeof(T) == 4, opt.tolerance * scale_in);
+    S.eps = T(eps_w);
+    R.epsilon = std::ldexp(double(S.eps), ex);
+
+    InitialResult I = initial_hull(S);
+    if (I.dimension < 0) { R.message = "pool exhausted building the initial hull"; return; }
+    if (I.dimension < 3) {
+      R.status = Status::Degenerate;
+      R.dimension = I.dimension;
+      const char* what[3] = {"coincident", "collinear", "coplanar"};
+      R.message = std::string("all points are ") + what[I.dimension] + " within epsilon";
+      R.vertex_ids = I.ids;
+      if (I.dimension == 2) R.outline = I.ids;
+      std::sort(R.vertex_ids.begin(), R.vertex_ids.end());
+      return;
+    }
+    std::string msg;
+    if (opt.trace && !validate(S, msg)) { R.message = "initial hull: " + msg; return; }
+    // main loop: at most n iterations (each eye leaves the conflict lists for good)
+    for (int32_t it = 0; it <= n; ++it) {
+      int32_t f0 = -1, eye = -1;
+      T bd = 0;
+      for (int32_t k = 0; k < S.nactive;) {
+        const int32_t f = S.active[k];
+        if (!S.f_alive[f] || S.f_conf[f] < 0) {
+          S.f_active[f] = 0;
+          S.active[k] = S.active[--S.nactive];
+          continue;
+        }
+        if (f0 < 0 || S.f_fardist[f] > bd) { f0 = f; bd = S.f_fardist[f]; eye = S.f_far[f]; }
+        ++k;
+      }
+      if (f0 < 0) break;
+      const int64_t m0 = S.count.merges, r0 = S.count.repairs_edge + S.count.repairs_triangle;
+      ++S.count.iterations;
+      if (!add_point(eye, f0, msg)) {
+        R.message = "iteration " + std::to_string(it) + ": " + msg;
+        if (opt.trace) record(R, it, eye, m0, r0, false, R.message);
+        return;
+      }
+      if (opt.trace) {
+        bool ok = validate(S, msg);
+        record(R, it, eye, m0, r0, ok, ok ? "" : msg);
+        if (!ok) { R.message = "iteration " + std::to_string(it) + ": " + msg; return; }
+      }
+    }
+    ValidateReport rep;
+    if (!validate(S, msg, &rep, true)) { R.message = "final check: " + msg; return; }
+    if (S.eps > 0) {
+      R.max_vertex_offset_eps = rep.max_vertex_offset / double(S.eps);
+      R.max_concavity_eps = rep.max_concavity / double(S.eps);
+    }
+    emit(R, ex);
+    R.status = Status::Ok;
+    R.dimension = 3;
+  }
+
+  void record(Result& R, int32_t it, int32_t eye, int64_t m0, int64_t r0, bool ok, const std::string& m) {
+    TraceEntry t;
+    t.iteration = it;
+    t.eye = eye;
+    t.new_faces = S.nhz;
+    t.merges = S.count.merges - m0;
+    t.repairs = S.count.repairs_edge + S.count.repairs_triangle - r0;
+    t.horizon.assign(S.hz_a, S.hz_a + S.nhz);
+    t.valid = ok;
+    t.message = m;
+    R.trace.push_back(std::move(t));
+  }
+
+  // One Quickhull iteration (the talk's AddVertex: BuildHorizon, BuildNewFaces, MergeFaces,
+  // ResolveOrphans).
+  bool add_point(int32_t eye, int32_t f0, std::string& msg) {
+    if (!build_horizon(S, eye, f0, msg)) return false;
+    // orphans: the visible faces' conflict points (not the eye, it becomes a vertex)
+    S.orphans = -1;
+    for (int32_t k = 0; k < S.nvis; ++k) S.dump_conflicts(S.vis[k], eye);
+    // delete visible faces and their edges (horizon edges were recorded by their endpoints/twins)
+    for (int32_t k = 0; k < S.nvis; ++k) {
+      const int32_t f = S.vis[k];
+      int32_t e = S.f_edge[f];
+      const int32_t e0 = e;
+      do { const int32_t nx = S.e_next[e]; S.free_edge(e); e = nx; } while (e != e0);
+      S.f_alive[f] = 0;
+      S.ffree.release(f);
+    }
+    // new faces (a, b, eye) for each horizon edge a -> b, glued to the horizon and to each other
+    ++S.wstamp;
+    S.nwork = 0;
+    int32_t first_e2 = -1, prev_e1 = -1;
+    for (int32_t k = 0; k < S.nhz; ++k) {
+      const int32_t a = S.hz_a[k], b = S.hz_b[k];
+      const int32_t f = make_triangle(S, a, b, eye);
+      if (f < 0) { msg = "pool exhausted"; return false; }
+      const int32_t e0 = S.f_edge[f], e1 = S.e_next[e0], e2 = S.e_next[e1];
+      S.e_twin[e0] = S.hz_t[k];
+      S.e_twin[S.hz_t[k]] = e0;
+      if (prev_e1 >= 0) { S.e_twin[prev_e1] = e2; S.e_twin[e2] = prev_e1; } else first_e2 = e2;
+      prev_e1 = e1;
+      compute_plane(S, f);
+      S.add_work(f);
+    }
+    S.e_twin[prev_e1] = first_e2;
+    S.e_twin[first_e2] = prev_e1;
+    merge_faces(S);
+    // resolve orphans against the faces created or changed in this iteration
+    int32_t i = S.orphans;
+    S.orphans = -1;
+    while (i >= 0) {
+      const int32_t nx = S.c_next[i];
+      partition_point(S, S.work, S.nwork, i);
+      i = nx;
+    }
+    if (S.orphans >= 0) { msg = "orphans left after repartition"; return false; }
+    return true;
+  }
+
+  void emit(Result& R, int ex) {
+    const double up = std::ldexp(1.0, ex);
+    std::vector<int32_t> fmap(S.ffree.bump, -1), emap(S.efree.bump, -1);
+    int32_t F = 0, E = 0;
+    for (int32_t f = 0; f < S.ffree.bump; ++f) {
+      if (!S.f_alive[f]) continue;
+      fmap[f] = F++;
+      int32_t e = S.f_edge[f];
+      do { emap[e] = E++; e = S.e_next[e]; } while (e != S.f_edge[f]);
+    }
+    R.edge_tail.resize(E); R.edge_twin.resize(E); R.edge_next.resize(E); R.edge_prev.resize(E); R.edge_face.resize(E);
+    R.face_edge.resize(F);
+    R.planes.resize(4 * size_t(F));
+    R.face_sizes.reserve(F);
+    R.face_indices.reserve(E);
+    std::vector<int32_t> vs;
+    vs.reserve(E / 2);
+    for (int32_t f = 0; f < S.ffree.bump; ++f) {
+      if (!S.f_alive[f]) continue;
+      const int32_t nf = fmap[f];
+      R.face_edge[nf] = emap[S.f_edge[f]];
+      int32_t e = S.f_edge[f], k = 0;
+      do {
+        const int32_t m = emap[e];
+        const int32_t t = S.tail(e);
+        R.edge_tail[m] = t;
+        R.edge_twin[m] = emap[S.e_twin[e]];
+        R.edge_next[m] = emap[S.e_next[e]];
+        R.edge_prev[m] = emap[S.e_prev[e]];
+        R.edge_face[m] = nf;
+        R.face_indices.push_back(t);
+        if (S.v_mark[t] != -2) { S.v_mark[t] = -2; vs.push_back(t); }
+        ++k;
+        e = S.e_next[e];
+      } while (e != S.f_edge[f]);
+      R.face_sizes.push_back(k);
+      double pl[4];
+      output_plane(S, f, pl);
+      pl[3] *= up;
+      for (int q = 0; q < 4; ++q) R.planes[4 * size_t(nf) + q] = pl[q];
+    }
+    std::sort(vs.begin(), vs.end());
+    R.vertex_ids = std::move(vs);
+  }
+};
+
+}  // namespace qh

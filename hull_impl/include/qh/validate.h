@@ -1,0 +1,122 @@
+// validate(): checks every invariant of the current hull; returns false and a message naming the
+// first violation. Used after every iteration in trace mode and always once at the end, so a
+// precision failure ends as status "failed" instead of a broken hull reported as ok.
+//
+// Topology: every live face's loop closes, has >= 3 edges, no repeated vertex; next/prev are
+// inverse; each edge's face is the loop's face; twin(twin(e)) == e, twins lie in different faces
+// and run in opposite directions; every live edge is in exactly one loop; V - E + F = 2; every
+// vertex has >= 3 faces (the talk's "Topological Invariants").
+// Geometry: unit normals; every face plane has the interior point strictly below it (outward);
+// every edge is convex up to the plane thickness (no face centroid more than eps above a
+// neighbour's plane; exactly: no neighbour vertex above the reference triangle); every face vertex
+// within `planar_tol` of its own plane; every conflict point strictly outside its face.
+#pragma once
+#include <cmath>
+#include <string>
+
+#include "classify.h"
+#include "mesh.h"
+
+namespace qh {
+
+struct ValidateReport {
+  double max_vertex_offset = 0;  // max |distance| of a face vertex to its face plane (working units)
+  double max_concavity = 0;      // max distance of a face centroid above a neighbour plane
+};
+
+template <class T>
+bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool final_check = false) {
+  auto fail = [&](const std::string& m) { msg = m; return false; };
+  const int32_t st = ++S.stamp;
+  int64_t F = 0, E = 0, V = 0, live_edges = 0;
+  for (int32_t e = 0; e < S.efree.bump; ++e) live_edges += S.e_alive[e] ? 1 : 0;
+  double max_off = 0, max_conc = 0;
+  const double planar_tol = S.exact ? 0.0 : 2.0 * double(S.eps);
+  for (int32_t f = 0; f < S.ffree.bump; ++f) {
+    if (!S.f_alive[f]) continue;
+    ++F;
+    const int32_t e0 = S.f_edge[f];
+    if (e0 < 0 || e0 >= S.ecap || !S.e_alive[e0]) return fail("face " + std::to_string(f) + " has a dead first edge");
+    int32_t k = 0, e = e0;
+    const int32_t fst = ++S.stamp;  // per-face vertex marks
+    do {
+      if (!S.e_alive[e]) return fail("face " + std::to_string(f) + " loop reaches a dead edge");
+      if (S.e_face[e] != f) return fail("edge " + std::to_string(e) + " in the loop of face " + std::to_string(f) + " names face " + std::to_string(S.e_face[e]));
+      if (S.e_prev[S.e_next[e]] != e) return fail("next/prev mismatch at edge " + std::to_string(e));
+      const int32_t t = S.e_twin[e];
+      if (t < 0 || t >= S.ecap || !S.e_alive[t]) return fail("edge " + std::to_string(e) + " has no live twin");
+      if (S.e_twin[t] != e) return fail("twin(twin(e)) != e at edge " + std::to_string(e));
+      if (S.e_face[t] == f) return fail("edge " + std::to_string(e) + " and its twin lie in the same face " + std::to_string(f));
+      if (S.e_head[t] != S.tail(e)) return fail("edge " + std::to_string(e) + " and its twin do not run in opposite directions");
+      const int32_t v = S.e_head[e];
+      if (S.v_mark[v] == fst) return fail("face " + std::to_string(f) + " visits vertex " + std::to_string(v) + " twice");
+      S.v_mark[v] = fst;
+      ++k;
+      ++E;
+      if (k > S.ecap) return fail("face " + std::to_string(f) + " loop does not close");
+      e = S.e_next[e];
+    } while (e != e0);
+    if (k < 3) return fail("face " + std::to_string(f) + " has " + std::to_string(k) + " edges");
+    // geometry of f
+    const Vec3<T> n = S.f_n[f];
+    const double nl = std::sqrt(double(dot(n, n)));
+    if (!(std::fabs(nl - 1.0) < 1e-3)) return fail("face " + std::to_string(f) + " has a degenerate normal (|n| = " + std::to_string(nl) + ")");
+    if (!(S.dist_point(f, S.interior) < T(0))) return fail("face " + std::to_string(f) + " plane does not face outward");
+    e = e0;
+    do {
+      const double d = std::fabs(double(S.dist(f, S.e_head[e])));
+      if (d > max_off) max_off = d;
+      const int32_t g = S.opposite_face(e);
+      if (S.exact) {
+        if (exact_side(S, f, S.e_head[S.e_next[S.e_twin[e]]]) > 0)
+          return fail("edge " + std::to_string(e) + " between faces " + std::to_string(f) + " and " + std::to_string(g) + " is concave (exact)");
+      } else {
+        const double c = double(S.dist_point(f, S.f_c[g]));
+        if (c > max_conc) max_conc = c;
+        if (c > double(S.eps))
+          return fail("edge " + std::to_string(e) + " between faces " + std::to_string(f) + " and " + std::to_string(g) + " is concave: centroid " + std::to_string(c / double(S.eps)) + " eps above");
+      }
+      e = S.e_next[e];
+    } while (e != e0);
+    // conflict list
+    for (int32_t i = S.f_conf[f], guard = 0; i >= 0; i = S.c_next[i]) {
+      if (++guard > S.n) return fail("conflict list of face " + std::to_string(f) + " loops");
+      T d;
+      if (!outside(S, f, i, d)) return fail("conflict point " + std::to_string(i) + " is not outside face " + std::to_string(f));
+    }
+    if (final_check && S.f_conf[f] >= 0) return fail("face " + std::to_string(f) + " still has conflict points");
+  }
+  if (E != live_edges) return fail("live edges outside every face loop: " + std::to_string(live_edges - E));
+  if (E % 2) return fail("odd number of half-edges");
+  // vertices and degrees: count outgoing half-edges per vertex with stamps in v_mark + c_dist free? use a second pass
+  const int32_t vst = ++S.stamp;
+  for (int32_t e = 0; e < S.efree.bump; ++e) {
+    if (!S.e_alive[e]) continue;
+    const int32_t v = S.e_head[e];
+    if (S.v_mark[v] != vst) { S.v_mark[v] = vst; ++V; }
+  }
+  // degree >= 3: walk around each vertex once (from one incoming edge), counting faces
+  const int32_t dst = ++S.stamp;
+  for (int32_t e = 0; e < S.efree.bump; ++e) {
+    if (!S.e_alive[e]) continue;
+    const int32_t v = S.e_head[e];
+    if (S.v_mark[v] == dst) continue;
+    S.v_mark[v] = dst;
+    int32_t deg = 0, x = e;
+    do {
+      ++deg;
+      x = S.e_twin[S.e_next[x]];  // next incoming edge around v
+      if (deg > S.ecap) return fail("edges around vertex " + std::to_string(v) + " do not close");
+    } while (x != e);
+    if (deg < 3) return fail("vertex " + std::to_string(v) + " has " + std::to_string(deg) + " faces");
+  }
+  if (V - E / 2 + F != 2)
+    return fail("Euler characteristic V - E + F = " + std::to_string(V - E / 2 + F) + " (V=" + std::to_string(V) + ", E=" + std::to_string(E / 2) + ", F=" + std::to_string(F) + ")");
+  if (max_off > planar_tol && !S.exact)
+    return fail("a face vertex lies " + std::to_string(max_off / double(S.eps)) + " eps off its face plane");
+  if (rep) { rep->max_vertex_offset = max_off; rep->max_concavity = max_conc; }
+  (void)st;
+  return true;
+}
+
+}  // namespace qh
