@@ -7,8 +7,9 @@ quality(points, faces, epsilon, reference=None, k=2.0) -> dict:
   inside or on the output); containment_mean_eps: mean of the clipped out(v)/ε over exact hull
   vertices; containment_abs: the worst in input units. (By convexity the worst input point is an
   exact hull vertex, so exact vertices are what is evaluated.)
-- volume_rel_err: (V_output − V_exact)/V_exact (signed; fat hulls are usually a little larger,
-  dropped vertices make it negative); NaN when the exact volume is 0.
+- volume_rel_err: (V_output − V_exact)/V_exact, signed. Output vertices are input points, so a
+  convex output is never larger: the error is ≤ 0 (up to rounding) and shows vertices swallowed
+  by fat planes or dropped. NaN when the exact volume is 0.
 - slivers: number of output faces whose inradius-like width 2·area/perimeter is below 1e-3 times
   their longest edge (SLIVER_RATIO), or below ε — faces too thin to give stable contact normals.
 - lost: number of exact hull vertices more than k·ε outside the output (as ``lost_vertex``, but

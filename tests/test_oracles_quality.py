@@ -1,0 +1,57 @@
+"""quality(): measures against the exact hull."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from qhlab.oracles import quality
+
+try:
+    from .test_oracles_cases import ball, cube, dropped_extreme, qhull_polygons, qhull_triangles
+except ImportError:
+    from test_oracles_cases import ball, cube, dropped_extreme, qhull_polygons, qhull_triangles
+
+KEYS = {"exact_faces", "exact_vertices", "containment_eps", "containment_mean_eps", "containment_abs",
+        "volume_rel_err", "slivers", "lost"}
+
+
+def test_correct_hull_is_perfect():
+    p = cube(40)
+    q = quality(p, qhull_polygons(p), 1e-6)
+    assert set(q) == KEYS
+    assert q["exact_faces"] == 6 and q["exact_vertices"] == 8
+    assert q["containment_eps"] < 1e-3 and q["lost"] == 0 and q["slivers"] == 0
+    assert abs(q["volume_rel_err"]) < 1e-12
+
+
+def test_dropped_corner_is_lost_and_loses_volume():
+    p = cube(40)
+    lost, faces = dropped_extreme(p)
+    q = quality(p, faces, 1e-6)
+    assert q["lost"] == 1
+    assert q["containment_abs"] > 0.05 and q["containment_eps"] == pytest.approx(q["containment_abs"] / 1e-6)
+    assert q["containment_mean_eps"] == pytest.approx(q["containment_eps"] / 8)
+    assert q["volume_rel_err"] < -0.001
+
+
+def test_hull_within_tolerance_of_a_slightly_larger_exact_hull():
+    p = cube(0)
+    pts = np.vstack([p * (1 + 1e-3), p])            # exact hull: the larger cube
+    faces = [f + 8 for f in qhull_polygons(p)]       # output: the inner cube, 1e-3 inside
+    q = quality(pts, faces, 1e-2)
+    assert q["volume_rel_err"] == pytest.approx((1 + 1e-3) ** -3 - 1, rel=1e-6)
+    assert q["containment_eps"] == pytest.approx(0.1, rel=1e-6) and q["lost"] == 0
+    assert quality(pts, faces, 1e-4)["lost"] == 8
+
+
+def test_slivers_counted():
+    p = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0.5, 0.5, 1e-5], [0.3, 0.3, -1]], float)
+    faces = qhull_triangles(p)
+    q = quality(p, faces, 1e-9)
+    assert q["slivers"] >= 1
+    assert quality(ball(), qhull_triangles(ball()), 1e-9)["slivers"] < len(qhull_triangles(ball()))
+
+
+def test_bad_faces_raise():
+    with pytest.raises(ValueError):
+        quality(cube(0), [np.array([0, 1, 99])], 1e-6)
