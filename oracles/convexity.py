@@ -25,19 +25,11 @@ def edge_face_pairs(polys: Polygons, n_points: int) -> tuple[np.ndarray, np.ndar
     """Faces on both sides of each manifold edge: (f, g, slot of the f-side half-edge)."""
     a, b = polys.flat, polys.flat[polys.nxt]
     fo = polys.face_of
-    key = a * n_points + b
-    rkey = b * n_points + a
-    order = np.argsort(key, kind="stable")
-    ks = key[order]
-    pos = np.clip(np.searchsorted(ks, rkey), 0, len(ks) - 1)
-    has = ks[pos] == rkey
-    uniq, counts = np.unique(key, return_counts=True)
-    single = counts[np.searchsorted(uniq, key)] == 1
-    rsingle = np.zeros_like(single)
-    rsingle[has] = counts[np.searchsorted(uniq, rkey[has])] == 1
-    take = has & single & rsingle & (a < b)
+    twin, single = polys.pairs(n_points)
+    take = (twin >= 0) & single & (a < b)
+    take[take] &= single[twin[take]]
     slots = np.flatnonzero(take)
-    return fo[slots], fo[order[pos[slots]]], slots
+    return fo[slots], fo[twin[slots]], slots
 
 
 def check_convexity(polys: Polygons, fp: FacePlanes, n_points: int, eps: float,

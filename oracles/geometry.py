@@ -22,8 +22,9 @@ CHUNK = 1 << 15
 
 try:  # the same loop in C++ (no (Q, F) temporaries); numpy below when the extension is absent
     from ._cgal import max_plane_distance as _kernel
+    from ._cgal import max_plane_distance_near as _near
 except ImportError:  # pragma: no cover
-    _kernel = None
+    _kernel = _near = None
 
 
 @dataclass
@@ -63,16 +64,14 @@ def corner_distances(points: np.ndarray, polys: Polygons, fp: FacePlanes) -> np.
     return np.einsum("ij,ij->i", points[polys.flat], fp.normal[fo]) - fp.d[fo]
 
 
-def _incidence(polys: Polygons, n_points: int) -> tuple[np.ndarray, np.ndarray]:
-    """Vertex → faces, padded: (vertex ids (V,), faces (V, Dmax) with -1 padding)."""
+def _incidence(polys: Polygons) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Vertex → faces in CSR form: (vertex ids (V,), offsets (V+1,), faces)."""
     fo = polys.face_of
     order = np.argsort(polys.flat, kind="stable")
-    verts, start, counts = np.unique(polys.flat[order], return_index=True, return_counts=True)
-    dmax = int(counts.max())
-    pad = np.full((len(verts), dmax), -1, dtype=np.int64)
-    col = np.arange(len(order)) - np.repeat(start, counts)
-    pad[np.repeat(np.arange(len(verts)), counts), col] = fo[order]
-    return verts, pad
+    verts, counts = np.unique(polys.flat[order], return_counts=True)
+    off = np.zeros(len(verts) + 1, np.int64)
+    np.cumsum(counts, out=off[1:])
+    return verts, off, fo[order].astype(np.int64)
 
 
 def max_plane_distance(query: np.ndarray, planes: np.ndarray, *, points: np.ndarray | None = None,
@@ -101,19 +100,17 @@ def max_plane_distance(query: np.ndarray, planes: np.ndarray, *, points: np.ndar
         return out
     from scipy.spatial import cKDTree
 
-    verts, inc = _incidence(polys, len(points))
+    verts, off, inc = _incidence(polys)
     tree = cKDTree(points[verts])
     k = min(KNN, len(verts))
     _, nb = tree.query(q, k=k)
-    nb = np.asarray(nb).reshape(len(q), k)
+    nb = np.asarray(nb, dtype=np.int64).reshape(len(q), k)
+    if _near is not None:
+        return _near(q, P, nb, off, inc)
     out = np.full(len(q), -np.inf)
-    for j in range(k):
-        cand = inc[nb[:, j]]                        # (Q, Dmax) face ids, -1 padded
-        valid = cand >= 0
-        c = np.where(valid, cand, 0)
-        dist = np.einsum("qj,qdj->qd", q, n[c]) - d[c]
-        dist[~valid] = -np.inf
-        np.maximum(out, dist.max(axis=1), out=out)
+    for i in range(len(q)):  # pragma: no cover - numpy fallback without the extension
+        fs = np.concatenate([inc[off[v]:off[v + 1]] for v in nb[i]])
+        out[i] = (n[fs] @ q[i] - d[fs]).max()
     return out
 
 

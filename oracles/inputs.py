@@ -7,7 +7,7 @@ judged here: out-of-range or repeated indices are findings of the ``polygon`` or
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -41,6 +41,7 @@ class Polygons:
     flat: np.ndarray      # int64 indices
     offsets: np.ndarray   # int64, length F + 1
     nxt: np.ndarray       # slot of the next corner in the same face (cyclic)
+    cache: dict = field(default_factory=dict, repr=False, compare=False)  # derived arrays
 
     @property
     def n_faces(self) -> int:
@@ -53,6 +54,28 @@ class Polygons:
     @property
     def face_of(self) -> np.ndarray:
         return np.repeat(np.arange(self.n_faces), self.sizes)
+
+    def pairs(self, n_points: int) -> tuple[np.ndarray, np.ndarray]:
+        """(twin, single): for each half-edge slot the slot of its reverse (b, a) or -1, and
+        whether its directed edge (a, b) occurs only once. Computed once per Polygons."""
+        hit = self.cache.get("pairs")
+        if hit is None:
+            a, b = self.flat, self.flat[self.nxt]
+            key = a * n_points + b
+            order = np.argsort(key, kind="stable")
+            ks = key[order]
+            same = ks[1:] == ks[:-1]
+            single_sorted = np.ones(len(ks), bool)
+            single_sorted[1:] &= ~same
+            single_sorted[:-1] &= ~same
+            single = np.empty(len(ks), bool)
+            single[order] = single_sorted
+            rkey = b * n_points + a
+            pos = np.clip(np.searchsorted(ks, rkey), 0, max(len(ks) - 1, 0))
+            has = ks[pos] == rkey if len(ks) else np.zeros(0, bool)
+            twin = np.where(has, order[pos], -1)
+            hit = self.cache["pairs"] = (twin, single)
+        return hit
 
     def face(self, f: int) -> np.ndarray:
         return self.flat[self.offsets[f]:self.offsets[f + 1]]

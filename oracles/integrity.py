@@ -52,23 +52,18 @@ def check_soup(polys: Polygons, n_points: int) -> list[Finding]:
     """Edge-manifold and orientation-consistency of valid polygons."""
     if polys.n_faces == 0:
         return []
-    a = polys.flat
-    b = polys.flat[polys.nxt]
     fo = polys.face_of
-    key = a * n_points + b
-    rkey = b * n_points + a
+    twin, single = polys.pairs(n_points)
     out: list[Finding] = []
-    uniq, inv, counts = np.unique(key, return_inverse=True, return_counts=True)
-    dup = counts[inv] > 1
+    dup = ~single
     if dup.any():
+        a, b = polys.flat[dup], polys.flat[polys.nxt][dup]
+        n_dup = len(np.unique(a * n_points + b))
         faces = np.unique(fo[dup])
         out.append(Finding("integrity", "error",
-                           f"{int((counts > 1).sum())} directed edge(s) used by more than one face "
-                           f"(flipped or duplicated face?), faces {preview(faces)}",
-                           int((counts > 1).sum()), faces))
-    pos = np.searchsorted(uniq, rkey)
-    pos = np.minimum(pos, len(uniq) - 1)
-    lone = uniq[pos] != rkey
+                           f"{n_dup} directed edge(s) used by more than one face "
+                           f"(flipped or duplicated face?), faces {preview(faces)}", n_dup, faces))
+    lone = twin < 0
     if lone.any():
         faces = np.unique(fo[lone])
         out.append(Finding("integrity", "error",

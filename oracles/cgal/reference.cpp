@@ -24,6 +24,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -49,6 +50,7 @@ struct ExactResult {
   std::vector<int32_t> face_offsets{0};      // CSR: face f is face_index[off[f]:off[f+1]]
   std::vector<int32_t> face_index;
   std::vector<std::array<double, 4>> planes; // unit outward n, d with n.x = d
+  double seconds_cgal = 0;                   // time inside convex_hull_3 (the rest is ours)
 };
 
 namespace {
@@ -74,7 +76,7 @@ bool same(const P3& u, const P3& v) { return u.x() == v.x() && u.y() == v.y() &&
 // the normal's length); exact rationals only when it is not (nearly degenerate triangles).
 std::array<double, 4> exact_plane(const P3& a, const P3& b, const P3& c) {
   {
-    using I = CGAL::Interval_nt<>;
+    using I = CGAL::Interval_nt<false>;  // rounding mode set once by the guard below
     CGAL::Protect_FPU_rounding<true> guard;
     const I ax(a.x()), ay(a.y()), az(a.z());
     const I ux = I(b.x()) - ax, uy = I(b.y()) - ay, uz = I(b.z()) - az;
@@ -153,7 +155,9 @@ void hull_3d(const std::vector<P3>& pts, const std::vector<int32_t>& uniq, Exact
   up.reserve(uniq.size());
   for (int32_t i : uniq) up.push_back(pts[i]);
   Mesh m;
+  const auto t0 = std::chrono::steady_clock::now();
   CGAL::convex_hull_3(up.begin(), up.end(), m);
+  r.seconds_cgal = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   // Mesh vertex -> input index: the mesh holds copies of the unique points, so an exact binary
   // search in the lexicographically sorted `uniq` finds each one.
@@ -331,6 +335,26 @@ void max_plane_distance(const double* q, size_t nq, const double* pl, size_t np,
   }
 }
 
+// The same maximum over a candidate subset of planes per query: the faces incident to each of the
+// query's k nearest polytope vertices (vertex -> faces in CSR form). Used on big hulls, where the
+// dense loop is O(Q * F).
+void max_plane_distance_near(const double* q, size_t nq, const double* pl, const int64_t* nb, size_t k,
+                             const int64_t* off, const int64_t* faces, double* out) {
+  for (size_t i = 0; i < nq; ++i) {
+    const double x = q[3 * i], y = q[3 * i + 1], z = q[3 * i + 2];
+    double best = -std::numeric_limits<double>::infinity();
+    for (size_t j = 0; j < k; ++j) {
+      const int64_t v = nb[i * k + j];
+      for (int64_t t = off[v]; t < off[v + 1]; ++t) {
+        const double* p = pl + 4 * faces[t];
+        const double s = p[0] * x + p[1] * y + p[2] * z - p[3];
+        best = s > best ? s : best;
+      }
+    }
+    out[i] = best;
+  }
+}
+
 PYBIND11_MODULE(_cgal, m) {
   m.doc() = "quickhull-lab exact reference: CGAL convex_hull_3 with exact predicates";
   m.def(
@@ -360,6 +384,7 @@ PYBIND11_MODULE(_cgal, m) {
         for (size_t f = 0; f < r.planes.size(); ++f)
           for (int k = 0; k < 4; ++k) pw(f, k) = r.planes[f][k];
         out["planes"] = planes;
+        out["seconds_cgal"] = r.seconds_cgal;
         return out;
       },
       py::arg("points"),
@@ -387,4 +412,38 @@ PYBIND11_MODULE(_cgal, m) {
       },
       py::arg("query"), py::arg("planes"),
       "max over planes (n, d) of n.q - d for each query point (-inf when there are no planes).");
+  m.def(
+      "max_plane_distance_near",
+      [](py::array_t<double, py::array::c_style | py::array::forcecast> q,
+         py::array_t<double, py::array::c_style | py::array::forcecast> planes,
+         py::array_t<int64_t, py::array::c_style | py::array::forcecast> nb,
+         py::array_t<int64_t, py::array::c_style | py::array::forcecast> off,
+         py::array_t<int64_t, py::array::c_style | py::array::forcecast> faces) {
+        if (q.ndim() != 2 || q.shape(1) != 3) throw py::value_error("query: expected an (Q, 3) array");
+        if (planes.ndim() != 2 || planes.shape(1) != 4) throw py::value_error("planes: expected (F, 4)");
+        if (nb.ndim() != 2 || nb.shape(0) != q.shape(0)) throw py::value_error("nb: expected (Q, k)");
+        const int64_t V = off.size() - 1, F = planes.shape(0);
+        auto nbv = nb.unchecked<2>();
+        for (py::ssize_t i = 0; i < nb.shape(0); ++i)
+          for (py::ssize_t j = 0; j < nb.shape(1); ++j)
+            if (nbv(i, j) < 0 || nbv(i, j) >= V) throw py::value_error("nb: vertex out of range");
+        const int64_t* o = off.data();
+        const int64_t* fc = faces.data();
+        if (V < 0 || o[V] != faces.size()) throw py::value_error("off/faces: inconsistent CSR");
+        for (py::ssize_t t = 0; t < faces.size(); ++t)
+          if (fc[t] < 0 || fc[t] >= F) throw py::value_error("faces: plane index out of range");
+        py::array_t<double> out(q.shape(0));
+        const double* qp = q.data();
+        const double* pp = planes.data();
+        const int64_t* nbp = nb.data();
+        double* op = out.mutable_data();
+        const size_t nq = q.shape(0), k = nb.shape(1);
+        {
+          py::gil_scoped_release release;
+          max_plane_distance_near(qp, nq, pp, nbp, k, o, fc, op);
+        }
+        return out;
+      },
+      py::arg("query"), py::arg("planes"), py::arg("nb"), py::arg("offsets"), py::arg("faces"),
+      "max_plane_distance over the faces of each query's candidate vertices nb (CSR vertex->faces).");
 }
