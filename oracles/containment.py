@@ -26,7 +26,7 @@ def outside_output(points: np.ndarray, polys: Polygons, fp: FacePlanes, query_id
     ok = fp.area > 0
     planes = fp.planes[ok]
     sub = polys.subset(ok) if not ok.all() else polys
-    return max_plane_distance(points[query_ids], planes, points=points, polys=sub)
+    return max_plane_distance(points[query_ids], planes, points=points, polys=sub, query_ids=query_ids)
 
 
 def check_containment(points, polys, fp, eps, k, exact=None) -> list[Finding]:
@@ -51,7 +51,8 @@ def check_containment(points, polys, fp, eps, k, exact=None) -> list[Finding]:
 def check_lost_vertex(points, polys, fp, eps, k, exact) -> list[Finding]:
     if polys.n_faces == 0 or exact is None:
         return []
-    cand = np.setdiff1d(np.asarray(exact.vertex_ids, np.int64), polys.flat)
+    ev = np.asarray(exact.vertex_ids, np.int64)
+    cand = ev[~np.isin(ev, polys.vertices(), assume_unique=True)]
     if len(cand) == 0:
         return []
     dist = outside_output(points, polys, fp, cand)
@@ -67,10 +68,9 @@ def check_lost_vertex(points, polys, fp, eps, k, exact) -> list[Finding]:
 def check_interior_vertex(points, polys, eps, k, exact) -> list[Finding]:
     if polys.n_faces == 0 or exact is None or exact.dimension != 3:
         return []
-    verts = np.unique(polys.flat)
-    verts = verts[(verts >= 0) & (verts < len(points))]
+    verts = polys.vertices()
     # exact hull vertices are on the exact boundary by definition; test the others
-    cand = np.setdiff1d(verts, np.asarray(exact.vertex_ids, np.int64))
+    cand = verts[~np.isin(verts, np.asarray(exact.vertex_ids, np.int64), assume_unique=True)]
     if len(cand) == 0:
         return []
     depth = -exact.signed_distance(points[cand], points)

@@ -12,11 +12,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .inputs import Polygons
+from .inputs import Polygons, distinct
 
 # Above this many (query × plane) pairs the dense evaluation switches to nearest-vertex candidates.
 DENSE_LIMIT = 4_000_000
-KNN = 12
+KNN = 8
 CHUNK = 1 << 15
 
 
@@ -67,26 +67,41 @@ def corner_distances(points: np.ndarray, polys: Polygons, fp: FacePlanes) -> np.
 def _incidence(polys: Polygons) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Vertex → faces in CSR form: (vertex ids (V,), offsets (V+1,), faces)."""
     fo = polys.face_of
-    order = np.argsort(polys.flat, kind="stable")
-    verts, counts = np.unique(polys.flat[order], return_counts=True)
+    order = np.argsort(polys.flat)
+    verts, counts = distinct(polys.flat, return_counts=True)
     off = np.zeros(len(verts) + 1, np.int64)
     np.cumsum(counts, out=off[1:])
     return verts, off, fo[order].astype(np.int64)
 
 
+def _ring_candidates(polys: Polygons, verts: np.ndarray, rows: np.ndarray, k: int) -> np.ndarray:
+    """For queries that are polytope vertices (row ``rows`` of ``verts``): the vertex and up to
+    k − 1 of its edge neighbours, padded with the vertex itself — i.e. its 2-ring of faces."""
+    a, b = polys.flat, polys.flat[polys.nxt]
+    order = np.argsort(a)
+    b_rows = np.searchsorted(verts, b[order])
+    adj_off = np.searchsorted(a[order], verts)
+    adj_end = np.r_[adj_off[1:], len(a)]
+    idx = adj_off[rows][:, None] + np.arange(k - 1)
+    valid = idx < adj_end[rows][:, None]
+    nb = np.where(valid, b_rows[np.minimum(idx, len(a) - 1)], rows[:, None])
+    return np.column_stack([rows, nb])
+
+
 def max_plane_distance(query: np.ndarray, planes: np.ndarray, *, points: np.ndarray | None = None,
-                       polys: Polygons | None = None) -> np.ndarray:
+                       polys: Polygons | None = None, query_ids: np.ndarray | None = None) -> np.ndarray:
     """max_f (n_f·q − d_f) for each query point: > 0 outside the polytope of the planes, and for
     points inside a convex polytope it is minus the distance to its boundary.
 
-    Dense (all planes) while query × planes ≤ DENSE_LIMIT. Beyond that, and when the polygons are
-    given, each query is tested against the faces incident to its KNN nearest polytope vertices
-    (scipy cKDTree). That can only *under*-estimate the maximum, so it never invents a violation;
-    for a convex polytope the face attaining the maximum for a point near the surface is incident
-    to one of its nearest vertices except in contrived cases.
+    Dense (all planes, C++ loop) while query × planes ≤ DENSE_LIMIT. Beyond that, when the
+    polygons are given, each query is tested only against candidate faces: for a query that is
+    itself a polytope vertex (``query_ids``) the faces of its 2-ring, otherwise the faces incident
+    to its KNN nearest polytope vertices (scipy cKDTree). A subset can only *under*-estimate the
+    maximum, so this never invents a violation; for a convex polytope the face attaining the
+    maximum for a point near the surface is among the candidates except in contrived cases.
     """
     q = np.asarray(query, dtype=np.float64).reshape(-1, 3)
-    P = np.asarray(planes, dtype=np.float64).reshape(-1, 4)
+    P = np.ascontiguousarray(np.asarray(planes, dtype=np.float64).reshape(-1, 4))
     if len(P) == 0:
         return np.full(len(q), -np.inf)
     n, d = P[:, :3], P[:, 3]
@@ -98,13 +113,21 @@ def max_plane_distance(query: np.ndarray, planes: np.ndarray, *, points: np.ndar
         for s in range(0, len(q), step):
             out[s:s + step] = (q[s:s + step] @ n.T - d).max(axis=1)
         return out
-    from scipy.spatial import cKDTree
-
     verts, off, inc = _incidence(polys)
-    tree = cKDTree(points[verts])
     k = min(KNN, len(verts))
-    _, nb = tree.query(q, k=k)
-    nb = np.asarray(nb, dtype=np.int64).reshape(len(q), k)
+    nb = np.empty((len(q), k), dtype=np.int64)
+    is_v = np.zeros(len(q), bool)
+    if query_ids is not None:
+        query_ids = np.asarray(query_ids, np.int64)
+        rows = np.clip(np.searchsorted(verts, query_ids), 0, len(verts) - 1)
+        is_v = verts[rows] == query_ids
+        if is_v.any():
+            nb[is_v] = _ring_candidates(polys, verts, rows[is_v], k)
+    if (~is_v).any():
+        from scipy.spatial import cKDTree
+
+        _, near = cKDTree(points[verts]).query(q[~is_v], k=k)
+        nb[~is_v] = np.asarray(near, dtype=np.int64).reshape(-1, k)
     if _near is not None:
         return _near(q, P, nb, off, inc)
     out = np.full(len(q), -np.inf)

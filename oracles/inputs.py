@@ -62,7 +62,7 @@ class Polygons:
         if hit is None:
             a, b = self.flat, self.flat[self.nxt]
             key = a * n_points + b
-            order = np.argsort(key, kind="stable")
+            order = np.argsort(key)
             ks = key[order]
             same = ks[1:] == ks[:-1]
             single_sorted = np.ones(len(ks), bool)
@@ -77,6 +77,13 @@ class Polygons:
             hit = self.cache["pairs"] = (twin, single)
         return hit
 
+    def vertices(self) -> np.ndarray:
+        """Sorted distinct indices used by the faces (indices must be valid, ≥ 0)."""
+        hit = self.cache.get("vertices")
+        if hit is None:
+            hit = self.cache["vertices"] = distinct(self.flat)
+        return hit
+
     def face(self, f: int) -> np.ndarray:
         return self.flat[self.offsets[f]:self.offsets[f + 1]]
 
@@ -84,6 +91,17 @@ class Polygons:
         """The faces where ``keep`` is True, in order (indices of the result are renumbered)."""
         keep = np.asarray(keep, bool)
         return from_lists([self.face(f) for f in np.flatnonzero(keep)])
+
+
+def distinct(x: np.ndarray, return_counts: bool = False):
+    """Sorted distinct values (np.unique by sorting; several times faster on int arrays)."""
+    s = np.sort(x)
+    if len(s) == 0:
+        return (s, np.zeros(0, np.int64)) if return_counts else s
+    start = np.flatnonzero(np.r_[True, s[1:] != s[:-1]])
+    if not return_counts:
+        return s[start]
+    return s[start], np.diff(np.r_[start, len(s)])
 
 
 def _cyclic_next(offsets: np.ndarray) -> np.ndarray:

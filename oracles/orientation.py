@@ -16,7 +16,7 @@ from .inputs import Polygons
 def check_orientation(points: np.ndarray, polys: Polygons, fp: FacePlanes, eps: float) -> list[Finding]:
     if polys.n_faces == 0:
         return []
-    c = points[np.unique(polys.flat)].mean(axis=0)
+    c = points[polys.vertices()].mean(axis=0)
     s = fp.normal @ c - fp.d
     out = []
     inward = (s > eps) & (fp.area > 0)

@@ -11,20 +11,20 @@ from __future__ import annotations
 import numpy as np
 
 from .findings import Finding, preview
-from .inputs import Polygons
+from .inputs import Polygons, distinct
 
 
 def n_undirected_edges(polys: Polygons) -> int:
     """Number of distinct undirected edges {a, b} of the polygons."""
     a, b = polys.flat, polys.flat[polys.nxt]
     n = int(max(a.max(), b.max())) + 1 if len(a) else 1
-    return len(np.unique(np.minimum(a, b) * n + np.maximum(a, b)))
+    return len(distinct(np.minimum(a, b) * n + np.maximum(a, b)))
 
 
 def check_euler(polys: Polygons) -> list[Finding]:
     if polys.n_faces == 0:
         return []
-    V = len(np.unique(polys.flat))
+    V = len(polys.vertices())
     E = n_undirected_edges(polys)
     F = polys.n_faces
     out = []
@@ -42,7 +42,7 @@ def check_euler(polys: Polygons) -> list[Finding]:
 def check_vertex_degree(polys: Polygons) -> list[Finding]:
     if polys.n_faces == 0:
         return []
-    verts, deg = np.unique(polys.flat, return_counts=True)
+    verts, deg = distinct(polys.flat, return_counts=True)
     low = deg < 3
     if not low.any():
         return []

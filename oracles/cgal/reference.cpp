@@ -86,7 +86,7 @@ std::array<double, 4> exact_plane(const P3& a, const P3& b, const P3& c) {
     const I n2 = nx * nx + ny * ny + nz * nz;
     const double len = std::sqrt(n2.inf());
     const double scale_d = len * (std::abs(a.x()) + std::abs(a.y()) + std::abs(a.z()));
-    const double tight = 4.0 * std::numeric_limits<double>::epsilon();
+    const double tight = 16.0 * std::numeric_limits<double>::epsilon();  // a few ulps is all we need
     if (len > 0 && nx.sup() - nx.inf() <= tight * len && ny.sup() - ny.inf() <= tight * len &&
         nz.sup() - nz.inf() <= tight * len && d.sup() - d.inf() <= tight * scale_d &&
         n2.sup() - n2.inf() <= tight * n2.inf()) {
