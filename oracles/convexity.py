@@ -5,9 +5,14 @@ c = mean of the corners: s_fg = n_f·c_g − d_f and s_gf = n_g·c_f − d_g, s 
 The edge is convex iff s < −ε (both centres below the other face's plane by more than ε);
 concave if s > ε; coplanar if −ε ≤ s ≤ ε.
 
-- ``strict``: concave and coplanar edges are both errors (a coplanar pair is an unmerged face,
-  which the talk's invariant forbids). measure = (s + ε)/ε, how far past the −ε threshold.
-- ``weak`` (for libraries that triangulate): only concave edges are errors, measure = (s − ε)/ε.
+- concave (s > ε): error in both modes. measure = (s − ε)/ε, how far past the +ε threshold.
+- ``strict`` also flags coplanar edges (an unmerged face, which the talk's invariant forbids):
+  error when s ≥ −ε/k (the centres are clearly inside each other's fat plane), warning when
+  −ε ≤ s < −ε/k. The band is judging slack: the hull computed s with its own planes (often in
+  float32, whose rounding is a sizeable fraction of ε), the oracle recomputes Newell planes in
+  float64, so an edge the hull found just convex may measure just coplanar here.
+  measure = (s + ε)/ε, how far past the −ε threshold.
+- ``weak`` (for libraries that triangulate): only concave edges.
 Edges not shared by exactly two faces are left to ``integrity``.
 """
 from __future__ import annotations
@@ -33,7 +38,7 @@ def edge_face_pairs(polys: Polygons, n_points: int) -> tuple[np.ndarray, np.ndar
 
 
 def check_convexity(polys: Polygons, fp: FacePlanes, n_points: int, eps: float,
-                    mode: str = "strict") -> list[Finding]:
+                    mode: str = "strict", k: float = 2.0) -> list[Finding]:
     if mode not in MODES:
         raise ValueError(f"convexity: expected 'strict' or 'weak', got {mode!r}")
     if polys.n_faces < 2:
@@ -49,16 +54,17 @@ def check_convexity(polys: Polygons, fp: FacePlanes, n_points: int, eps: float,
     if concave.any():
         faces = np.unique(np.concatenate([f[concave], g[concave]]))
         worst = float(s[concave].max())
-        m = (worst + eps) / eps if mode == "strict" else (worst - eps) / eps
         out.append(Finding("convexity", "error",
                            f"{int(concave.sum())} concave edge(s), worst centre {worst / eps:.3g}ε "
-                           f"above the neighbour plane; faces {preview(faces)}", m, faces))
+                           f"above the neighbour plane; faces {preview(faces)}", (worst - eps) / eps, faces))
     if mode == "strict":
         flat = (s >= -eps) & ~concave
-        if flat.any():
-            faces = np.unique(np.concatenate([f[flat], g[flat]]))
-            worst = float(s[flat].max())
-            out.append(Finding("convexity", "error",
-                               f"{int(flat.sum())} coplanar (unmerged) edge(s): centre within ε of "
-                               f"the neighbour plane; faces {preview(faces)}", (worst + eps) / eps, faces))
+        clear = flat & (s >= -eps / k)
+        for mask, sev, what in ((clear, "error", f"within ε/{k:g} of"), (flat & ~clear, "warning", "within ε of")):
+            if mask.any():
+                faces = np.unique(np.concatenate([f[mask], g[mask]]))
+                worst = float(s[mask].max())
+                out.append(Finding("convexity", sev,
+                                   f"{int(mask.sum())} coplanar (unmerged) edge(s): centre {what} the "
+                                   f"neighbour plane; faces {preview(faces)}", (worst + eps) / eps, faces))
     return out

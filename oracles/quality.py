@@ -5,11 +5,12 @@ quality(points, faces, epsilon, reference=None, k=2.0) -> dict:
   0 faces when the input is flat).
 - containment_eps: worst out(p) over input points, in units of ε, clipped at 0 (0 = every point
   inside or on the output); containment_mean_eps: mean of the clipped out(v)/ε over exact hull
-  vertices; containment_abs: the worst in input units. (By convexity the worst input point is an
+  vertices; containment_abs: the worst in input units. All three are None when there are no
+  output faces (a degenerate result). (By convexity the worst input point is an
   exact hull vertex, so exact vertices are what is evaluated.)
 - volume_rel_err: (V_output − V_exact)/V_exact, signed. Output vertices are input points, so a
   convex output is never larger: the error is ≤ 0 (up to rounding) and shows vertices swallowed
-  by fat planes or dropped. NaN when the exact volume is 0.
+  by fat planes or dropped. None when the exact volume is 0 (flat input).
 - slivers: number of output faces whose inradius-like width 2·area/perimeter is below 1e-3 times
   their longest edge (SLIVER_RATIO), or below ε — faces too thin to give stable contact normals.
 - lost: number of exact hull vertices more than k·ε outside the output (as ``lost_vertex``, but
@@ -46,10 +47,11 @@ def quality(points, faces, epsilon, reference=None, k: float = 2.0) -> dict:
     sub = polys.subset(ok) if not ok.all() else polys
     vids = np.asarray(exact.vertex_ids, np.int64)
     if sub.n_faces:
-        out = max_plane_distance(p[vids], fp.planes[ok], points=p, polys=sub)
-    else:
-        out = np.full(len(vids), np.inf)
-    pos = np.clip(out, 0, None)
+        out = max_plane_distance(p[vids], fp.planes[ok], points=p, polys=sub, query_ids=vids)
+        pos = np.clip(out, 0, None)
+    else:  # no 3-D output (degenerate or empty): containment is undefined
+        out = np.zeros(0)
+        pos = None
     v_exact = exact_volume(p, exact)
     v_out = polyhedron_volume(p, sub) if sub.n_faces else 0.0
     slivers = 0
@@ -64,10 +66,10 @@ def quality(points, faces, epsilon, reference=None, k: float = 2.0) -> dict:
     return {
         "exact_faces": len(exact.faces) if exact.dimension == 3 else 0,
         "exact_vertices": int(len(vids)),
-        "containment_eps": float(pos.max() / eps) if len(pos) else 0.0,
-        "containment_mean_eps": float(pos.mean() / eps) if len(pos) else 0.0,
-        "containment_abs": float(pos.max()) if len(pos) else 0.0,
-        "volume_rel_err": float((v_out - v_exact) / v_exact) if v_exact > 0 else float("nan"),
+        "containment_eps": None if pos is None else float(pos.max() / eps),
+        "containment_mean_eps": None if pos is None else float(pos.mean() / eps),
+        "containment_abs": None if pos is None else float(pos.max()),
+        "volume_rel_err": float((v_out - v_exact) / v_exact) if v_exact > 0 else None,
         "slivers": slivers,
         "lost": int(np.sum(out > k * eps)),
     }

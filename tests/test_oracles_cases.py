@@ -121,11 +121,11 @@ def cgal_polygons(points) -> list[np.ndarray]:
     return [np.array(f) for f in exact_hull(points).faces]
 
 
-def ours_polygons(points):
+def ours_polygons(points, precision="float64"):
     qh = pytest.importorskip("qhlab.hull_impl")
     if not hasattr(qh, "quickhull"):
         pytest.skip("qhlab.hull_impl.quickhull is not available yet")
-    h = qh.quickhull(points, epsilon="talk", precision="float64")
+    h = qh.quickhull(points, epsilon="talk", precision=precision)
     if h.status != "ok":
         pytest.skip(f"quickhull returned {h.status}: {h.message}")
     return h

@@ -54,10 +54,11 @@ def test_triangulated_hull_quiet_in_weak_mode_and_flagged_coplanar_in_strict(sha
         assert strict == []
 
 
+@pytest.mark.parametrize("precision", ["float32", "float64"])
 @pytest.mark.parametrize("shape", sorted(SHAPES))
-def test_quiet_on_our_quickhull(shape):
+def test_quiet_on_our_quickhull(shape, precision):
     p = SHAPES[shape]()
-    h = ours_polygons(p)
+    h = ours_polygons(p, precision)
     findings = check(p, h.faces, epsilon=h.epsilon, hull=h)
     assert [f for f in findings if f.severity == "error"] == []
 
@@ -247,3 +248,21 @@ def test_k_is_the_slack_for_containment():
     faces_inner = [np.where(f == 0, 8, f) for f in faces]   # hull uses the unpushed copy
     assert check(q, faces_inner, k=2.0, **base)
     assert check(q, faces_inner, k=4.0, **base) == []
+
+
+def test_strict_convexity_band_between_error_and_warning():
+    """A square split along its diagonal into triangles A = (0,1,2) and B = (0,2,3), corner 1
+    moved by h out of B's plane z = 0, closed by a pyramid below. Both centre distances are h/3
+    (to first order), so s = h/3: h < 0 convex, h > 0 concave."""
+    def verdict(h, eps=1e-3):
+        p = np.array([[0, 0, 0], [1, 0, h], [1, 1, 0], [0, 1, 0], [0.5, 0.5, -1]], float)
+        faces = [[0, 1, 2], [0, 2, 3], [1, 0, 4], [2, 1, 4], [3, 2, 4], [0, 3, 4]]
+        assert check(p, faces, epsilon=eps, oracles=["integrity", "orientation"]) == []
+        return {f.severity for f in check(p, faces, epsilon=eps, oracles=["convexity"])}
+
+    eps = 1e-3
+    assert verdict(0.0) == {"error"}                # exactly coplanar: an unmerged face
+    assert verdict(-3 * 0.25 * eps) == {"error"}    # s = -0.25ε: clearly within the fat plane
+    assert verdict(-3 * 0.75 * eps) == {"warning"}  # s = -0.75ε: in the judging band
+    assert verdict(-3 * 2 * eps) == set()           # s = -2ε: convex
+    assert verdict(3 * 2 * eps) == {"error"}        # s = +2ε: concave

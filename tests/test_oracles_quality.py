@@ -55,3 +55,10 @@ def test_slivers_counted():
 def test_bad_faces_raise():
     with pytest.raises(ValueError):
         quality(cube(0), [np.array([0, 1, 99])], 1e-6)
+
+
+def test_degenerate_result_has_no_containment_numbers():
+    flat = np.column_stack([np.random.default_rng(0).uniform(-1, 1, (20, 2)), np.zeros(20)])
+    q = quality(flat, [], 1e-6)
+    assert q["containment_eps"] is None and q["volume_rel_err"] is None
+    assert q["exact_faces"] == 0 and q["exact_vertices"] >= 3 and q["lost"] == 0
