@@ -1,8 +1,11 @@
 """Vectorised polygon geometry shared by the oracles (float64, numpy).
 
-Face planes use Newell's method about the face centroid (the talk's "Face Merging: Newell Plane";
-moving the polygon to the origin first keeps the normal accurate): n = Σ (v_i − c) × (v_{i+1} − c),
-unit-normalised, d = n·c. For a planar CCW polygon |n_raw|/2 is its area. Distances n·p − d are
+Face planes: a face whose corners are exactly coplanar (every triangle, every polygon of an exact
+or exactly merged hull) gets its exact plane rounded once (``_cgal.exact_face_planes``), because a
+float fit of a sliver is ill-conditioned and exact hulls of rounded inputs are full of slivers.
+Other faces (bent polygons of fat hulls) use Newell's method about the face centroid (the talk's
+"Face Merging: Newell Plane"; moving the polygon to the origin first keeps the normal accurate):
+n = Σ (v_i − c) × (v_{i+1} − c), unit-normalised, d = n·c. |n_raw|/2 is the (vector) area. Distances n·p − d are
 evaluated in float64; their rounding error is a few ulps of max|coord| (plus the normal's own error
 times the distance along the face), which the ε floor of ``inputs.as_epsilon`` stays above.
 """
@@ -23,8 +26,9 @@ CHUNK = 1 << 15
 try:  # the same loop in C++ (no (Q, F) temporaries); numpy below when the extension is absent
     from ._cgal import max_plane_distance as _kernel
     from ._cgal import max_plane_distance_near as _near
+    from ._cgal import exact_face_planes as _exact_planes
 except ImportError:  # pragma: no cover
-    _kernel = _near = None
+    _kernel = _near = _exact_planes = None
 
 
 @dataclass
@@ -55,6 +59,20 @@ def face_planes(points: np.ndarray, polys: Polygons) -> FacePlanes:
     with np.errstate(invalid="ignore", divide="ignore"):
         normal = np.where(length[:, None] > 0, raw / length[:, None], 0.0)
     d = np.einsum("ij,ij->i", normal, centroid)
+    if _exact_planes is not None:
+        ex_planes, ex = _exact_planes(points, polys.flat, polys.offsets)
+        ex = ex.astype(bool)
+        if ex.any():
+            en = ex_planes[ex, :3]
+            ed = ex_planes[ex, 3]
+            # keep the polygon's own orientation where its Newell vector is well conditioned
+            # (a non-convex planar polygon could give the triple the other orientation)
+            extent = np.maximum.reduceat(np.einsum("ij,ij->i", rel, rel), starts)[ex]
+            flip = (np.einsum("ij,ij->i", en, raw[ex]) < 0) & (length[ex] > 1e-6 * extent)
+            en[flip] *= -1
+            ed[flip] *= -1
+            normal[ex] = en
+            d[ex] = ed
     return FacePlanes(normal, d, centroid, 0.5 * length)
 
 

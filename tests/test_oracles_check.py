@@ -266,3 +266,23 @@ def test_strict_convexity_band_between_error_and_warning():
     assert verdict(-3 * 0.75 * eps) == {"warning"}  # s = -0.75ε: in the judging band
     assert verdict(-3 * 2 * eps) == set()           # s = -2ε: convex
     assert verdict(3 * 2 * eps) == {"error"}        # s = +2ε: concave
+
+
+def rotated_grid(n=10, a=0.3, b=0.5):
+    g = np.array(np.meshgrid(*[np.arange(float(n))] * 3)).reshape(3, -1).T
+    rz = np.array([[np.cos(a), -np.sin(a), 0], [np.sin(a), np.cos(a), 0], [0, 0, 1]])
+    rx = np.array([[1, 0, 0], [0, np.cos(b), -np.sin(b)], [0, np.sin(b), np.cos(b)]])
+    return g @ (rx @ rz).T
+
+
+def test_exact_hull_of_a_rotated_grid_is_a_correct_hull_in_weak_mode():
+    """Its facets include slivers ~1e-15 wide; judged with their exact planes they are fine.
+    (Strict mode may flag near-coplanar exact facets: a correct exact hull is no fat hull.)"""
+    from qhlab.oracles import exact_hull
+
+    p = rotated_grid()
+    faces = exact_hull(p).faces
+    errors = [f for f in check(p, faces, epsilon=None, convexity="weak") if f.severity == "error"]
+    assert errors == []
+    tris = qhull_triangles(p)
+    assert [f for f in check(p, tris, epsilon=None, convexity="weak") if f.severity == "error"] == []

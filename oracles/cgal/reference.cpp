@@ -355,6 +355,49 @@ void max_plane_distance_near(const double* q, size_t nq, const double* pl, const
   }
 }
 
+// Planes of the faces of a hull under test. A face whose corners are all exactly coplanar (every
+// triangle; every polygon of an exact or exactly merged hull) gets its exact plane, rounded once:
+// float fits (Newell) of such faces are ill-conditioned when they are slivers, and exact hulls of
+// rounded inputs have many slivers (a rotated grid's edge lines become faces ~1e-15 wide).
+// The plane is through corners 0, j, k in polygon order (j: farthest from corner 0, k: largest
+// triangle with them), which orients it like the polygon when the polygon is convex.
+// exact[f] = 0 when the face is not exactly planar or its corners are collinear: the caller keeps
+// its float fit.
+void exact_face_planes(const std::vector<P3>& pts, const int64_t* flat, const int64_t* off, size_t nf,
+                       double* planes, uint8_t* exact) {
+  for (size_t f = 0; f < nf; ++f) {
+    exact[f] = 0;
+    const int64_t s = off[f], e = off[f + 1];
+    if (e - s < 3) continue;
+    const P3& a = pts[flat[s]];
+    int64_t j = s + 1;
+    double best = -1;
+    for (int64_t t = s + 1; t < e; ++t) {
+      const double d = CGAL::squared_distance(a, pts[flat[t]]);
+      if (d > best) best = d, j = t;
+    }
+    const P3& b = pts[flat[j]];
+    int64_t k = -1;
+    best = -1;
+    for (int64_t t = s + 1; t < e; ++t) {
+      if (t == j) continue;
+      const auto c = CGAL::cross_product(b - a, pts[flat[t]] - a);
+      const double d = c.squared_length();
+      if (d > best) best = d, k = t;
+    }
+    if (k < 0) continue;
+    const P3& c = pts[flat[k]];
+    if (CGAL::collinear(a, b, c)) continue;
+    bool planar = true;
+    for (int64_t t = s + 1; t < e && planar; ++t)
+      planar = CGAL::orientation(a, b, c, pts[flat[t]]) == CGAL::COPLANAR;
+    if (!planar) continue;
+    const auto pl = j < k ? exact_plane(a, b, c) : exact_plane(a, c, b);
+    for (int q = 0; q < 4; ++q) planes[4 * f + q] = pl[q];
+    exact[f] = 1;
+  }
+}
+
 PYBIND11_MODULE(_cgal, m) {
   m.doc() = "quickhull-lab exact reference: CGAL convex_hull_3 with exact predicates";
   m.def(
@@ -446,4 +489,36 @@ PYBIND11_MODULE(_cgal, m) {
       },
       py::arg("query"), py::arg("planes"), py::arg("nb"), py::arg("offsets"), py::arg("faces"),
       "max_plane_distance over the faces of each query's candidate vertices nb (CSR vertex->faces).");
+  m.def(
+      "exact_face_planes",
+      [](py::array_t<double, py::array::c_style | py::array::forcecast> a,
+         py::array_t<int64_t, py::array::c_style | py::array::forcecast> flat,
+         py::array_t<int64_t, py::array::c_style | py::array::forcecast> off) {
+        if (a.ndim() != 2 || a.shape(1) != 3) throw py::value_error("points: expected an (N, 3) array");
+        if (off.ndim() != 1 || off.size() < 1) throw py::value_error("offsets: expected (F + 1,)");
+        const int64_t n = a.shape(0), m = flat.size();
+        const int64_t* o = off.data();
+        const int64_t* fl = flat.data();
+        const size_t nf = off.size() - 1;
+        if (o[0] != 0 || o[nf] != m) throw py::value_error("offsets: inconsistent with flat");
+        for (size_t f = 0; f < nf; ++f)
+          if (o[f + 1] < o[f]) throw py::value_error("offsets: not increasing");
+        for (int64_t t = 0; t < m; ++t)
+          if (fl[t] < 0 || fl[t] >= n) throw py::value_error("flat: index out of range");
+        std::vector<P3> pts;
+        pts.reserve(n);
+        auto u = a.unchecked<2>();
+        for (int64_t i = 0; i < n; ++i) pts.emplace_back(u(i, 0), u(i, 1), u(i, 2));
+        py::array_t<double> planes({static_cast<py::ssize_t>(nf), py::ssize_t(4)});
+        py::array_t<uint8_t> exact(nf);
+        double* pp = planes.mutable_data();
+        uint8_t* ep = exact.mutable_data();
+        {
+          py::gil_scoped_release release;
+          exact_face_planes(pts, fl, o, nf, pp, ep);
+        }
+        return py::make_tuple(planes, exact);
+      },
+      py::arg("points"), py::arg("flat"), py::arg("offsets"),
+      "Exact planes (F, 4) of exactly planar faces and a flag per face (0: keep a float fit).");
 }
