@@ -97,7 +97,7 @@ def check(points, faces=None, *, epsilon, hull=None, convexity: str = "strict", 
         return out
 
     n = len(p)
-    poly_findings, valid = check_polygons(polys_all, n)
+    poly_findings, valid = check_polygons(polys_all, n, p)
     if "polygon" in wanted:
         out += poly_findings
     polys = polys_all if valid.all() else polys_all.subset(valid)

@@ -1,7 +1,8 @@
 """Oracles ``polygon`` and ``integrity``: is the output a closed, consistently oriented polygon mesh?
 
 Invariants (exact, no tolerance; ``measure`` counts offending elements):
-- polygon: every face has ≥ 3 indices, each in [0, N), all distinct within the face.
+- polygon: every face has ≥ 3 indices, each in [0, N), all distinct within the face, and no two
+  consecutive corners are coincident input points (a zero-length edge).
 - integrity (any polygon soup): every directed edge (a, b) occurs in exactly one face and its
   reverse (b, a) in exactly one other face — so every edge lies in exactly two faces with opposite
   directions (a closed 2-manifold surface, consistently oriented). A flipped face repeats directed
@@ -19,8 +20,11 @@ from .findings import Finding, preview
 from .inputs import Polygons
 
 
-def check_polygons(polys: Polygons, n_points: int) -> tuple[list[Finding], np.ndarray]:
-    """Findings of ``polygon`` and the mask of faces usable by the geometric oracles."""
+def check_polygons(polys: Polygons, n_points: int, points: np.ndarray | None = None
+                   ) -> tuple[list[Finding], np.ndarray]:
+    """Findings of ``polygon`` and the mask of faces usable by the geometric oracles.
+    With ``points``, consecutive corners at identical coordinates (distinct indices of coincident
+    input points) are an error too: a zero-length edge."""
     out: list[Finding] = []
     F = polys.n_faces
     if F == 0:
@@ -39,13 +43,20 @@ def check_polygons(polys: Polygons, n_points: int) -> tuple[list[Finding], np.nd
     repeated = np.zeros(F, bool)
     if len(rep_keys):
         repeated[np.unique(rep_keys // (n_points + 1))] = True
+    coincident = np.zeros(F, bool)
+    if points is not None:
+        ok_slot = ~(short | bad_idx)[fo]
+        a = polys.flat[ok_slot]
+        b = polys.flat[polys.nxt][ok_slot]
+        same = (points[a] == points[b]).all(axis=1) & (a != b)
+        np.logical_or.at(coincident, fo[ok_slot][same], True)
     for mask, what in ((short, "fewer than 3 corners"), (bad_idx, f"an index outside [0, {n_points})"),
-                       (repeated, "a repeated index")):
+                       (repeated, "a repeated index"), (coincident, "two consecutive corners at the same point")):
         ids = np.flatnonzero(mask)
         if len(ids):
             out.append(Finding("polygon", "error", f"{len(ids)} face(s) with {what}: {preview(ids)}",
                                len(ids), ids))
-    return out, ~(short | bad_idx | repeated)
+    return out, ~(short | bad_idx | repeated | coincident)
 
 
 def check_soup(polys: Polygons, n_points: int) -> list[Finding]:

@@ -174,6 +174,12 @@ def test_bad_polygons():
     findings = check(p, [np.array([0, 1, 1, 3])] + faces[1:], epsilon=None)
     assert "polygon" in fired(findings)
     assert fired(check(p, [], epsilon=None)) == {"polygon"}
+    # a duplicate of corner 0 used next to corner 0: a zero-length edge
+    q = np.vstack([p, p[:1]])
+    f0 = faces[0]
+    bent = [np.insert(f0, 1, 8)] + faces[1:]
+    pf = [f for f in check(q, bent, epsilon=None) if f.oracle == "polygon"]
+    assert pf and pf[0].elements == [0] and "same point" in pf[0].message
 
 
 def test_half_edge_mesh_corruption_fires_integrity():
