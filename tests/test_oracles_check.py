@@ -176,10 +176,11 @@ def test_bad_polygons():
     assert fired(check(p, [], epsilon=None)) == {"polygon"}
     # a duplicate of corner 0 used next to corner 0: a zero-length edge
     q = np.vstack([p, p[:1]])
-    f0 = faces[0]
-    bent = [np.insert(f0, 1, 8)] + faces[1:]
+    i = next(i for i, f in enumerate(faces) if 0 in f)
+    f0 = faces[i]
+    bent = [np.insert(f0, int(np.flatnonzero(f0 == 0)[0]) + 1, 8) if j == i else f for j, f in enumerate(faces)]
     pf = [f for f in check(q, bent, epsilon=None) if f.oracle == "polygon"]
-    assert pf and pf[0].elements == [0] and "same point" in pf[0].message
+    assert pf and pf[0].elements == [i] and "same point" in pf[0].message
 
 
 def test_half_edge_mesh_corruption_fires_integrity():
