@@ -97,9 +97,13 @@ def _ring_candidates(polys: Polygons, verts: np.ndarray, rows: np.ndarray, k: in
     k − 1 of its edge neighbours, padded with the vertex itself — i.e. its 2-ring of faces."""
     a, b = polys.flat, polys.flat[polys.nxt]
     order = np.argsort(a)
-    b_rows = np.searchsorted(verts, b[order])
-    adj_off = np.searchsorted(a[order], verts)
-    adj_end = np.r_[adj_off[1:], len(a)]
+    n = int(max(a.max(), verts.max())) + 1
+    row_of = np.full(n, -1, np.int64)
+    row_of[verts] = np.arange(len(verts))
+    b_rows = row_of[b[order]]
+    counts = np.bincount(a, minlength=n)[verts]
+    adj_off = np.r_[0, np.cumsum(counts)[:-1]]
+    adj_end = adj_off + counts
     idx = adj_off[rows][:, None] + np.arange(k - 1)
     valid = idx < adj_end[rows][:, None]
     nb = np.where(valid, b_rows[np.minimum(idx, len(a) - 1)], rows[:, None])

@@ -60,20 +60,27 @@ class Polygons:
         whether its directed edge (a, b) occurs only once. Computed once per Polygons."""
         hit = self.cache.get("pairs")
         if hit is None:
+            # Sort half-edges by (undirected edge, direction): a directed edge and its reverse
+            # become neighbours, equal directed edges become equal neighbours. No binary search.
             a, b = self.flat, self.flat[self.nxt]
-            key = a * n_points + b
+            key = (np.minimum(a, b) * n_points + np.maximum(a, b)) * 2 + (a > b)
             order = np.argsort(key)
             ks = key[order]
+            m = len(ks)
             same = ks[1:] == ks[:-1]
-            single_sorted = np.ones(len(ks), bool)
+            single_sorted = np.ones(m, bool)
             single_sorted[1:] &= ~same
             single_sorted[:-1] &= ~same
-            single = np.empty(len(ks), bool)
+            # the reverse of sorted position i sits at i + 1 (forward) or i - 1 (backward)
+            twin_sorted = np.full(m, -1, np.int64)
+            if m > 1:
+                fwd = np.flatnonzero((ks[1:] == ks[:-1] + 1) & (ks[:-1] % 2 == 0))
+                twin_sorted[fwd] = order[fwd + 1]
+                twin_sorted[fwd + 1] = order[fwd]
+            single = np.empty(m, bool)
             single[order] = single_sorted
-            rkey = b * n_points + a
-            pos = np.clip(np.searchsorted(ks, rkey), 0, max(len(ks) - 1, 0))
-            has = ks[pos] == rkey if len(ks) else np.zeros(0, bool)
-            twin = np.where(has, order[pos], -1)
+            twin = np.empty(m, np.int64)
+            twin[order] = twin_sorted
             hit = self.cache["pairs"] = (twin, single)
         return hit
 
