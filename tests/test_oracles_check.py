@@ -293,3 +293,23 @@ def test_exact_hull_of_a_rotated_grid_is_a_correct_hull_in_weak_mode():
     assert errors == []
     tris = qhull_triangles(p)
     assert [f for f in check(p, tris, epsilon=None, convexity="weak") if f.severity == "error"] == []
+
+
+@pytest.mark.parametrize("machine_eps", [np.finfo(np.float32).eps, np.finfo(np.float64).eps])
+def test_fat_hull_of_a_rotated_grid_is_quiet_though_the_exact_hull_is_finer(machine_eps):
+    """DESIGN §5: the exact hull of a rotated grid has many more vertices than the 8 corners of
+    a correct fat hull; two-sided containment with slack k·ε must accept the fat one."""
+    from qhlab.oracles import exact_hull
+
+    g = np.array(np.meshgrid(*[np.arange(10.0)] * 3)).reshape(3, -1).T
+    p = rotated_grid()
+    corners = [int(np.flatnonzero((g == c).all(1))[0]) for c in
+               [[x, y, z] for x in (0, 9) for y in (0, 9) for z in (0, 9)]]
+    quads = [np.array(corners)[f] for f in qhull_polygons(g[corners])]
+    assert len(quads) == 6 and len(exact_hull(p).vertex_ids) > 8
+    eps = 3 * np.abs(p).max(axis=0).sum() * machine_eps
+    assert [f for f in check(p, quads, epsilon=eps) if f.severity == "error"] == []
+    # and dropping one corner of the fat hull is still caught
+    rest = [c for c in corners if c != corners[0]]
+    broken = [np.array(rest)[f] for f in qhull_polygons(p[rest])]
+    assert "lost_vertex" in fired(check(p, broken, epsilon=eps))
