@@ -97,7 +97,7 @@ def check(points, faces=None, *, epsilon, hull=None, convexity: str = "strict", 
         return out
 
     n = len(p)
-    poly_findings, valid = check_polygons(polys_all, n)
+    poly_findings, valid = check_polygons(polys_all, n, p)
     if "polygon" in wanted:
         out += poly_findings
     polys = polys_all if valid.all() else polys_all.subset(valid)
@@ -114,7 +114,7 @@ def check(points, faces=None, *, epsilon, hull=None, convexity: str = "strict", 
     if "orientation" in wanted:
         out += check_orientation(p, polys, fp, eps)
     if "convexity" in wanted:
-        out += check_convexity(polys, fp, n, eps, convexity)
+        out += check_convexity(polys, fp, n, eps, convexity, k)
     if "planarity" in wanted:
         out += check_planarity(p, polys, fp, eps, k)
     if "containment" in wanted:
