@@ -127,8 +127,11 @@ class CampaignResult:
 def _case_dict(case: object, index: int) -> dict:
     g = lambda k, d=None: getattr(case, k, d) if not isinstance(case, dict) else case.get(k, d)
     points = np.asarray(g("points"), dtype=np.float64)
+    # ``n`` is the row count (what timings per point need); ``n_requested`` is the generator's
+    # size argument (what ``make_points`` needs), which structured families may not hit exactly.
     return {"case_index": index, "generator": str(g("generator", "unknown")),
-            "n": int(g("n", len(points)) or len(points)), "params": g("params", {}) or {},
+            "n": int(len(points)), "n_requested": int(g("n", len(points)) or len(points)),
+            "params": g("params", {}) or {},
             "transforms": list(g("transforms", []) or []), "case_seed": g("case_seed"),
             "points": points}
 
@@ -193,7 +196,7 @@ class _Campaign:
                 "transforms": case["transforms"], "strategy": cell.strategy,
                 "precision": cell.precision, "impl": cell.impl, "tolerance": cell.tolerance,
                 "campaign_seed": self.cfg.seed, "case_index": case["case_index"],
-                "n": case["n"], "oracle": sig.split("-", 1)[0], "role": "original"}
+                "n": case["n_requested"], "oracle": sig.split("-", 1)[0], "role": "original"}
         if self.cfg.checker != DEFAULT_CHECKER:
             meta["checker"] = self.cfg.checker
         return meta
@@ -253,7 +256,8 @@ class _Campaign:
         """The case source raised: one ``error`` finding per cell, generator ``case_source``."""
         from qhlab.harness.worker import _error
 
-        case = {"case_index": index, "generator": "case_source", "n": 0, "params": {},
+        case = {"case_index": index, "generator": "case_source", "n": 0, "n_requested": 0,
+                "params": {},
                 "transforms": [], "case_seed": None, "points": np.zeros((0, 3))}
         for cell in cells:
             result = _error(f"{self.cfg.case_source}({self.cfg.seed}, {index}) raised "

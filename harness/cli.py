@@ -141,6 +141,59 @@ def fuzz(
 
 
 @app.command()
+def compare(
+    seconds: float = typer.Option(60.0, help="Budget in seconds for drawing new cases."),
+    jobs: int = typer.Option(2, help="Worker processes."),
+    seed: int = typer.Option(1, help="Campaign seed (case i of seed K is the same anywhere)."),
+    out: Path = typer.Option(..., help="Run folder (compare.json, results.sqlite, report.html); "
+                             "rerunning with the same folder resumes it."),
+    strategy: List[str] = typer.Option([], help="Epsilon strategy to compare (repeat; default all)."),
+    precision: List[str] = typer.Option(["float32"], help="float32 and/or float64 (repeat)."),
+    tolerance: Optional[float] = typer.Option(None, help="Tolerance for absolute/margin."),
+    generator: List[str] = typer.Option([], help="Generator family (repeat; default all)."),
+    cases: Optional[int] = typer.Option(None, help="Stop after this many cases."),
+    timeout: float = typer.Option(20.0, help="Seconds per hull (with oracles and quality) before "
+                                  "it is a hang finding."),
+    shrink: bool = typer.Option(True, help="Minimize every new signature."),
+    shrink_seconds: float = typer.Option(10.0, help="Time bound for shrinking one signature."),
+    report: bool = typer.Option(True, help="Write OUT/report.html at the end."),
+) -> None:
+    """Run every case under every strategy × precision: failure rates (Wilson CI), quality, speed."""
+    from qhlab.harness.campaign import CampaignConfig
+    from qhlab.harness.compare import compare_cells, run_compare
+
+    _extend_path()
+    try:
+        cells = compare_cells(list(strategy) or _strategies()[0], list(precision), tolerance)
+        cfg = CampaignConfig(out=out, seed=seed, seconds=seconds, cases=cases, jobs=jobs,
+                             cells=cells, generators=list(generator) or None, timeout=timeout,
+                             shrink=shrink, shrink_seconds=shrink_seconds, report=report,
+                             sys_path=[os.getcwd()])
+        result, data = _run_with_progress(cfg, "compare", run=lambda c, on_progress: run_compare(c, on_progress))
+    except ValueError as e:
+        console.print(f"[red]error:[/red] {e}")
+        raise typer.Exit(2)
+    t = Table(title=f"qhlab compare → {out} ({data['cases']} cases per cell)")
+    for col in ("cell", "failed", "rate [95% CI]", "top oracles", "crash", "hang", "ms/case",
+                "µs/point", "containment ε (max)", "volume err (mean)"):
+        t.add_column(col)
+    for label, c in data["strategies"].items():
+        r = c["rates"]["any"]
+        top = sorted(((k, v) for k, v in c["failures"].items()), key=lambda kv: -kv[1])[:3]
+        q = c["quality"]
+        t.add_row(label, str(c["failed_cases"]),
+                  f"{r['rate']:.1%} [{r['lo']:.1%}, {r['hi']:.1%}]" if r else "-",
+                  ", ".join(f"{k} {v}" for k, v in top), str(c["crashes"]), str(c["hangs"]),
+                  f"{1e3 * c['seconds_per_case']:.2f}" if c["seconds_per_case"] else "-",
+                  f"{1e6 * c['seconds_per_point']:.3f}" if c["seconds_per_point"] else "-",
+                  f"{q['containment_eps']['max']:.3g}" if "containment_eps" in q else "-",
+                  f"{q['volume_rel_err']['mean']:.3g}" if "volume_rel_err" in q else "-")
+    console.print(t)
+    if result.report:
+        console.print(f"report: {result.report}")
+
+
+@app.command()
 def replay(
     corpus: List[Path] = typer.Argument(..., help="Corpus folders or entry .json files."),
     impl: Optional[str] = typer.Option(None, help="Replay against this hull instead of each entry's own."),
