@@ -136,6 +136,18 @@ def _case_dict(case: object, index: int) -> dict:
             "points": points}
 
 
+def reproduces(result: dict, oracle: str) -> bool:
+    """Does a worker result show an error-severity finding of ``oracle``?"""
+    return any(f["oracle"] == oracle and f["severity"] == "error" for f in result["findings"])
+
+
+def _of_oracle(result: dict, oracle: str) -> dict:
+    """The part of a result a corpus entry keeps: that oracle's error findings and the faces."""
+    return {"findings": [f for f in result["findings"]
+                         if f["oracle"] == oracle and f["severity"] == "error"],
+            "faces": result.get("faces")}
+
+
 def _cell_tag(cell: Cell) -> str:
     return hashlib.sha1(cell.key.encode()).hexdigest()[:8]
 
@@ -190,8 +202,9 @@ class _Campaign:
         return {"points": points, "cell": cell.to_dict(), "checker": self.cfg.checker,
                 "quality": self.cfg.quality}
 
-    def _entry_meta(self, sig: str, case: dict, cell: Cell, findings: list[dict]) -> dict:
-        meta = {"signature": sig, "findings": findings, "generator": case["generator"],
+    def _entry_meta(self, sig: str, case: dict, cell: Cell, failing: dict) -> dict:
+        meta = {"signature": sig, "findings": failing["findings"], "faces": failing.get("faces"),
+                "generator": case["generator"],
                 "params": case["params"], "seed": case["case_seed"],
                 "transforms": case["transforms"], "strategy": cell.strategy,
                 "precision": cell.precision, "impl": cell.impl, "tolerance": cell.tolerance,
@@ -214,7 +227,9 @@ class _Campaign:
         s = self.shrinks.pop(sig)
         job, meta = s["job"], s["meta"]
         if len(job.best) < len(job.original) or not np.array_equal(job.best, job.original):
+            best = s.get("best") or {}
             m = {**meta, "role": "minimized", "minimized_from": corpus.points_sha1(job.original),
+                 "findings": best.get("findings", meta["findings"]), "faces": best.get("faces"),
                  "shrink": {"trials": job.trials, "original_points": int(len(job.original)),
                             "points": int(len(job.best))}}
             corpus.write_entry(self.corpus_dir, job.best, m)
@@ -237,20 +252,20 @@ class _Campaign:
         rows = []
         for f in findings:
             sig = signature(f["oracle"], cell, case["generator"])
-            new = sig not in self.known
+            failure = f["severity"] == "error"  # warnings are recorded, never a signature
+            new = failure and sig not in self.known
             path = None
             if new:
                 self.known.add(sig)
                 self.stats["new"].append(sig)
             if new and len(case["points"]):  # (a case-source error has no points to keep)
-                same = [g for g in findings if g["oracle"] == f["oracle"]]
-                meta = self._entry_meta(sig, case, cell, same)
+                meta = self._entry_meta(sig, case, cell, _of_oracle(result, f["oracle"]))
                 path = str(corpus.write_entry(self.corpus_dir, case["points"], meta))
                 self._start_shrink(sig, case["points"], meta)
             rows.append({**f, "signature": sig, "new": new, "corpus_path": path})
         self.store.add_case(self.run_id, case["case_index"], cd, cell.to_dict(), result, rows)
         self.stats["tasks"] += 1
-        self.stats["findings"] += len(rows)
+        self.stats["findings"] += sum(r["severity"] == "error" for r in rows)
 
     def _source_error(self, index: int, cells: list[Cell], e: Exception) -> None:
         """The case source raised: one ``error`` finding per cell, generator ``case_source``."""
@@ -268,8 +283,10 @@ class _Campaign:
     def _handle_trial(self, sig: str, result: dict) -> None:
         s = self.shrinks[sig]
         s["outstanding"] = False
-        oracle = s["meta"]["oracle"]
-        s["job"].feed(any(f["oracle"] == oracle for f in result["findings"]))
+        reproduced = reproduces(result, s["meta"]["oracle"])
+        if reproduced:
+            s["best"] = _of_oracle(result, s["meta"]["oracle"])
+        s["job"].feed(reproduced)
         if s["job"].done:
             self._finish_shrink(sig)
 
@@ -359,21 +376,27 @@ def build_summary(out: Path, store: Store, cfg: CampaignConfig, new: list[str]) 
     q = store.query
     cases = q("SELECT COUNT(DISTINCT case_index) FROM cases")[0][0]
     tasks = q("SELECT COUNT(*) FROM cases")[0][0]
-    findings = q("SELECT COUNT(*) FROM findings")[0][0]
+    findings = q("SELECT COUNT(*) FROM findings WHERE severity='error'")[0][0]
+    warnings = q("SELECT COUNT(*) FROM findings WHERE severity!='error'")[0][0]
     seconds = q("SELECT COALESCE(SUM(seconds), 0) FROM runs")[0][0]
     by_sig = {}
-    for sig, oracle, n in q("SELECT signature, oracle, COUNT(*) FROM findings GROUP BY signature"):
+    for sig, oracle, n in q("SELECT signature, oracle, COUNT(*) FROM findings"
+                            " WHERE severity='error' GROUP BY signature"):
         entries = sorted(str(p) for p in (out / "corpus" / sig).glob("*.json"))
         by_sig[sig] = {"count": n, "oracle": oracle, "new": sig in new, "corpus": entries}
-    by_oracle = dict(q("SELECT oracle, COUNT(*) FROM findings GROUP BY oracle"))
+    by_oracle = dict(q("SELECT oracle, COUNT(*) FROM findings WHERE severity='error' GROUP BY oracle"))
+    warn_oracle = dict(q("SELECT oracle, COUNT(*) FROM findings WHERE severity!='error'"
+                         " GROUP BY oracle"))
+    failed = q("SELECT COUNT(DISTINCT case_index) FROM cases WHERE n_findings > 0")[0][0]
     by_gen = {g: {"tasks": n, "findings": 0, "seconds": s}
               for g, n, s in q("SELECT generator, COUNT(*), SUM(seconds) FROM cases GROUP BY generator")}
-    for g, n in q("SELECT generator, COUNT(*) FROM findings GROUP BY generator"):
+    for g, n in q("SELECT generator, COUNT(*) FROM findings WHERE severity='error' GROUP BY generator"):
         by_gen.setdefault(g, {"tasks": 0, "seconds": 0.0})["findings"] = n
     impls = list(dict.fromkeys(c.impl for c in cfg.cells))
     return {"cases": cases, "findings": findings, "signatures": len(by_sig), "seconds": seconds,
             "impl": impls[0] if len(impls) == 1 else impls, "seed": cfg.seed, "kind": cfg.kind,
-            "tasks": tasks, "cells": [c.to_dict() for c in cfg.cells],
+            "tasks": tasks, "failed_cases": failed, "warnings": warnings,
+            "warnings_by_oracle": warn_oracle, "cells": [c.to_dict() for c in cfg.cells],
             "strategies": list(dict.fromkeys(c.strategy for c in cfg.cells)),
             "precisions": list(dict.fromkeys(c.precision for c in cfg.cells)),
             "generators": cfg.generators, "new_signatures": list(new),

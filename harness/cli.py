@@ -225,7 +225,7 @@ def replay(
     failing = sum(o.still_failing for o in outcomes)
     console.print(f"{failing} still failing, {len(outcomes) - failing} fixed")
     for o in outcomes:
-        for f in o.findings[:3]:
+        for f in o.errors[:3]:
             console.print(f"  {o.path.name}: {f['oracle']}: {f['message']}", markup=False)
     raise typer.Exit(1 if failing else 0)
 
@@ -260,7 +260,8 @@ def minimize(
         cell = entry_cell(meta, impl, strategy, precision)
         checker = meta.get("checker")
         first = replay_points(points, cell, timeout=timeout, checker=checker or "qhlab.oracles:check")
-        oracles = [f["oracle"] for f in first["findings"]]
+        errors = [f for f in first["findings"] if f["severity"] == "error"]
+        oracles = [f["oracle"] for f in errors]
         target = oracle or (meta.get("oracle") if meta.get("oracle") in oracles else None) or \
             (oracles[0] if oracles else None)
         if target is None or target not in oracles:
@@ -275,8 +276,8 @@ def minimize(
     sig = signature(target, cell, gen)
     dest = out or (case.parent.parent if case.suffix == ".json" else Path("corpus"))
     orig_meta = {**meta, "signature": sig, "impl": cell.impl, "strategy": cell.strategy,
-                 "precision": cell.precision, "oracle": target, "findings":
-                 [f for f in first["findings"] if f["oracle"] == target], "role": "original"}
+                 "precision": cell.precision, "oracle": target, "faces": first.get("faces"),
+                 "findings": [f for f in errors if f["oracle"] == target], "role": "original"}
     corpus_mod.write_entry(dest, points, orig_meta)
     js = corpus_mod.write_entry(dest, best, {**orig_meta, "role": "minimized",
                                              "minimized_from": corpus_mod.points_sha1(points),

@@ -7,7 +7,8 @@ counts and failure rates are comparable.
 
 Per cell (``compare.json`` = ``{"strategies": {label: CELL}, ...}``, label = strategy, or
 ``strategy/precision`` when several precisions are compared; see ``cell_labels``):
-- ``cases``, ``failed_cases`` (any finding), ``failures`` {oracle: cases where it fired},
+- ``cases``, ``failed_cases`` (any error finding), ``failures`` {oracle: cases where it fired
+  with severity error}, ``warnings`` {oracle: cases with a warning of it},
   ``rates`` {oracle and "any": {"rate", "lo", "hi"}} with 95 % Wilson intervals (Wilson, JASA
   22(158), 1927; via ``scipy.stats.binomtest(...).proportion_ci(method="wilson")``);
 - ``crashes``, ``hangs``, ``errors``, ``degenerate``, ``failed_status`` (hull said "failed");
@@ -67,8 +68,11 @@ def build_compare(out: str | Path, cells: list[Cell]) -> dict:
                           " n_findings, quality FROM cases WHERE impl=? AND strategy=? AND"
                           " precision=?", (c.impl, c.strategy, c.precision)).fetchall()
         found = db.execute("SELECT oracle, COUNT(DISTINCT case_index) FROM findings WHERE impl=?"
-                           " AND strategy=? AND precision=? GROUP BY oracle",
+                           " AND strategy=? AND precision=? AND severity='error' GROUP BY oracle",
                            (c.impl, c.strategy, c.precision)).fetchall()
+        warned = db.execute("SELECT oracle, COUNT(DISTINCT case_index) FROM findings WHERE impl=?"
+                            " AND strategy=? AND precision=? AND severity!='error' GROUP BY oracle",
+                            (c.impl, c.strategy, c.precision)).fetchall()
         n = len(rows)
         failed = sum(r[7] > 0 for r in rows)
         failures = dict(found)
@@ -84,7 +88,7 @@ def build_compare(out: str | Path, cells: list[Cell]) -> dict:
         label = labels[c.key]
         result["strategies"][label] = {
             "impl": c.impl, "strategy": c.strategy, "precision": c.precision, "cases": n, "failed_cases": failed,
-            "failures": failures,
+            "failures": failures, "warnings": dict(warned),
             "rates": {"any": wilson(failed, n), **{o: wilson(k, n) for o, k in failures.items()}},
             "crashes": failures.get("crash", 0), "hangs": failures.get("hang", 0),
             "errors": failures.get("error", 0),

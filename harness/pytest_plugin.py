@@ -1,6 +1,6 @@
 """pytest plugin: ``pytest --qhlab-corpus DIR`` makes every corpus entry under DIR a test.
 
-A test passes when its entry replays clean (no finding) under its recorded cell, or under
+A test passes when its entry replays clean (no error-severity finding) under its recorded cell, or under
 ``--qhlab-impl`` if given. Entries run in an isolated worker, so a crashing entry fails its test
 instead of killing pytest. Import-light on purpose: this module is loaded by every pytest run of
 anyone who installed qhlab, so it imports only pytest and the standard library at top level.
@@ -35,8 +35,9 @@ class CorpusItem(pytest.Item):
         cell = entry_cell(meta, self.config.getoption("qhlab_impl"))
         result = replay_points(points, cell, timeout=self.config.getoption("qhlab_timeout"),
                                checker=meta.get("checker") or "qhlab.oracles:check")
-        if result["findings"]:
-            raise CorpusFailure(self.entry, cell.key, result["findings"])
+        errors = [f for f in result["findings"] if f.get("severity", "error") == "error"]
+        if errors:
+            raise CorpusFailure(self.entry, cell.key, errors)
 
     def repr_failure(self, excinfo):
         if isinstance(excinfo.value, CorpusFailure):

@@ -1,6 +1,6 @@
 """Replay corpus entries: re-run each under its cell (or an override) in isolated workers.
 
-An entry *still fails* when its run yields any finding (an oracle, or crash/hang/error): for our
+An entry *still fails* when its run yields any error-severity finding (an oracle, or crash/hang/error): for our
 own findings that is the bug not fixed yet (or a new one on the same input); for the seeded
 public inputs, which broke other libraries, any finding is a failure of ours. *Fixed* means the
 hull passed every oracle.
@@ -29,12 +29,17 @@ class ReplayOutcome:
     findings: list = field(default_factory=list)
 
     @property
+    def errors(self) -> list[dict]:
+        """Error-severity findings (warnings are quality notes, never a failure)."""
+        return [f for f in self.findings if f.get("severity", "error") == "error"]
+
+    @property
     def still_failing(self) -> bool:
-        return bool(self.findings)
+        return bool(self.errors)
 
     @property
     def oracles(self) -> list[str]:
-        return sorted({f["oracle"] for f in self.findings})
+        return sorted({f["oracle"] for f in self.errors})
 
 
 def entry_cell(meta: dict, impl: str | None = None, strategy: str | None = None,

@@ -143,5 +143,6 @@ def minimize_isolated(points: np.ndarray, cell: object, oracle: str, *, seconds:
             results = []
             while not results:
                 results = pool.poll(0.5)
-            job.feed(any(f["oracle"] == oracle for f in results[0][1]["findings"]))
+            job.feed(any(f["oracle"] == oracle and f["severity"] == "error"
+                         for f in results[0][1]["findings"]))
     return job.best, job.trials

@@ -63,7 +63,8 @@ class Store:
             (run_id, case_index, case["generator"], case["n"], _dumps(case["params"]),
              _dumps(case["transforms"]), cell["impl"], cell["strategy"], cell["precision"],
              result["status"], result["dimension"], result["seconds"], result["n_vertices"],
-             result["n_faces"], result["epsilon"], len(findings),
+             result["n_faces"], result["epsilon"],
+             sum(f["severity"] == "error" for f in findings),  # a case fails when > 0
              None if result.get("quality") is None else _dumps(result["quality"])))
         case_id = cur.lastrowid
         self.db.executemany(

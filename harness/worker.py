@@ -4,7 +4,9 @@ A worker is a long-lived process (see ``pool.py``) that loops on ``conn.recv()``
 ``(task_id, payload)``; the reply is ``(task_id, result)``. ``run_task`` is also usable in-process
 (e.g. by tests), but only a worker makes a segfault or an endless loop survivable.
 
-A result dict always holds ``status`` (the hull's status, or ``error``), ``dimension``,
+Severity (``qhlab.oracles.findings``): ``error`` findings are failures; ``warning`` findings are
+quality notes that a correct hull may have — recorded, never a signature. A result dict with an
+error finding also holds ``faces`` (the failing hull's polygons). A result dict always holds ``status`` (the hull's status, or ``error``), ``dimension``,
 ``seconds`` (build time only), ``n_vertices``, ``n_faces``, ``epsilon`` (thickness the oracles
 used), ``findings`` (list of {oracle, severity, message, measure, elements}) and ``quality``
 (dict or None). An exception raised by the adapter becomes one ``error`` finding; one raised by
@@ -115,6 +117,9 @@ def run_task(payload: dict) -> dict:
         tb = traceback.format_exception_only(type(e), e)[-1].strip()
         result["findings"] = [{"oracle": "error", "severity": "error",
                                "message": f"checker raised {tb}", "measure": None, "elements": []}]
+    if any(f["severity"] == "error" for f in result["findings"]):
+        # the failing hull itself, for corpus sidecars and reports (indices into ``points``)
+        result["faces"] = [f.tolist() for f in faces]
     if payload.get("quality"):
         result["quality"] = _quality(points, faces, eps, r)
     return result

@@ -149,3 +149,21 @@ def test_sigterm_stops_cleanly_with_summary_and_resumes(tmp_path):
     stdout, _ = proc.communicate(timeout=30)
     s = json.loads((out / "summary.json").read_text())
     assert s["interrupted"] and 3 <= s["cases"] < 200 and "resume" in stdout
+
+
+def test_warnings_are_recorded_but_never_signatures(tmp_path):
+    out = tmp_path / "run"
+    r = run_campaign(cfg(out, "good", cases=5, checker="tests.fixtures.standins:check_with_warning"))
+    s = r.summary
+    assert s["findings"] == 0 and s["signatures"] == 0 and s["warnings"] == 5
+    assert not (out / "corpus").exists() or not list((out / "corpus").rglob("*.json"))
+    assert rows(out, "SELECT MAX(n_findings) FROM cases") == [(0,)]
+
+
+def test_corpus_entry_keeps_failing_faces_and_minimized_messages(tmp_path):
+    out = tmp_path / "run"
+    run_campaign(cfg(out, "drops_far_point", cases=1, case_source="tests.fixtures.standins:big_case"))
+    metas = {m["role"]: m for m in (json.loads(p.read_text()) for p in (out / "corpus").rglob("*.json"))}
+    for m in metas.values():
+        assert m["faces"] and all(max(f) < m["n_points"] for f in m["faces"])
+    assert metas["minimized"]["findings"] != metas["original"]["findings"]  # its own message
