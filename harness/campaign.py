@@ -33,7 +33,7 @@ import numpy as np
 
 from qhlab.harness import atomic, corpus
 from qhlab.harness.cells import HARNESS_ORACLES, Cell, signature
-from qhlab.harness.pool import WorkerPool
+from qhlab.harness.executors import make_pool
 from qhlab.harness.shrink import ShrinkJob
 from qhlab.harness.store import Store
 from qhlab.harness.worker import DEFAULT_CHECKER, load_function
@@ -83,6 +83,8 @@ class CampaignConfig:
     known: list[Path] = field(default_factory=list)  # corpora whose signatures are not new
     report: bool = True
     sys_path: list[str] = field(default_factory=list)
+    executor: str = "local"            # local | dask (see executors.py)
+    scheduler: str | None = None       # dask scheduler address; None: a LocalCluster
 
     def validate(self) -> None:
         if not self.cells:
@@ -98,6 +100,12 @@ class CampaignConfig:
             raise ValueError(f"--jobs must be >= 1, got {self.jobs}")
         if not self.timeout > 0:
             raise ValueError(f"--timeout must be > 0, got {self.timeout}")
+        from qhlab.harness.executors import EXECUTORS
+
+        if self.executor not in EXECUTORS:
+            raise ValueError(f"--executor {self.executor!r}: expected one of {', '.join(EXECUTORS)}")
+        if self.scheduler and self.executor != "dask":
+            raise ValueError("--scheduler needs --executor dask")
         for c in self.cells:
             check_cell(c)
         for spec in (self.case_source, self.checker):
@@ -308,7 +316,7 @@ class _Campaign:
         cases_open: dict[int, int] = {}   # case_index -> tasks in flight or queued
         next_index = 0
         in_flight: dict[tuple, tuple] = {}
-        pool = WorkerPool(cfg.jobs, cfg.timeout, list(cfg.sys_path))
+        pool = make_pool(cfg.executor, cfg.jobs, cfg.timeout, list(cfg.sys_path), cfg.scheduler)
         try:
             while True:
                 drawing = (time.monotonic() < deadline and

@@ -116,6 +116,11 @@ def fuzz(
     case_source: str = typer.Option("qhlab.generators.cases:draw_case",
                                     help="MODULE:FUNCTION(seed, index, families) -> case."),
     checker: str = typer.Option("qhlab.oracles:check", help="MODULE:FUNCTION judging a hull."),
+    executor: str = typer.Option("local", help="Where hulls run: local (worker processes here) "
+                                 "or dask (a distributed cluster; see --scheduler)."),
+    scheduler: Optional[str] = typer.Option(None, help="Dask scheduler address (tcp://host:8786); "
+                                            "without one, --executor dask starts a LocalCluster "
+                                            "of --jobs workers."),
     report: bool = typer.Option(True, help="Write OUT/report.html at the end."),
 ) -> None:
     """Run a fuzz campaign: draw cases, build hulls in isolated workers, judge, shrink, store."""
@@ -128,7 +133,7 @@ def fuzz(
                              generators=list(generator) or None, timeout=timeout, shrink=shrink,
                              shrink_seconds=shrink_seconds, case_source=case_source,
                              checker=checker, known=list(known), report=report,
-                             sys_path=[os.getcwd()])
+                             sys_path=[os.getcwd()], executor=executor, scheduler=scheduler)
         result = _run_with_progress(cfg, "fuzz")
     except ValueError as e:
         console.print(f"[red]error:[/red] {e}")
@@ -156,6 +161,11 @@ def compare(
                                   "it is a hang finding."),
     shrink: bool = typer.Option(True, help="Minimize every new signature."),
     shrink_seconds: float = typer.Option(10.0, help="Time bound for shrinking one signature."),
+    executor: str = typer.Option("local", help="Where hulls run: local (worker processes here) "
+                                 "or dask (a distributed cluster; see --scheduler)."),
+    scheduler: Optional[str] = typer.Option(None, help="Dask scheduler address (tcp://host:8786); "
+                                            "without one, --executor dask starts a LocalCluster "
+                                            "of --jobs workers."),
     report: bool = typer.Option(True, help="Write OUT/report.html at the end."),
 ) -> None:
     """Run every case under every strategy × precision: failure rates (Wilson CI), quality, speed."""
@@ -168,7 +178,7 @@ def compare(
         cfg = CampaignConfig(out=out, seed=seed, seconds=seconds, cases=cases, jobs=jobs,
                              cells=cells, generators=list(generator) or None, timeout=timeout,
                              shrink=shrink, shrink_seconds=shrink_seconds, report=report,
-                             sys_path=[os.getcwd()])
+                             sys_path=[os.getcwd()], executor=executor, scheduler=scheduler)
         result, data = _run_with_progress(cfg, "compare", run=lambda c, on_progress: run_compare(c, on_progress))
     except ValueError as e:
         console.print(f"[red]error:[/red] {e}")

@@ -135,6 +135,13 @@ def test_case_source_error_is_a_finding_and_campaign_goes_on(tmp_path):
     assert idx == 3 and oracle == "error" and "planted generator bug" in msg
 
 
+def recorded_cases(out) -> int:
+    try:
+        return rows(out, "SELECT COUNT(*) FROM cases")[0][0]
+    except sqlite3.OperationalError:  # the campaign has not created its tables yet
+        return 0
+
+
 def test_sigterm_stops_cleanly_with_summary_and_resumes(tmp_path):
     out = tmp_path / "run"
     args = [*QHLAB, "fuzz", "--seconds", "120", "--cases", "200", "--jobs", "1", "--seed", "2",
@@ -142,7 +149,7 @@ def test_sigterm_stops_cleanly_with_summary_and_resumes(tmp_path):
             "--out", str(out), *STANDIN]
     proc = subprocess.Popen(args, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     t0 = time.monotonic()
-    while not (out / "results.sqlite").exists() or rows(out, "SELECT COUNT(*) FROM cases")[0][0] < 3:
+    while recorded_cases(out) < 3:
         assert time.monotonic() - t0 < 60 and proc.poll() is None
         time.sleep(0.05)
     proc.terminate()
