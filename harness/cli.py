@@ -368,6 +368,21 @@ def list_(what: str = typer.Argument(..., help="generators, strategies, impls or
         raise typer.Exit(2)
 
 
+@app.command()
+def keep(entries: List[Path] = typer.Argument(..., help="Corpus entries or folders (e.g. "
+                                             "runs/latest/corpus/<signature>)."),
+         corpus: Path = typer.Option(Path("corpus"), help="Corpus to copy them into.")) -> None:
+    """Keep findings as regression cases: copy entries (and their originals) into a corpus."""
+    from qhlab.harness.corpus import keep as keep_entries
+
+    try:
+        for p in keep_entries(list(entries), corpus):
+            console.print(str(p))
+    except ValueError as e:
+        console.print(f"[red]error:[/red] {e}")
+        raise typer.Exit(2)
+
+
 @app.command("import-corpus")
 def import_corpus(src: Path = typer.Argument(..., help="Folder of public failure JSON files."),
                   out: Path = typer.Option(Path("corpus"), help="Corpus folder to write.")) -> None:

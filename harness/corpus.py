@@ -161,3 +161,21 @@ def import_public(src: str | Path, corpus_dir: str | Path, *, strategy: str = "t
                      "minimized_from": None, "public_file": f.name})
         out.append(write_entry(corpus_dir, points, meta))
     return out
+
+
+def keep(entries: list[str | Path], dest: str | Path) -> list[Path]:
+    """Copy corpus entries (with the originals they were minimized from) into ``dest``.
+
+    Points and sidecars are rewritten through ``write_entry`` so each ``replay`` command names
+    the new place (e.g. the repository's ``corpus/``, replayable on a fresh checkout).
+    """
+    out = []
+    for e in entries:
+        for js in list_entries(e):
+            points, meta = load_entry(js)
+            src = meta.get("minimized_from")
+            if src and (js.parent / f"{src}.json").exists():
+                p0, m0 = load_entry(js.parent / f"{src}.json")
+                write_entry(dest, p0, {k: v for k, v in m0.items() if k != "replay"})
+            out.append(write_entry(dest, points, {k: v for k, v in meta.items() if k != "replay"}))
+    return out

@@ -53,3 +53,17 @@ def test_import_public_keeps_provenance_verbatim(tmp_path):
         if k != "points":
             assert meta[k] == v
     assert meta["signature"] == "public-tetra_centroid" and meta["findings"] == []
+
+
+def test_keep_copies_entry_and_original_with_new_replay_path(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    a = np.random.default_rng(2).random((9, 3))
+    corpus.write_entry("runs/x/corpus", a, {"signature": "s", "role": "original"})
+    m = corpus.write_entry("runs/x/corpus", a[:3], {"signature": "s", "role": "minimized",
+                                                   "minimized_from": corpus.points_sha1(a)})
+    [kept] = corpus.keep([m], "corpus")
+    assert kept == Path("corpus/s") / m.name
+    meta = corpus.load_entry(kept)[1]
+    assert meta["replay"] == f".venv/bin/qhlab replay corpus/s/{m.name}"
+    assert (Path("corpus/s") / f"{corpus.points_sha1(a)}.npy").exists()
+    assert corpus.list_entries("corpus") == [kept]
