@@ -42,8 +42,11 @@ class Adapter:
     build: Callable[[np.ndarray], HullResult]
     strategy: str = "-"
     precision: str = "-"
-    tolerance: float | None = None   # the library's own merge/joggle radius, input units; None: none
+    tolerance: float | None = None   # fixed merge/joggle radius from options, input units; None: none
     description: str = ""
+    # Whether the library itself classifies degenerate input (status "degenerate" + dimension).
+    # When False the degenerate_status oracle has nothing to hold it to (it never said).
+    detects_degenerate: bool = True
 
     @property
     def convexity(self) -> str:
@@ -131,15 +134,51 @@ def _qhlab(strategy: str, precision: str, tolerance: float | None, **kw) -> Adap
 _QHULL_DEGENERATE = ("QH6154", "QH6214")
 
 
-def _qhull_tolerance(options: str) -> float | None:
-    """The merge radius in a ``C-x``/``Cx`` option, else None (QJ joggle is relative, not stated)."""
+DBL_EPS = float(np.finfo(np.float64).eps)
+QH_JOGGLE_DEFAULT = 30000.0  # qh_JOGGLEdefault, libqhull_r/user_r.h: joggle = this × DISTround
+
+
+def qhull_distround(points: np.ndarray) -> float:
+    """Qhull's DISTround for 3-D input (geom2_r.c qh_distround): ε·(3·min(√3·M, S)·1.01 + M),
+    with M = max|coord| and S = Σ_axis max|coord| (DESIGN §4)."""
+    a = np.abs(points).max(axis=0) if len(points) else np.zeros(3)
+    m, sabs = float(a.max()), float(a.sum())
+    return DBL_EPS * (3 * min(np.sqrt(3) * m, sabs) * 1.01 + m)
+
+
+def _qhull_option_value(options: str, letter: str) -> float | None:
+    """Value of the last ``<letter><number>`` option, e.g. ``C-1e-6`` → 1e-6, ``QJ1e-9`` → 1e-9."""
+    val = None
     for tok in options.split():
-        if tok[:1] == "C" and len(tok) > 1:
+        if tok.startswith(letter) and len(tok) > len(letter):
             try:
-                return abs(float(tok[1:]))
+                val = abs(float(tok[len(letter):]))
             except ValueError:
                 pass
-    return None
+    return val
+
+
+def _qhull_tolerance(options: str) -> float | None:
+    """A fixed radius stated in the options (``C-x``/``Cx`` merge, ``QJx`` joggle), else None."""
+    return _qhull_option_value(options, "C") or _qhull_option_value(options, "QJ")
+
+
+def qhull_epsilon(points: np.ndarray, options: str) -> float:
+    """How far Qhull's output may be from the exact hull of the input, in input units.
+
+    - default (pre-merge ``C-0``): 2·DISTround, Qhull's premerge centrum radius (the lab's
+      ``qhull`` strategy at float64);
+    - ``C-x``/``Cx``: max(x, 2·DISTround);
+    - ``QJ``: √3·joggle with joggle = qh_JOGGLEdefault·DISTround, the first attempt's bound (Qhull
+      multiplies it by 10 on each retry after a precision error; those retries are not visible
+      through scipy); ``QJx``: √3·x.
+    """
+    dr = qhull_distround(points)
+    if any(t.startswith("QJ") for t in options.split()):
+        x = _qhull_option_value(options, "QJ")
+        return float(np.sqrt(3) * (x if x is not None else QH_JOGGLE_DEFAULT * dr))
+    c = _qhull_option_value(options, "C")
+    return float(max(c or 0.0, 2 * dr))
 
 
 def _qhull(options: str | None) -> Adapter:
@@ -156,12 +195,12 @@ def _qhull(options: str | None) -> Adapter:
             msg = str(e).strip()
             code = msg.split()[0] if msg else ""
             if code in _QHULL_DEGENERATE:
-                return HullResult("degenerate", [], float("nan"), affine_dimension(p),
+                return HullResult("degenerate", [], qhull_epsilon(p, opts), affine_dimension(p),
                                   msg.splitlines()[0], None, {"qhull_error": code})
             raise
         tris = orient_triangles(p, h.simplices, h.equations[:, :3])
         faces = [t for t in tris]
-        return HullResult("ok", faces, float("nan"), 3, "", h,
+        return HullResult("ok", faces, qhull_epsilon(p, opts), 3, "", h,
                           {"n_vertices": int(len(h.vertices)), "n_faces": len(faces),
                            "volume": float(h.volume), "options": opts})
 
@@ -197,6 +236,15 @@ def map_to_inputs(points: np.ndarray, verts: np.ndarray) -> tuple[np.ndarray, np
     return idx.astype(np.int32), dist
 
 
+def manifold_epsilon(points: np.ndarray) -> float:
+    """manifold3d's own plane thickness for double input: 1e-7·max|coord| (DESIGN §4 ``scaled``).
+
+    From manifold3d's quickhull.cpp (derived from akuukka/quickhull): ``defaultEps() = 1e-7`` and
+    ``m_epsilon = epsilon * scale`` with ``scale`` the largest |coordinate| of the six extreme points.
+    """
+    return 1e-7 * float(np.abs(points).max()) if len(points) else 0.0
+
+
 def _manifold() -> Adapter:
     import manifold3d
 
@@ -217,12 +265,14 @@ def _manifold() -> Adapter:
         msg = f"{off} output vertices are not input points (nearest used)" if off else ""
         if not faces:
             # manifold3d returns an empty mesh rather than saying why; it promises no dimension.
-            return HullResult("degenerate", [], float("nan"), affine_dimension(p),
+            return HullResult("degenerate", [], manifold_epsilon(p), affine_dimension(p),
                               "manifold3d returned an empty mesh", None, stats)
-        return HullResult("ok", faces, float("nan"), 3, msg, None, stats)
+        return HullResult("ok", faces, manifold_epsilon(p), 3, msg, None, stats)
 
     # vertices_are_inputs: hull_points selects input points; map_to_inputs records any that are not.
-    return Adapter("manifold3d", True, True, build, description=IMPLS["manifold3d"])
+    # manifold3d never says "degenerate": flat input comes back as a zero-volume closed mesh.
+    return Adapter("manifold3d", True, True, build, description=IMPLS["manifold3d"],
+                   detects_degenerate=False)
 
 
 # --- cgal (the exact reference) -----------------------------------------------------------------
@@ -275,7 +325,8 @@ def _user(spec: str) -> Adapter:
         return HullResult("ok", faces, float("nan"))
 
     # A user function may return triangles or polygons: judge it in the weaker (triangulated) mode.
-    return Adapter(spec, True, True, build, description=IMPLS["user:MODULE:FUNCTION"])
+    return Adapter(spec, True, True, build, description=IMPLS["user:MODULE:FUNCTION"],
+                   detects_degenerate=False)
 
 
 def get_adapter(name: str, *, strategy: str = "talk", precision: str = "float32",
@@ -284,7 +335,9 @@ def get_adapter(name: str, *, strategy: str = "talk", precision: str = "float32"
 
     ``options``: for ``qhlab``, extra ``quickhull`` keyword arguments (dict); for ``qhull``, Qhull
     option text (a string, or ``{"qhull_options": "..."}``), also writable as ``qhull:OPTIONS``.
-    ``strategy``/``precision``/``tolerance`` apply to ``qhlab`` only; peers have no fat planes.
+    ``strategy``/``precision``/``tolerance`` apply to ``qhlab`` only. A peer's ``HullResult.epsilon``
+    is its own documented tolerance for that input (NaN when it has none): judge it with
+    ``max(talk at float64, epsilon)`` so it is not flagged inside what it promised.
     """
     if name == "qhlab":
         if options is not None and not isinstance(options, dict):

@@ -257,3 +257,38 @@ def test_user_adapter_calls_the_function(tmp_path, monkeypatch):
     r = a.build(_cube_cloud())
     assert r.status == "ok" and len(r.faces) == 12 and a.convexity == "weak"
     assert all(f.dtype == np.int32 for f in r.faces)
+
+
+def test_peers_state_their_own_tolerance():
+    from qhlab.harness.adapters import qhull_distround
+
+    p = _cube_cloud() * 1000.0
+    dr = qhull_distround(p)
+    # DISTround for M = 2000, S = 6000: eps·(3·min(√3·2000, 6000)·1.01 + 2000)
+    assert dr == pytest.approx(np.finfo(float).eps * (3 * np.sqrt(3) * 2000 * 1.01 + 2000))
+    assert get_adapter("qhull").build(p).epsilon == pytest.approx(2 * dr)
+    assert get_adapter("qhull:C-1e-3").build(p).epsilon == pytest.approx(1e-3)
+    assert get_adapter("qhull:QJ").build(p).epsilon == pytest.approx(np.sqrt(3) * 30000 * dr)
+    assert get_adapter("qhull:QJ1e-6").build(p).epsilon == pytest.approx(np.sqrt(3) * 1e-6)
+    assert get_adapter("manifold3d").build(p).epsilon == pytest.approx(1e-7 * 2000)
+
+
+def test_joggled_coplanar_vertices_stay_within_the_stated_joggle():
+    # QJ makes coplanar grid points (face centres, edge midpoints) hull vertices; each must lie
+    # within the stated epsilon of the true cube boundary; the centre (1,1,1) never may.
+    g = np.arange(3.0)
+    grid = np.array(np.meshgrid(g, g, g)).reshape(3, -1).T
+    r = get_adapter("qhull:QJ").build(grid)
+    used = np.array(sorted({v for f in r.faces for v in f.tolist()}))
+    assert len(used) > 8                        # joggle keeps non-extreme points: documented
+    dist_to_boundary = np.minimum(grid[used], 2 - grid[used]).min(axis=1)
+    assert dist_to_boundary.max() <= r.epsilon
+
+
+def test_which_libraries_classify_degenerate_input():
+    assert get_adapter("qhull").detects_degenerate
+    assert get_adapter("cgal").detects_degenerate
+    assert not get_adapter("manifold3d").detects_degenerate
+    flat = np.c_[np.random.default_rng(5).uniform(size=(20, 2)), np.zeros(20)]
+    r = get_adapter("manifold3d").build(flat)      # a zero-volume closed mesh, called ok
+    assert r.status == "ok" and r.faces
