@@ -281,23 +281,30 @@ def _cgal() -> Adapter:
     def build(points: np.ndarray) -> HullResult:
         p = _as_points(points)
         # Imported lazily: the reference extension is optional and slow to build.
-        from qhlab.oracles.reference import reference_faces
+        from qhlab.oracles import reference
 
+        if hasattr(reference, "exact_hull"):
+            # The exact path: dimension decided with exact predicates (CGAL's own collinear branch
+            # keeps wrong endpoints, DESIGN §5, so the reference decides dimension < 3 itself).
+            h = reference.exact_hull(p)
+            if h.dimension < 3:
+                return HullResult("degenerate", [], 0.0, int(h.dimension),
+                                  f"exact dimension {h.dimension}", None, {})
+            faces = [np.asarray(f, np.int32) for f in h.faces]
+            return HullResult("ok", faces, 0.0, 3, "", None, {"n_faces": len(faces)})
+        # Only reference_faces(points) -> polygons ([] when flat): dimension is a float estimate.
         if len(p) < 4:
             return HullResult("degenerate", [], 0.0, affine_dimension(p),
                               f"{len(p)} points have no 3-D hull", None, {})
-        # Dimension < 3 is the reference's to decide exactly (CGAL's own collinear branch keeps
-        # wrong endpoints, DESIGN §5, so reference_faces reports it); a ValueError that says
-        # "degenerate"/"dimension" becomes status degenerate, with a float estimate of the dimension.
         try:
-            faces = [np.asarray(f, np.int32) for f in reference_faces(p)]
+            faces = [np.asarray(f, np.int32) for f in reference.reference_faces(p)]
         except ValueError as e:
             if "degenerate" in str(e).lower() or "dimension" in str(e).lower():
                 return HullResult("degenerate", [], 0.0, affine_dimension(p), str(e), None, {})
             raise
         if not faces:
             return HullResult("degenerate", [], 0.0, affine_dimension(p),
-                              "reference returned no faces", None, {})
+                              "reference returned no faces (input is flat)", None, {})
         return HullResult("ok", faces, 0.0, 3, "", None, {"n_faces": len(faces)})
 
     return Adapter("cgal", False, True, build, tolerance=0.0, description=IMPLS["cgal"])

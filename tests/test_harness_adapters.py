@@ -5,6 +5,7 @@ import importlib
 import itertools
 import sys
 import types
+from dataclasses import dataclass
 
 import numpy as np
 import pytest
@@ -188,22 +189,30 @@ def test_bad_points_are_value_errors():
             a.build(np.array([[0, 0, np.nan]] * 4))
 
 
-def _fake_reference(monkeypatch, fn):
+def _fake_reference(monkeypatch, **fns):
+    import qhlab.oracles
+
     mod = types.ModuleType("qhlab.oracles.reference")
-    mod.reference_faces = fn
+    for k, v in fns.items():
+        setattr(mod, k, v)
     monkeypatch.setitem(sys.modules, "qhlab.oracles.reference", mod)
+    monkeypatch.setattr(qhlab.oracles, "reference", mod, raising=False)
 
 
-def test_cgal_adapter_maps_reference_results(monkeypatch):
+def _qhull_polys(points):
     from scipy.spatial import ConvexHull
 
+    h = ConvexHull(points)
+    return list(orient_triangles(points, h.simplices, h.equations[:, :3]))
+
+
+def test_cgal_adapter_maps_reference_faces(monkeypatch):
     def fake(points):
         if np.ptp(points[:, 2]) == 0:
-            raise ValueError("degenerate input: dimension 2")
-        h = ConvexHull(points)
-        return orient_triangles(points, h.simplices, h.equations[:, :3])
+            return []                                   # the reference's answer for flat input
+        return _qhull_polys(points)
 
-    _fake_reference(monkeypatch, fake)
+    _fake_reference(monkeypatch, reference_faces=fake)
     a = get_adapter("cgal")
     assert not a.triangulated and a.convexity == "strict" and a.tolerance == 0.0
     r = a.build(_cube_cloud())
@@ -212,6 +221,23 @@ def test_cgal_adapter_maps_reference_results(monkeypatch):
     r = a.build(flat)
     assert r.status == "degenerate" and r.dimension == 2
     assert a.build(CUBE[:2]).status == "degenerate"
+
+
+def test_cgal_adapter_uses_the_exact_dimension(monkeypatch):
+    @dataclass
+    class Exact:
+        dimension: int
+        faces: list
+
+    def exact_hull(points):
+        d = affine_dimension(points)
+        return Exact(1 if d == 1 else d, _qhull_polys(points) if d == 3 else [])
+
+    _fake_reference(monkeypatch, exact_hull=exact_hull, reference_faces=None)
+    a = get_adapter("cgal")
+    assert a.build(np.outer(np.arange(5.0), [1, 2, 3])).dimension == 1
+    r = a.build(_cube_cloud())
+    assert r.status == "ok" and len(r.faces) == 12 and all(f.dtype == np.int32 for f in r.faces)
 
 
 def _real_reference():
