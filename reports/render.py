@@ -169,6 +169,11 @@ def _element_sets(findings: list[dict]) -> tuple[list[int], list[list[int]]]:
     return sorted(set(pts)), fcs
 
 
+def _join(x) -> str:
+    """summary.json's ``impl`` is a string, or a list when a run had several."""
+    return ", ".join(map(str, x)) if isinstance(x, (list, tuple)) else str(x or "")
+
+
 def _is_int(x) -> bool:
     return isinstance(x, (int, np.integer)) and not isinstance(x, bool)
 
@@ -207,8 +212,15 @@ def _signatures(run_dir: Path, draw: bool) -> list[dict]:
     out = list(sigs.values())
     for i, s in enumerate(out):
         s["figure"] = None
+        # The harness keeps a case's original beside its minimized form: show the minimized first.
+        s["entries"].sort(key=lambda e: (e["meta"].get("role") != "minimized", e["file"]))
         e = next((e for e in s["entries"] if e["points"] is not None), None)
         s["n_points"] = None if e is None else int(len(e["points"]))
+        s["from_points"] = None
+        if e is not None:
+            shrink = e["meta"].get("shrink") if isinstance(e["meta"].get("shrink"), dict) else {}
+            src = shrink.get("original_points", e["meta"].get("minimized_from"))
+            s["from_points"] = int(src) if _is_int(src) and src != s["n_points"] else None
         if draw and e is not None and i < MAX_DRAWN_SIGNATURES:
             hot_p, hot_f = _element_sets(e["findings"])
             faces = e["meta"].get("faces")
@@ -273,7 +285,36 @@ def _comparison(cells: list[Cell], what: str) -> dict:
             labels, {"per point": [c.seconds_per_point for c in cells]},
             "speed: seconds per point", "seconds"))
     return {"cells": cells, "oracles": oracles, "figures": figs, "quality": qrows,
-            "fmt_rate": fmt_rate, "fmt_seconds": fmt_seconds}
+            "fmt_rate": fmt_rate, "fmt_seconds": fmt_seconds, "verdict": _verdict(cells, what)}
+
+
+def _verdict(cells: list[Cell], what: str) -> list[str]:
+    """At-a-glance lines: which cell fails least, which most, costs least quality, runs fastest."""
+    run = [c for c in cells if c.cases]
+    if not run:
+        return []
+    out = []
+    best = min(run, key=lambda c: (c.failed / c.cases, c.label))
+    worst = max(run, key=lambda c: (c.failed / c.cases, c.label))
+    out.append(f"fewest failures: {best.label} ({best.failed}/{best.cases} = {best.rate}, "
+               f"95 % CI {best.ci})")
+    if worst is not best and worst.failed:
+        top = max(worst.failures.items(), key=lambda kv: kv[1], default=None)
+        out.append(f"most failures: {worst.label} ({worst.failed}/{worst.cases} = {worst.rate}"
+                   + (f", mostly {top[0]}" if top else "") + ")")
+    lows = [(c, _quality_value(c.quality.get("containment_eps"), "max")) for c in run]
+    lows = [(c, v) for c, v in lows if v is not None]
+    if lows:
+        c, v = min(lows, key=lambda cv: cv[1])
+        out.append(f"tightest hull: {c.label} (worst containment {fmt_num(v)} ε)")
+    speeds = [c for c in run if c.seconds_per_case is not None]
+    if speeds:
+        f = min(speeds, key=lambda c: c.seconds_per_case)
+        s = max(speeds, key=lambda c: c.seconds_per_case)
+        ratio = s.seconds_per_case / f.seconds_per_case if f.seconds_per_case else float("inf")
+        out.append(f"fastest: {f.label} ({fmt_seconds(f.seconds_per_case)} per case; "
+                   f"slowest {s.label} is {ratio:.2g}× slower)")
+    return out
 
 
 def _mutants(data: dict) -> list[dict]:
@@ -340,7 +381,7 @@ def build_context(run_dir: str | Path, *, history: str | Path | None = None,
         "headline": {"cases": cases, "findings": int(_num(summary.get("findings"))),
                      "signatures": int(_num(summary.get("signatures"))), "seconds": seconds,
                      "cases_per_s": cases / seconds if seconds > 0 else None,
-                     "impl": summary.get("impl", ""), "seed": summary.get("seed", "")},
+                     "impl": _join(summary.get("impl", "")), "seed": summary.get("seed", "")},
         "heatmap": _heatmap(run_dir),
         "signatures": _signatures(run_dir, draw),
         "compare": None, "leaderboard": None, "mutants": None,

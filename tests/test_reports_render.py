@@ -202,3 +202,13 @@ def test_bad_run_folders_are_value_errors(tmp_path):
     (tmp_path / "bad" / "compare.json").write_text("{not json")
     with pytest.raises(ValueError, match="not valid JSON"):
         write_report(tmp_path / "bad", history=False)
+
+
+def test_at_a_glance_names_the_cells_that_fail_least_and_run_fastest(compare_run):
+    d, html = compare_run
+    compare = json.loads((d / "compare.json").read_text())["strategies"]
+    best = min(compare, key=lambda k: (compare[k]["failed_cases"] / compare[k]["cases"], k))
+    fastest = min(compare, key=lambda k: compare[k]["seconds_per_case"])
+    verdict = re.search(r'<ul class="verdict" id="compare-verdict">(.*?)</ul>', html, re.S).group(1)
+    assert f"fewest failures: {best} (" in verdict
+    assert f"fastest: {fastest} (" in verdict
