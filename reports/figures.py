@@ -64,6 +64,27 @@ def rate_bars(labels: list[str], rates: list[float], lows: list[float], highs: l
     return _encode(fig)
 
 
+def family_bars(families: list[str], failed: list[int], cases: list[int], title: str) -> str:
+    """Horizontal failure-rate bars per family with Wilson 95 % intervals, worst first (used when
+    a run has a single cell, where a one-column heatmap would say less)."""
+    from .stats import wilson_interval
+
+    order = sorted(range(len(families)), key=lambda i: (-(failed[i] / cases[i] if cases[i] else 0),
+                                                        families[i]))
+    r = np.array([failed[i] / cases[i] if cases[i] else 0.0 for i in order])
+    ci = np.array([wilson_interval(failed[i], cases[i]) for i in order]).reshape(-1, 2)
+    fig, ax = plt.subplots(figsize=(7.5, 0.8 + 0.26 * len(order)))
+    y = np.arange(len(order))
+    ax.barh(y, r, xerr=np.vstack([r - ci[:, 0], ci[:, 1] - r]), capsize=2, color="#c0392b",
+            error_kw={"elinewidth": 0.8, "ecolor": "#555555"})
+    ax.set_yticks(y, [f"{families[i]}  ({failed[i]}/{cases[i]})" for i in order], fontsize=8)
+    ax.invert_yaxis()
+    ax.set_xlim(0, min(1.0, max(0.05, float(ci[:, 1].max(initial=0)) * 1.05)))
+    ax.set_xlabel("cases with a finding (Wilson 95 %)")
+    ax.set_title(title, fontsize=10)
+    return _encode(fig)
+
+
 def metric_bars(labels: list[str], series: dict[str, list[float]], title: str, ylabel: str,
                 log: bool = False) -> str:
     """Grouped bars: one group per cell, one bar per series (e.g. mean and worst)."""
@@ -84,9 +105,9 @@ def metric_bars(labels: list[str], series: dict[str, list[float]], title: str, y
 
 
 def points_3d(points: np.ndarray, faces: list[list[int]] | None, hot_points: list[int],
-              hot_faces: list[list[int]], title: str) -> str:
-    """Minimized points in 3-D: all points grey, offending points red, hull faces translucent
-    blue, offending faces red."""
+              hot_faces: list[list[int]], title: str, outline: list[list[int]] | None = None) -> str:
+    """Minimized points in 3-D: all points grey, offending points red, the failing hull's faces
+    translucent blue, offending faces red; ``outline`` (a reference hull) as thin grey edges."""
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
     p = np.asarray(points, float).reshape(-1, 3)
@@ -97,6 +118,9 @@ def points_3d(points: np.ndarray, faces: list[list[int]] | None, hot_points: lis
     def polys(fs):
         return [p[[i for i in f if 0 <= i < n]] for f in fs if len([i for i in f if 0 <= i < n]) >= 3]
 
+    if outline:
+        ax.add_collection3d(Poly3DCollection(polys(outline), facecolor=(0.5, 0.5, 0.5, 0.06),
+                                             edgecolor=(0.4, 0.4, 0.4, 0.5), linewidths=0.4))
     if faces:
         ax.add_collection3d(Poly3DCollection(polys(faces), facecolor=(0.2, 0.4, 0.8, 0.15),
                                              edgecolor=(0.2, 0.3, 0.6, 0.6), linewidths=0.6))
@@ -114,7 +138,9 @@ def points_3d(points: np.ndarray, faces: list[list[int]] | None, hot_points: lis
             ax.text(*p[i], f" {i}", color="red", fontsize=8)
     if n:
         lo, hi = p.min(axis=0), p.max(axis=0)
-        pad = np.maximum((hi - lo) * 0.05, 1e-12)
+        span = hi - lo
+        # A flat axis (a single point, coplanar input) still needs a non-empty, representable range.
+        pad = np.where(span > 0, span * 0.05, np.maximum(np.abs(lo), 1.0) * 1e-3)
         ax.set_xlim(lo[0] - pad[0], hi[0] + pad[0])
         ax.set_ylim(lo[1] - pad[1], hi[1] + pad[1])
         ax.set_zlim(lo[2] - pad[2], hi[2] + pad[2])

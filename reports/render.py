@@ -203,6 +203,8 @@ def _signatures(run_dir: Path, draw: bool) -> list[dict]:
                 finds = [f for f in meta.get("findings", []) if isinstance(f, dict)]
                 s["entries"].append({"file": str(j.relative_to(run_dir)), "meta": meta,
                                      "points": pts, "findings": finds,
+                                     "role": str(meta.get("role", "")),
+                                     "n_points": None if pts is None else int(len(pts)),
                                      "replay": meta.get("replay", f"qhlab replay {j}")})
                 if not s["oracle"] and finds:
                     s["oracle"] = finds[0].get("oracle", "")
@@ -224,9 +226,23 @@ def _signatures(run_dir: Path, draw: bool) -> list[dict]:
         if draw and e is not None and i < MAX_DRAWN_SIGNATURES:
             hot_p, hot_f = _element_sets(e["findings"])
             faces = e["meta"].get("faces")
-            s["figure"] = figures.points_3d(e["points"], faces if isinstance(faces, list) else None,
-                                            hot_p, hot_f, f"{len(e['points'])} points")
+            faces = faces if isinstance(faces, list) else None
+            s["figure"] = figures.points_3d(e["points"], faces, hot_p, hot_f,
+                                            f"{len(e['points'])} points", _outline(e["points"]))
     return out
+
+
+def _outline(points: np.ndarray) -> list[list[int]] | None:
+    """Qhull's hull of the drawn points, as a grey reference outline; None when it has none."""
+    p = np.asarray(points, float).reshape(-1, 3)
+    if len(p) < 4 or not np.isfinite(p).all():
+        return None
+    try:
+        from scipy.spatial import ConvexHull, QhullError
+
+        return ConvexHull(p).simplices.tolist()
+    except (QhullError, ValueError):
+        return None
 
 
 def _heatmap(run_dir: Path) -> dict | None:
@@ -254,8 +270,12 @@ def _heatmap(run_dir: Path) -> dict | None:
                "rate": fmt_rate(int(failed[:, j].sum()), int(counts[:, j].sum())),
                "ci": fmt_ci(int(failed[:, j].sum()), int(counts[:, j].sum()))}
               for j, c in enumerate(cols)]
-    return {"figure": figures.heatmap(fams, cols, rate, counts, "failure rate: family × cell"),
-            "families": fams, "cols": cols, "totals": totals}
+    if len(cols) == 1:
+        fig = figures.family_bars(fams, [int(k) for k in failed[:, 0]], [int(n) for n in counts[:, 0]],
+                                  f"failure rate per family: {cols[0]}")
+    else:
+        fig = figures.heatmap(fams, cols, rate, counts, "failure rate: family × cell")
+    return {"figure": fig, "families": fams, "cols": cols, "totals": totals}
 
 
 def _comparison(cells: list[Cell], what: str) -> dict:
