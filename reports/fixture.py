@@ -71,7 +71,7 @@ def make_fixture_run(run_dir: str | Path, *, seed: int = 0, kind: str = "compare
         label = impl if impls else strat
         cell = {"cases": 0, "failed_cases": 0, "failures": {}, "crashes": 0, "hangs": 0,
                 "errors": 0, "seconds": 0.0, "points": 0,
-                "quality": {"containment_eps": [], "volume_rel_err": [], "slivers": [], "lost": []}}
+                "quality": {}}
         for ci in range(cases_per_cell):
             gen = GENERATORS[ci % len(GENERATORS)]
             n = int(rng.integers(8, 40))
@@ -92,8 +92,8 @@ def make_fixture_run(run_dir: str | Path, *, seed: int = 0, kind: str = "compare
             cell["seconds"] += secs
             cell["points"] += n
             total_seconds += secs
-            for k in cell["quality"]:
-                cell["quality"][k].append(q[k])
+            for k, v in q.items():
+                cell["quality"].setdefault(k, []).append(v)
             if not failing:
                 continue
             cell["failed_cases"] += 1
