@@ -85,15 +85,66 @@ def affine_dimension(points: np.ndarray, rel_tol: float = 1e-12) -> int:
     return int(np.sum(s > rel_tol * scale * np.sqrt(len(p))))
 
 
+def _directed_edges(tris: np.ndarray) -> np.ndarray:
+    return np.concatenate([tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]]])
+
+
+def is_consistently_wound(tris: np.ndarray) -> bool:
+    """True when no directed edge occurs twice (neighbours traverse shared edges oppositely)."""
+    e = _directed_edges(np.asarray(tris, np.int64).reshape(-1, 3))
+    return len(np.unique(e, axis=0)) == len(e)
+
+
 def orient_triangles(points: np.ndarray, tris: np.ndarray, normals: np.ndarray) -> np.ndarray:
-    """Flip each triangle whose winding disagrees with its outward ``normals`` row (CCW outside)."""
+    """Wind triangles CCW seen from outside, given each one's outward ``normals`` row.
+
+    First per triangle: flip where (b−a)×(c−a) disagrees with the normal. For a sliver (or with
+    Qhull's ``QJ``, whose normals belong to the joggled points, not these) that sign is noise, so
+    when the result is not consistently wound the winding is propagated instead: from the
+    triangle whose geometric test is most decisive, across shared edges (a neighbour must run a
+    shared edge the other way), so the mesh's topology, not rounding, decides. Non-manifold edges
+    stop the propagation; triangles it does not reach keep the geometric answer.
+    """
     tris = np.asarray(tris, np.int64).reshape(-1, 3)
     if len(tris) == 0:
         return tris.astype(np.int32)
     a, b, c = points[tris[:, 0]], points[tris[:, 1]], points[tris[:, 2]]
-    wrong = np.einsum("ij,ij->i", np.cross(b - a, c - a), normals) < 0
+    cross = np.cross(b - a, c - a)
+    dots = np.einsum("ij,ij->i", cross, normals)
+    wrong = dots < 0
     out = tris.copy()
     out[wrong, 1], out[wrong, 2] = tris[wrong, 2], tris[wrong, 1]
+    if is_consistently_wound(out):
+        return out.astype(np.int32)
+    # Topological repair: undirected edge -> triangles using it.
+    by_edge: dict[tuple[int, int], list[int]] = {}
+    for t, (i, j, k) in enumerate(out.tolist()):
+        for u, v in ((i, j), (j, k), (k, i)):
+            by_edge.setdefault((min(u, v), max(u, v)), []).append(t)
+    scale = np.linalg.norm(cross, axis=1) * np.linalg.norm(normals, axis=1)
+    confidence = np.abs(dots) / np.where(scale > 0, scale, np.inf)
+    done = np.zeros(len(out), bool)
+    for seed in np.argsort(-confidence):
+        if done[seed]:
+            continue
+        done[seed] = True
+        stack = [int(seed)]
+        while stack:
+            t = stack.pop()
+            i, j, k = out[t]
+            for u, v in ((i, j), (j, k), (k, i)):
+                users = by_edge[(min(u, v), max(u, v))]
+                if len(users) != 2:
+                    continue
+                n = users[0] if users[1] == t else users[1]
+                if done[n]:
+                    continue
+                row = out[n].tolist()
+                # n must contain v→u; if it contains u→v, reverse it.
+                if any(row[m] == u and row[(m + 1) % 3] == v for m in range(3)):
+                    out[n, 1], out[n, 2] = out[n, 2], out[n, 1]
+                done[n] = True
+                stack.append(n)
     return out.astype(np.int32)
 
 

@@ -165,12 +165,39 @@ def test_map_to_inputs_exact_then_nearest():
 
 def test_orient_triangles_flips_inward_ones():
     p = CUBE
-    t = np.array([[0, 1, 3], [0, 3, 1]])
+    t = np.array([[0, 1, 3], [0, 2, 3]])          # the x = 0 face, split in two
     n = np.array([[-1.0, 0, 0], [-1.0, 0, 0]])
     out = orient_triangles(p, t, n)
     for tri in out:
         a, b, c = p[tri]
         assert np.cross(b - a, c - a) @ n[0] > 0
+
+
+def test_orient_triangles_repairs_noisy_normals_by_topology():
+    from scipy.spatial import ConvexHull
+
+    from qhlab.harness.adapters import is_consistently_wound
+
+    p = _ball(n=60)
+    h = ConvexHull(p)
+    normals = h.equations[:, :3].copy()
+    normals[[3, 7, 11]] *= -1.0                    # three normals lie (as joggled ones can)
+    out = orient_triangles(p, h.simplices, normals)
+    assert is_consistently_wound(out)
+    _check_hull(p, list(out))                      # and all wound outward
+
+
+def test_qhull_joggle_is_consistently_wound_on_a_rotated_grid():
+    from scipy.spatial.transform import Rotation
+
+    from qhlab.harness.adapters import is_consistently_wound
+
+    g = np.arange(4.0)
+    grid = np.array(np.meshgrid(g, g, g)).reshape(3, -1).T
+    grid = grid @ Rotation.from_euler("xyz", [0.3, 0.5, 0.7]).as_matrix().T
+    for seed in range(5):
+        r = get_adapter("qhull:QJ").build(np.random.default_rng(seed).permutation(grid))
+        assert is_consistently_wound(np.array(r.faces))
 
 
 def test_affine_dimension():

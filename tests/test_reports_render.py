@@ -96,9 +96,12 @@ def test_strategy_table_matches_compare_json(compare_run):
         assert row["rate"] == f"{100 * cell['failed_cases'] / cell['cases']:.1f}%"
         lo, hi = wilson_interval(cell["failed_cases"], cell["cases"])
         assert row["Wilson 95 %"] == f"[{100 * lo:.1f}, {100 * hi:.1f}]%"
-        for oracle in ("containment", "convexity", "euler"):
-            assert int(row[oracle].split()[0]) == cell["failures"].get(oracle, 0)
         assert row["time / case"] == fmt_seconds(cell["seconds_per_case"])
+    head, orows = _by_first_column(_tables(html)["compare-oracles"])
+    assert set(orows) == {o for c in compare.values() for o in c["failures"]}
+    for oracle, row in orows.items():
+        for name, cell in compare.items():
+            assert int(row[name].split()[0]) == cell["failures"].get(oracle, 0)
 
 
 def test_quality_table_matches_compare_json(compare_run):
