@@ -47,11 +47,16 @@ class Adapter:
     # Whether the library itself classifies degenerate input (status "degenerate" + dimension).
     # When False the degenerate_status oracle has nothing to hold it to (it never said).
     detects_degenerate: bool = True
+    # Whether faces within the library's tolerance of coplanar are merged into one polygon (fat
+    # planes). An exact hull merges only exactly coplanar faces, so an edge between two faces a
+    # few ulps from coplanar is correct for it, not an unmerged defect.
+    merges_near_coplanar: bool = True
 
     @property
     def convexity(self) -> str:
-        """Convexity mode the oracles must use: ``weak`` for triangulating libraries."""
-        return "weak" if self.triangulated else "strict"
+        """Convexity mode the oracles must use: ``strict`` only for polygon output with fat-plane
+        merging; ``weak`` for triangulating libraries and for the exact hull."""
+        return "strict" if (not self.triangulated and self.merges_near_coplanar) else "weak"
 
 
 IMPLS: dict[str, str] = {
@@ -358,7 +363,8 @@ def _cgal() -> Adapter:
                               "reference returned no faces (input is flat)", None, {})
         return HullResult("ok", faces, 0.0, 3, "", None, {"n_faces": len(faces)})
 
-    return Adapter("cgal", False, True, build, tolerance=0.0, description=IMPLS["cgal"])
+    return Adapter("cgal", False, True, build, tolerance=0.0, description=IMPLS["cgal"],
+                   merges_near_coplanar=False)
 
 
 # --- user ---------------------------------------------------------------------------------------

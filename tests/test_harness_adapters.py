@@ -241,7 +241,8 @@ def test_cgal_adapter_maps_reference_faces(monkeypatch):
 
     _fake_reference(monkeypatch, reference_faces=fake)
     a = get_adapter("cgal")
-    assert not a.triangulated and a.convexity == "strict" and a.tolerance == 0.0
+    # Polygons, but exact: near-coplanar faces are legitimately separate, so weak convexity.
+    assert not a.triangulated and a.convexity == "weak" and a.tolerance == 0.0
     r = a.build(_cube_cloud())
     assert r.status == "ok" and r.epsilon == 0.0 and len(r.faces) == 12
     flat = np.c_[np.random.default_rng(0).uniform(size=(9, 2)), np.zeros(9)]
