@@ -23,6 +23,12 @@ from typing import Callable
 import numpy as np
 
 
+# "No tolerance of its own" is NaN, never 0: the harness judges a result at its finite epsilon, and
+# judging at 0 would count every float rounding in the oracles' own plane arithmetic as a failure
+# (seen as "2.9e13 ε outside" for the exact hull of a rotated grid). NaN → talk at float64.
+NO_TOLERANCE = float("nan")
+
+
 @dataclass
 class HullResult:
     status: str
@@ -234,7 +240,8 @@ def qhull_epsilon(points: np.ndarray, options: str) -> float:
         x = _qhull_option_value(options, "QJ")
         return float(np.sqrt(3) * (x if x is not None else QH_JOGGLE_DEFAULT * dr))
     c = _qhull_option_value(options, "C")
-    return float(max(c or 0.0, 2 * dr))
+    e = float(max(c or 0.0, 2 * dr))
+    return e if e > 0 else NO_TOLERANCE
 
 
 def _qhull(options: str | None) -> Adapter:
@@ -298,7 +305,8 @@ def manifold_epsilon(points: np.ndarray) -> float:
     From manifold3d's quickhull.cpp (derived from akuukka/quickhull): ``defaultEps() = 1e-7`` and
     ``m_epsilon = epsilon * scale`` with ``scale`` the largest |coordinate| of the six extreme points.
     """
-    return 1e-7 * float(np.abs(points).max()) if len(points) else 0.0
+    e = 1e-7 * float(np.abs(points).max()) if len(points) else 0.0
+    return e if e > 0 else NO_TOLERANCE   # all points at the origin: no scale, judge at talk
 
 
 def _manifold() -> Adapter:
@@ -344,24 +352,24 @@ def _cgal() -> Adapter:
             # keeps wrong endpoints, DESIGN §5, so the reference decides dimension < 3 itself).
             h = reference.exact_hull(p)
             if h.dimension < 3:
-                return HullResult("degenerate", [], 0.0, int(h.dimension),
+                return HullResult("degenerate", [], NO_TOLERANCE, int(h.dimension),
                                   f"exact dimension {h.dimension}", None, {})
             faces = [np.asarray(f, np.int32) for f in h.faces]
-            return HullResult("ok", faces, 0.0, 3, "", None, {"n_faces": len(faces)})
+            return HullResult("ok", faces, NO_TOLERANCE, 3, "", None, {"n_faces": len(faces)})
         # Only reference_faces(points) -> polygons ([] when flat): dimension is a float estimate.
         if len(p) < 4:
-            return HullResult("degenerate", [], 0.0, affine_dimension(p),
+            return HullResult("degenerate", [], NO_TOLERANCE, affine_dimension(p),
                               f"{len(p)} points have no 3-D hull", None, {})
         try:
             faces = [np.asarray(f, np.int32) for f in reference.reference_faces(p)]
         except ValueError as e:
             if "degenerate" in str(e).lower() or "dimension" in str(e).lower():
-                return HullResult("degenerate", [], 0.0, affine_dimension(p), str(e), None, {})
+                return HullResult("degenerate", [], NO_TOLERANCE, affine_dimension(p), str(e), None, {})
             raise
         if not faces:
-            return HullResult("degenerate", [], 0.0, affine_dimension(p),
+            return HullResult("degenerate", [], NO_TOLERANCE, affine_dimension(p),
                               "reference returned no faces (input is flat)", None, {})
-        return HullResult("ok", faces, 0.0, 3, "", None, {"n_faces": len(faces)})
+        return HullResult("ok", faces, NO_TOLERANCE, 3, "", None, {"n_faces": len(faces)})
 
     return Adapter("cgal", False, True, build, tolerance=0.0, description=IMPLS["cgal"],
                    merges_near_coplanar=False)

@@ -244,7 +244,7 @@ def test_cgal_adapter_maps_reference_faces(monkeypatch):
     # Polygons, but exact: near-coplanar faces are legitimately separate, so weak convexity.
     assert not a.triangulated and a.convexity == "weak" and a.tolerance == 0.0
     r = a.build(_cube_cloud())
-    assert r.status == "ok" and r.epsilon == 0.0 and len(r.faces) == 12
+    assert r.status == "ok" and np.isnan(r.epsilon) and len(r.faces) == 12
     flat = np.c_[np.random.default_rng(0).uniform(size=(9, 2)), np.zeros(9)]
     r = a.build(flat)
     assert r.status == "degenerate" and r.dimension == 2
