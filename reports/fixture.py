@@ -69,7 +69,7 @@ def make_fixture_run(run_dir: str | Path, *, seed: int = 0, kind: str = "compare
     total_seconds = 0.0
     for impl, strat, prec in cells:
         label = impl if impls else strat
-        cell = {"cases": 0, "failed_cases": 0, "failures": {}, "crashes": 0, "hangs": 0,
+        cell = {"cases": 0, "failed_cases": 0, "failures": {}, "warnings": {}, "crashes": 0, "hangs": 0,
                 "errors": 0, "seconds": 0.0, "points": 0,
                 "quality": {}}
         for ci in range(cases_per_cell):

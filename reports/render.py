@@ -183,6 +183,7 @@ def _signatures(run_dir: Path, draw: bool) -> list[dict]:
     db = run_dir / "results.sqlite"
     rows = _query(db, "SELECT signature, oracle, impl, strategy, precision, generator, COUNT(*),"
                       " MIN(message), MAX(new), MIN(corpus_path) FROM findings"
+                      " WHERE COALESCE(severity, 'error') != 'warning'"   # warnings are no failures
                       " GROUP BY signature ORDER BY COUNT(*) DESC, signature")
     sigs: dict[str, dict] = {}
     for sig, oracle, impl, strat, prec, gen, count, msg, new, cpath in rows:

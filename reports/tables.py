@@ -5,8 +5,9 @@ and ``leaderboard.json`` as ``{"impls": cells_from_results(db, by="impl")}``: th
 exactly the counts the cases table holds. Counting rules (invariants):
 
 - ``cases``: rows of ``cases`` in the cell; ``failed_cases``: those with ``n_findings > 0``;
-- ``failures[oracle]``: distinct cases with at least one finding of that oracle (so a rate per
-  oracle is ``failures[oracle] / cases`` and never exceeds 1);
+- ``failures[oracle]``: distinct cases with at least one error finding of that oracle (so a rate
+  per oracle is ``failures[oracle] / cases`` and never exceeds 1); ``warnings[oracle]`` likewise
+  for ``warning`` findings, which are no failures;
 - ``crashes``/``hangs``/``errors``: cases whose ``status`` is ``crash``/``hang``/``error``;
 - ``seconds_per_case`` = Σ seconds / cases, ``seconds_per_point`` = Σ seconds / Σ n;
 - ``quality[key]`` = {"mean", "max"} over cases whose ``quality`` JSON has a finite number there.
@@ -41,27 +42,31 @@ def cells_from_results(db: str | Path, *, by: str = "cell", run_id: str | None =
         cases = con.execute(f"SELECT id, {', '.join(cols)}, status, seconds, n, n_findings, quality"
                             f" FROM cases {where} ORDER BY id", args).fetchall()
         fwhere = "WHERE run_id = ?" if run_id else ""
-        finds = con.execute(f"SELECT DISTINCT case_id, oracle FROM findings {fwhere}", args).fetchall()
+        finds = con.execute(f"SELECT DISTINCT case_id, oracle, COALESCE(severity, 'error') = 'warning'"
+                            f" FROM findings {fwhere}", args).fetchall()
     except sqlite3.DatabaseError as e:
         raise ValueError(f"{db}: not a results database ({e})") from None
     finally:
         con.close()
     by_case: dict[int, set[str]] = {}
-    for cid, oracle in finds:
-        by_case.setdefault(cid, set()).add(oracle)
+    warn_case: dict[int, set[str]] = {}
+    for cid, oracle, warning in finds:
+        (warn_case if warning else by_case).setdefault(cid, set()).add(oracle)
     out: dict[str, dict] = {}
     acc: dict[str, dict] = {}
     k = len(cols)
     for row in cases:
         cid, parts, (status, secs, n, nf, quality) = row[0], row[1:1 + k], row[1 + k:]
         label = _label(parts)
-        c = out.setdefault(label, {"cases": 0, "failed_cases": 0, "failures": {}, "crashes": 0,
-                                   "hangs": 0, "errors": 0, "quality": {}})
+        c = out.setdefault(label, {"cases": 0, "failed_cases": 0, "failures": {}, "warnings": {},
+                                   "crashes": 0, "hangs": 0, "errors": 0, "quality": {}})
         a = acc.setdefault(label, {"seconds": 0.0, "points": 0, "q": {}})
         c["cases"] += 1
         c["failed_cases"] += int((nf or 0) > 0)
         for oracle in by_case.get(cid, ()):
             c["failures"][oracle] = c["failures"].get(oracle, 0) + 1
+        for oracle in warn_case.get(cid, ()):
+            c["warnings"][oracle] = c["warnings"].get(oracle, 0) + 1
         if status in ("crash", "hang", "error"):
             c[{"crash": "crashes", "hang": "hangs", "error": "errors"}[status]] += 1
         a["seconds"] += float(secs or 0.0)

@@ -215,3 +215,18 @@ def test_at_a_glance_names_the_cells_that_fail_least_and_run_fastest(compare_run
     verdict = re.search(r'<ul class="verdict" id="compare-verdict">(.*?)</ul>', html, re.S).group(1)
     assert f"fewest failures: {best} (" in verdict
     assert f"fastest: {fastest} (" in verdict
+
+
+def test_warning_findings_get_no_signature_section(tmp_path):
+    import sqlite3
+
+    d = make_fixture_run(tmp_path / "w", strategies=("talk",), cases_per_cell=8, seed=1,
+                         with_mutants=False)
+    con = sqlite3.connect(d / "results.sqlite")
+    con.execute("INSERT INTO findings(run_id, case_id, case_index, oracle, severity, message,"
+                " signature, new) VALUES ('w', 1, 0, 'planarity', 'warning', 'bent', "
+                "'planarity-qhlab-talk-float32-cube', 0)")
+    con.commit()
+    con.close()
+    html = write_report(d, history=False).read_text()
+    assert 'id="sig-planarity-qhlab-talk-float32-cube"' not in html

@@ -50,6 +50,20 @@ def test_statuses_and_multi_oracle_cases_are_counted_once(tmp_path):
     assert all(v <= c["cases"] for v in c["failures"].values())
 
 
+def test_warnings_are_counted_apart_from_failures(tmp_path):
+    d = make_fixture_run(tmp_path / "w", strategies=("talk",), cases_per_cell=4, with_mutants=False)
+    before = cells_from_results(d / "results.sqlite", by="strategy")["talk"]
+    con = sqlite3.connect(d / "results.sqlite")
+    cid = con.execute("SELECT id FROM cases WHERE case_index = 2").fetchone()[0]
+    con.execute("INSERT INTO findings(run_id, case_id, case_index, oracle, severity, signature)"
+                " VALUES ('w', ?, 2, 'planarity', 'warning', 'p')", (cid,))
+    con.commit()
+    con.close()
+    after = cells_from_results(d / "results.sqlite", by="strategy")["talk"]
+    assert after["warnings"] == {"planarity": 1}
+    assert after["failures"] == before["failures"] and "planarity" not in after["failures"]
+
+
 def test_bad_arguments(tmp_path):
     with pytest.raises(ValueError, match="does not exist"):
         cells_from_results(tmp_path / "none.sqlite")
