@@ -23,6 +23,12 @@ from typing import Callable
 import numpy as np
 
 
+# "No tolerance of its own" is NaN, never 0: the harness judges a result at its finite epsilon, and
+# judging at 0 would count every float rounding in the oracles' own plane arithmetic as a failure
+# (seen as "2.9e13 ε outside" for the exact hull of a rotated grid). NaN → talk at float64.
+NO_TOLERANCE = float("nan")
+
+
 @dataclass
 class HullResult:
     status: str
@@ -42,13 +48,21 @@ class Adapter:
     build: Callable[[np.ndarray], HullResult]
     strategy: str = "-"
     precision: str = "-"
-    tolerance: float | None = None   # the library's own merge/joggle radius, input units; None: none
+    tolerance: float | None = None   # fixed merge/joggle radius from options, input units; None: none
     description: str = ""
+    # Whether the library itself classifies degenerate input (status "degenerate" + dimension).
+    # When False the degenerate_status oracle has nothing to hold it to (it never said).
+    detects_degenerate: bool = True
+    # Whether faces within the library's tolerance of coplanar are merged into one polygon (fat
+    # planes). An exact hull merges only exactly coplanar faces, so an edge between two faces a
+    # few ulps from coplanar is correct for it, not an unmerged defect.
+    merges_near_coplanar: bool = True
 
     @property
     def convexity(self) -> str:
-        """Convexity mode the oracles must use: ``weak`` for triangulating libraries."""
-        return "weak" if self.triangulated else "strict"
+        """Convexity mode the oracles must use: ``strict`` only for polygon output with fat-plane
+        merging; ``weak`` for triangulating libraries and for the exact hull."""
+        return "strict" if (not self.triangulated and self.merges_near_coplanar) else "weak"
 
 
 IMPLS: dict[str, str] = {
@@ -82,15 +96,66 @@ def affine_dimension(points: np.ndarray, rel_tol: float = 1e-12) -> int:
     return int(np.sum(s > rel_tol * scale * np.sqrt(len(p))))
 
 
+def _directed_edges(tris: np.ndarray) -> np.ndarray:
+    return np.concatenate([tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]]])
+
+
+def is_consistently_wound(tris: np.ndarray) -> bool:
+    """True when no directed edge occurs twice (neighbours traverse shared edges oppositely)."""
+    e = _directed_edges(np.asarray(tris, np.int64).reshape(-1, 3))
+    return len(np.unique(e, axis=0)) == len(e)
+
+
 def orient_triangles(points: np.ndarray, tris: np.ndarray, normals: np.ndarray) -> np.ndarray:
-    """Flip each triangle whose winding disagrees with its outward ``normals`` row (CCW outside)."""
+    """Wind triangles CCW seen from outside, given each one's outward ``normals`` row.
+
+    First per triangle: flip where (b−a)×(c−a) disagrees with the normal. For a sliver (or with
+    Qhull's ``QJ``, whose normals belong to the joggled points, not these) that sign is noise, so
+    when the result is not consistently wound the winding is propagated instead: from the
+    triangle whose geometric test is most decisive, across shared edges (a neighbour must run a
+    shared edge the other way), so the mesh's topology, not rounding, decides. Non-manifold edges
+    stop the propagation; triangles it does not reach keep the geometric answer.
+    """
     tris = np.asarray(tris, np.int64).reshape(-1, 3)
     if len(tris) == 0:
         return tris.astype(np.int32)
     a, b, c = points[tris[:, 0]], points[tris[:, 1]], points[tris[:, 2]]
-    wrong = np.einsum("ij,ij->i", np.cross(b - a, c - a), normals) < 0
+    cross = np.cross(b - a, c - a)
+    dots = np.einsum("ij,ij->i", cross, normals)
+    wrong = dots < 0
     out = tris.copy()
     out[wrong, 1], out[wrong, 2] = tris[wrong, 2], tris[wrong, 1]
+    if is_consistently_wound(out):
+        return out.astype(np.int32)
+    # Topological repair: undirected edge -> triangles using it.
+    by_edge: dict[tuple[int, int], list[int]] = {}
+    for t, (i, j, k) in enumerate(out.tolist()):
+        for u, v in ((i, j), (j, k), (k, i)):
+            by_edge.setdefault((min(u, v), max(u, v)), []).append(t)
+    scale = np.linalg.norm(cross, axis=1) * np.linalg.norm(normals, axis=1)
+    confidence = np.abs(dots) / np.where(scale > 0, scale, np.inf)
+    done = np.zeros(len(out), bool)
+    for seed in np.argsort(-confidence):
+        if done[seed]:
+            continue
+        done[seed] = True
+        stack = [int(seed)]
+        while stack:
+            t = stack.pop()
+            i, j, k = out[t]
+            for u, v in ((i, j), (j, k), (k, i)):
+                users = by_edge[(min(u, v), max(u, v))]
+                if len(users) != 2:
+                    continue
+                n = users[0] if users[1] == t else users[1]
+                if done[n]:
+                    continue
+                row = out[n].tolist()
+                # n must contain v→u; if it contains u→v, reverse it.
+                if any(row[m] == u and row[(m + 1) % 3] == v for m in range(3)):
+                    out[n, 1], out[n, 2] = out[n, 2], out[n, 1]
+                done[n] = True
+                stack.append(n)
     return out.astype(np.int32)
 
 
@@ -131,15 +196,52 @@ def _qhlab(strategy: str, precision: str, tolerance: float | None, **kw) -> Adap
 _QHULL_DEGENERATE = ("QH6154", "QH6214")
 
 
-def _qhull_tolerance(options: str) -> float | None:
-    """The merge radius in a ``C-x``/``Cx`` option, else None (QJ joggle is relative, not stated)."""
+DBL_EPS = float(np.finfo(np.float64).eps)
+QH_JOGGLE_DEFAULT = 30000.0  # qh_JOGGLEdefault, libqhull_r/user_r.h: joggle = this × DISTround
+
+
+def qhull_distround(points: np.ndarray) -> float:
+    """Qhull's DISTround for 3-D input (geom2_r.c qh_distround): ε·(3·min(√3·M, S)·1.01 + M),
+    with M = max|coord| and S = Σ_axis max|coord| (DESIGN §4)."""
+    a = np.abs(points).max(axis=0) if len(points) else np.zeros(3)
+    m, sabs = float(a.max()), float(a.sum())
+    return DBL_EPS * (3 * min(np.sqrt(3) * m, sabs) * 1.01 + m)
+
+
+def _qhull_option_value(options: str, letter: str) -> float | None:
+    """Value of the last ``<letter><number>`` option, e.g. ``C-1e-6`` → 1e-6, ``QJ1e-9`` → 1e-9."""
+    val = None
     for tok in options.split():
-        if tok[:1] == "C" and len(tok) > 1:
+        if tok.startswith(letter) and len(tok) > len(letter):
             try:
-                return abs(float(tok[1:]))
+                val = abs(float(tok[len(letter):]))
             except ValueError:
                 pass
-    return None
+    return val
+
+
+def _qhull_tolerance(options: str) -> float | None:
+    """A fixed radius stated in the options (``C-x``/``Cx`` merge, ``QJx`` joggle), else None."""
+    return _qhull_option_value(options, "C") or _qhull_option_value(options, "QJ")
+
+
+def qhull_epsilon(points: np.ndarray, options: str) -> float:
+    """How far Qhull's output may be from the exact hull of the input, in input units.
+
+    - default (pre-merge ``C-0``): 2·DISTround, Qhull's premerge centrum radius (the lab's
+      ``qhull`` strategy at float64);
+    - ``C-x``/``Cx``: max(x, 2·DISTround);
+    - ``QJ``: √3·joggle with joggle = qh_JOGGLEdefault·DISTround, the first attempt's bound (Qhull
+      multiplies it by 10 on each retry after a precision error; those retries are not visible
+      through scipy); ``QJx``: √3·x.
+    """
+    dr = qhull_distround(points)
+    if any(t.startswith("QJ") for t in options.split()):
+        x = _qhull_option_value(options, "QJ")
+        return float(np.sqrt(3) * (x if x is not None else QH_JOGGLE_DEFAULT * dr))
+    c = _qhull_option_value(options, "C")
+    e = float(max(c or 0.0, 2 * dr))
+    return e if e > 0 else NO_TOLERANCE
 
 
 def _qhull(options: str | None) -> Adapter:
@@ -156,12 +258,12 @@ def _qhull(options: str | None) -> Adapter:
             msg = str(e).strip()
             code = msg.split()[0] if msg else ""
             if code in _QHULL_DEGENERATE:
-                return HullResult("degenerate", [], float("nan"), affine_dimension(p),
+                return HullResult("degenerate", [], qhull_epsilon(p, opts), affine_dimension(p),
                                   msg.splitlines()[0], None, {"qhull_error": code})
             raise
         tris = orient_triangles(p, h.simplices, h.equations[:, :3])
         faces = [t for t in tris]
-        return HullResult("ok", faces, float("nan"), 3, "", h,
+        return HullResult("ok", faces, qhull_epsilon(p, opts), 3, "", h,
                           {"n_vertices": int(len(h.vertices)), "n_faces": len(faces),
                            "volume": float(h.volume), "options": opts})
 
@@ -197,6 +299,16 @@ def map_to_inputs(points: np.ndarray, verts: np.ndarray) -> tuple[np.ndarray, np
     return idx.astype(np.int32), dist
 
 
+def manifold_epsilon(points: np.ndarray) -> float:
+    """manifold3d's own plane thickness for double input: 1e-7·max|coord| (DESIGN §4 ``scaled``).
+
+    From manifold3d's quickhull.cpp (derived from akuukka/quickhull): ``defaultEps() = 1e-7`` and
+    ``m_epsilon = epsilon * scale`` with ``scale`` the largest |coordinate| of the six extreme points.
+    """
+    e = 1e-7 * float(np.abs(points).max()) if len(points) else 0.0
+    return e if e > 0 else NO_TOLERANCE   # all points at the origin: no scale, judge at talk
+
+
 def _manifold() -> Adapter:
     import manifold3d
 
@@ -217,12 +329,14 @@ def _manifold() -> Adapter:
         msg = f"{off} output vertices are not input points (nearest used)" if off else ""
         if not faces:
             # manifold3d returns an empty mesh rather than saying why; it promises no dimension.
-            return HullResult("degenerate", [], float("nan"), affine_dimension(p),
+            return HullResult("degenerate", [], manifold_epsilon(p), affine_dimension(p),
                               "manifold3d returned an empty mesh", None, stats)
-        return HullResult("ok", faces, float("nan"), 3, msg, None, stats)
+        return HullResult("ok", faces, manifold_epsilon(p), 3, msg, None, stats)
 
     # vertices_are_inputs: hull_points selects input points; map_to_inputs records any that are not.
-    return Adapter("manifold3d", True, True, build, description=IMPLS["manifold3d"])
+    # manifold3d never says "degenerate": flat input comes back as a zero-volume closed mesh.
+    return Adapter("manifold3d", True, True, build, description=IMPLS["manifold3d"],
+                   detects_degenerate=False)
 
 
 # --- cgal (the exact reference) -----------------------------------------------------------------
@@ -231,26 +345,34 @@ def _cgal() -> Adapter:
     def build(points: np.ndarray) -> HullResult:
         p = _as_points(points)
         # Imported lazily: the reference extension is optional and slow to build.
-        from qhlab.oracles.reference import reference_faces
+        from qhlab.oracles import reference
 
+        if hasattr(reference, "exact_hull"):
+            # The exact path: dimension decided with exact predicates (CGAL's own collinear branch
+            # keeps wrong endpoints, DESIGN §5, so the reference decides dimension < 3 itself).
+            h = reference.exact_hull(p)
+            if h.dimension < 3:
+                return HullResult("degenerate", [], NO_TOLERANCE, int(h.dimension),
+                                  f"exact dimension {h.dimension}", None, {})
+            faces = [np.asarray(f, np.int32) for f in h.faces]
+            return HullResult("ok", faces, NO_TOLERANCE, 3, "", None, {"n_faces": len(faces)})
+        # Only reference_faces(points) -> polygons ([] when flat): dimension is a float estimate.
         if len(p) < 4:
-            return HullResult("degenerate", [], 0.0, affine_dimension(p),
+            return HullResult("degenerate", [], NO_TOLERANCE, affine_dimension(p),
                               f"{len(p)} points have no 3-D hull", None, {})
-        # Dimension < 3 is the reference's to decide exactly (CGAL's own collinear branch keeps
-        # wrong endpoints, DESIGN §5, so reference_faces reports it); a ValueError that says
-        # "degenerate"/"dimension" becomes status degenerate, with a float estimate of the dimension.
         try:
-            faces = [np.asarray(f, np.int32) for f in reference_faces(p)]
+            faces = [np.asarray(f, np.int32) for f in reference.reference_faces(p)]
         except ValueError as e:
             if "degenerate" in str(e).lower() or "dimension" in str(e).lower():
-                return HullResult("degenerate", [], 0.0, affine_dimension(p), str(e), None, {})
+                return HullResult("degenerate", [], NO_TOLERANCE, affine_dimension(p), str(e), None, {})
             raise
         if not faces:
-            return HullResult("degenerate", [], 0.0, affine_dimension(p),
-                              "reference returned no faces", None, {})
-        return HullResult("ok", faces, 0.0, 3, "", None, {"n_faces": len(faces)})
+            return HullResult("degenerate", [], NO_TOLERANCE, affine_dimension(p),
+                              "reference returned no faces (input is flat)", None, {})
+        return HullResult("ok", faces, NO_TOLERANCE, 3, "", None, {"n_faces": len(faces)})
 
-    return Adapter("cgal", False, True, build, tolerance=0.0, description=IMPLS["cgal"])
+    return Adapter("cgal", False, True, build, tolerance=0.0, description=IMPLS["cgal"],
+                   merges_near_coplanar=False)
 
 
 # --- user ---------------------------------------------------------------------------------------
@@ -275,7 +397,8 @@ def _user(spec: str) -> Adapter:
         return HullResult("ok", faces, float("nan"))
 
     # A user function may return triangles or polygons: judge it in the weaker (triangulated) mode.
-    return Adapter(spec, True, True, build, description=IMPLS["user:MODULE:FUNCTION"])
+    return Adapter(spec, True, True, build, description=IMPLS["user:MODULE:FUNCTION"],
+                   detects_degenerate=False)
 
 
 def get_adapter(name: str, *, strategy: str = "talk", precision: str = "float32",
@@ -284,7 +407,9 @@ def get_adapter(name: str, *, strategy: str = "talk", precision: str = "float32"
 
     ``options``: for ``qhlab``, extra ``quickhull`` keyword arguments (dict); for ``qhull``, Qhull
     option text (a string, or ``{"qhull_options": "..."}``), also writable as ``qhull:OPTIONS``.
-    ``strategy``/``precision``/``tolerance`` apply to ``qhlab`` only; peers have no fat planes.
+    ``strategy``/``precision``/``tolerance`` apply to ``qhlab`` only. A peer's ``HullResult.epsilon``
+    is its own documented tolerance for that input (NaN when it has none): judge it with
+    ``max(talk at float64, epsilon)`` so it is not flagged inside what it promised.
     """
     if name == "qhlab":
         if options is not None and not isinstance(options, dict):

@@ -96,9 +96,12 @@ def test_strategy_table_matches_compare_json(compare_run):
         assert row["rate"] == f"{100 * cell['failed_cases'] / cell['cases']:.1f}%"
         lo, hi = wilson_interval(cell["failed_cases"], cell["cases"])
         assert row["Wilson 95 %"] == f"[{100 * lo:.1f}, {100 * hi:.1f}]%"
-        for oracle in ("containment", "convexity", "euler"):
-            assert int(row[oracle].split()[0]) == cell["failures"].get(oracle, 0)
         assert row["time / case"] == fmt_seconds(cell["seconds_per_case"])
+    head, orows = _by_first_column(_tables(html)["compare-oracles"])
+    assert set(orows) == {o for c in compare.values() for o in c["failures"]}
+    for oracle, row in orows.items():
+        for name, cell in compare.items():
+            assert int(row[name].split()[0]) == cell["failures"].get(oracle, 0)
 
 
 def test_quality_table_matches_compare_json(compare_run):
@@ -202,3 +205,28 @@ def test_bad_run_folders_are_value_errors(tmp_path):
     (tmp_path / "bad" / "compare.json").write_text("{not json")
     with pytest.raises(ValueError, match="not valid JSON"):
         write_report(tmp_path / "bad", history=False)
+
+
+def test_at_a_glance_names_the_cells_that_fail_least_and_run_fastest(compare_run):
+    d, html = compare_run
+    compare = json.loads((d / "compare.json").read_text())["strategies"]
+    best = min(compare, key=lambda k: (compare[k]["failed_cases"] / compare[k]["cases"], k))
+    fastest = min(compare, key=lambda k: compare[k]["seconds_per_case"])
+    verdict = re.search(r'<ul class="verdict" id="compare-verdict">(.*?)</ul>', html, re.S).group(1)
+    assert f"fewest failures: {best} (" in verdict
+    assert f"fastest: {fastest} (" in verdict
+
+
+def test_warning_findings_get_no_signature_section(tmp_path):
+    import sqlite3
+
+    d = make_fixture_run(tmp_path / "w", strategies=("talk",), cases_per_cell=8, seed=1,
+                         with_mutants=False)
+    con = sqlite3.connect(d / "results.sqlite")
+    con.execute("INSERT INTO findings(run_id, case_id, case_index, oracle, severity, message,"
+                " signature, new) VALUES ('w', 1, 0, 'planarity', 'warning', 'bent', "
+                "'planarity-qhlab-talk-float32-cube', 0)")
+    con.commit()
+    con.close()
+    html = write_report(d, history=False).read_text()
+    assert 'id="sig-planarity-qhlab-talk-float32-cube"' not in html
