@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from qhlab.hull_impl import quickhull
-from test_hull_impl_checks import check_ok_hull
+from tests.test_hull_impl_checks import check_ok_hull
 
 BOX = np.array([[i & 1, (i >> 1) & 1, (i >> 2) & 1] for i in range(8)], dtype=float)
 
