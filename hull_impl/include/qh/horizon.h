@@ -39,7 +39,9 @@ bool build_horizon(State<T>& S, int32_t eye, int32_t f0, std::string& msg) {
   S.stk_cur[0] = S.f_edge[f0];
   S.stk_end[0] = S.f_edge[f0];
   bool first = true;  // the start face visits all its edges, beginning at its first edge
+  int64_t steps = 0;
   while (top >= 0) {
+    if (++steps > 4 * int64_t(S.ecap)) { msg = "horizon search does not terminate (broken face loop)"; return false; }
     const int32_t e = S.stk_cur[top];
     if (e == S.stk_end[top] && !(top == 0 && first)) { --top; continue; }
     if (top == 0) first = false;

@@ -57,6 +57,7 @@ void connect_edges(State<T>& S, int32_t hp, int32_t h) {
     return;
   }
   const int32_t f = S.e_face[h];
+  if (!S.f_alive[O] || O == f) { S.set_error("topological repair found a dead or self-adjacent face"); return; }
   if (S.f_edge[f] == hp) S.f_edge[f] = h;
   const int32_t th = S.e_twin[h], thp = S.e_twin[hp];
   int32_t hopp;
@@ -68,6 +69,7 @@ void connect_edges(State<T>& S, int32_t hp, int32_t h) {
     S.free_edge(th); S.free_edge(thp); S.free_edge(third);
     ++S.count.repairs_triangle;
   } else {
+    if (S.error) return;
     // case 2: extend twin(hp) backwards over v, dropping twin(h) from O.
     hopp = thp;  // == next(th)
     if (S.f_edge[O] == th) S.f_edge[O] = hopp;
@@ -112,12 +114,21 @@ void merge_adjacent(State<T>& S, int32_t f, int32_t hadj) {
     adj_next = S.e_next[adj_next];
   }
   // shared run in f: next(adj_prev) .. prev(adj_next), twins in g
+  if (guard >= S.ecap || S.f_edge[g] < 0 || !S.f_alive[g] || g == f) {
+    S.set_error("merge across an edge with a broken neighbour");
+    return;
+  }
   int32_t ns = 0;
   for (int32_t e = S.e_next[adj_prev]; e != adj_next; e = S.e_next[e]) {
+    if (ns + 2 > S.ecap) { S.set_error("merge: shared run does not end"); return; }
     S.shared[ns++] = e;
     S.shared[ns++] = S.e_twin[e];
   }
-  for (int32_t e = opp_next; e != S.e_next[opp_prev]; e = S.e_next[e]) S.e_face[e] = f;
+  guard = 0;
+  for (int32_t e = opp_next; e != S.e_next[opp_prev]; e = S.e_next[e]) {
+    if (++guard > S.ecap) { S.set_error("merge: absorbed face loop does not close"); return; }
+    S.e_face[e] = f;
+  }
   S.f_edge[f] = adj_next;
   // g's conflicts are orphans now; g disappears (its edges are re-owned or freed below)
   S.dump_conflicts(g);
@@ -125,9 +136,12 @@ void merge_adjacent(State<T>& S, int32_t f, int32_t hadj) {
   S.ffree.release(g);
 
   connect_edges(S, opp_prev, adj_next);
+  if (S.error) return;
   connect_edges(S, adj_prev, opp_next);
+  if (S.error) return;
   for (int32_t k = 0; k < ns; ++k) S.free_edge(S.shared[k]);
   ++S.count.merges;
+  if (S.face_size(f) < 3) { S.set_error("merge left a face with fewer than 3 edges"); return; }
 
   Vec3<T> fn = S.f_n[f];
   compute_plane(S, f);
@@ -155,8 +169,9 @@ bool exact_nonconvex(State<T>& S, int32_t e) {
 template <class T>
 bool merge_one(State<T>& S, int32_t f, MergeTest test) {
   const int32_t e0 = S.f_edge[f];
-  int32_t e = e0;
+  int32_t e = e0, guard = 0;
   do {
+    if (++guard > S.ecap) { S.set_error("merge test: face loop does not close"); return false; }
     const int32_t g = S.opposite_face(e);
     bool merge = false;
     if (S.exact) {
@@ -188,8 +203,9 @@ void merge_faces(State<T>& S) {
     for (int32_t k = 0; k < S.nwork; ++k) {  // nwork grows when repairs touch old faces
       const int32_t f = S.work[k];
       int32_t guard = 0;
-      while (S.f_alive[f] && guard++ < S.fcap && merge_one(S, f, test)) {
+      while (!S.error && S.f_alive[f] && guard++ < S.fcap && merge_one(S, f, test)) {
       }
+      if (S.error) return;
     }
   }
 }

@@ -65,6 +65,11 @@ struct State {
 
   Counters count;
   bool exhausted = false;
+  // First broken-topology condition met inside an operation (a loop that does not close, a face
+  // killed twice...). Every loop over a face or list is bounded; on overflow it sets this and
+  // returns, and the iteration ends the build with status failed instead of hanging or crashing.
+  const char* error = nullptr;
+  void set_error(const char* m) { if (!error) error = m; }
 
   // Carves every array out of `a`; called once measuring and once for real.
   void carve(Arena& a) {
@@ -90,9 +95,10 @@ struct State {
   // ---- topology helpers
   int32_t tail(int32_t e) const { return e_head[e_prev[e]]; }
   int32_t opposite_face(int32_t e) const { return e_face[e_twin[e]]; }
-  int32_t face_size(int32_t f) const {
+  int32_t face_size(int32_t f) {
     int32_t k = 0, e = f_edge[f];
     do { ++k; e = e_next[e]; } while (e != f_edge[f] && k <= ecap);
+    if (k > ecap) set_error("a face loop does not close");
     return k;
   }
 
@@ -129,8 +135,9 @@ struct State {
   void push_orphan(int32_t i) { c_next[i] = orphans; orphans = i; ++count.orphans; }
   // Moves the whole conflict list of f to the orphan list (skipping `except`).
   void dump_conflicts(int32_t f, int32_t except = -1) {
-    int32_t i = f_conf[f];
+    int32_t i = f_conf[f], guard = 0;
     while (i >= 0) {
+      if (++guard > n) { set_error("a conflict list does not end"); break; }
       int32_t nx = c_next[i];
       if (i != except) push_orphan(i);
       i = nx;
@@ -139,6 +146,7 @@ struct State {
   }
   // Kills face f (its conflicts become orphans). Its edges are freed by the caller.
   void kill_face(int32_t f) {
+    if (!f_alive[f]) { set_error("a face was deleted twice"); return; }
     dump_conflicts(f);
     f_alive[f] = 0;
     ffree.release(f);

@@ -11,58 +11,81 @@
 // unit normal and the centroid it passes through, so distances are n . (x - c) and stay accurate
 // for points near the face even far from the origin.
 #pragma once
+#include <algorithm>
+
 #include "mesh.h"
 
 namespace qh {
 
-// Recomputes normal, centroid and area of face f from its vertex loop. A face of zero area gets a
-// zero normal: every distance to it is 0, so the merge pass sees it as non-convex and merges it.
-template <class T>
-void compute_plane(State<T>& S, int32_t f) {
+// Plane of face f's vertex loop evaluated in arithmetic U: unnormalised normal nn and centroid c.
+// Returns the vertex count (0 if the loop does not close).
+template <class U, class T>
+int32_t loop_plane(const State<T>& S, int32_t f, Vec3<U>& nn, Vec3<U>& c) {
   const int32_t e0 = S.f_edge[f];
-  Vec3<T> c{0, 0, 0};
+  c = {0, 0, 0};
   int32_t k = 0, e = e0;
-  do { c = c + S.p[S.e_head[e]]; ++k; e = S.e_next[e]; } while (e != e0);
-  c = c * (T(1) / T(k));
-  Vec3<T> nn{0, 0, 0};
+  do { c = c + convert<U>(S.p[S.e_head[e]]); ++k; e = S.e_next[e]; } while (e != e0 && k <= S.ecap);
+  if (k > S.ecap) return 0;
+  c = c * (U(1) / U(k));
+  if (k == 3) {
+    // Triangles: the cross product of the two shortest edges. Its rounding error relative to the
+    // result is ~eps_m / sin(angle between them), and the angle between the two shortest edges is
+    // the largest one, so this is the best-conditioned of the three choices (as Jolt's
+    // ConvexHullBuilder does). Newell on a triangle equals one of the other choices.
+    const Vec3<U> v0 = convert<U>(S.p[S.e_head[e0]]), v1 = convert<U>(S.p[S.e_head[S.e_next[e0]]]),
+                  v2 = convert<U>(S.p[S.e_head[S.e_prev[e0]]]);
+    const Vec3<U> d0 = v1 - v0, d1 = v2 - v1, d2 = v0 - v2;
+    const U l0 = length2(d0), l1 = length2(d1), l2 = length2(d2);
+    if (l0 >= l1 && l0 >= l2) nn = cross(d1, d2);  // d0 is the longest
+    else if (l1 >= l2) nn = cross(d2, d0);         // d1 is the longest
+    else nn = cross(d0, d1);                       // d2 is the longest
+    return k;
+  }
+  nn = {0, 0, 0};
+  Vec3<U> a = convert<U>(S.p[S.e_head[S.e_prev[e0]]]) - c;  // tail of e0, shifted
   e = e0;
-  Vec3<T> a = S.p[S.e_head[S.e_prev[e0]]] - c;  // tail of e0
   do {
-    Vec3<T> b = S.p[S.e_head[e]] - c;
+    const Vec3<U> b = convert<U>(S.p[S.e_head[e]]) - c;
     nn.x += (a.y - b.y) * (a.z + b.z);
     nn.y += (a.z - b.z) * (a.x + b.x);
     nn.z += (a.x - b.x) * (a.y + b.y);
     a = b;
     e = S.e_next[e];
   } while (e != e0);
-  T len = length(nn);
+  return k;
+}
+
+// Recomputes normal, centroid and area of face f from its vertex loop. A face of zero area gets a
+// zero normal: every distance to it is 0, so the merge pass sees it as non-convex and merges it.
+template <class T>
+void compute_plane(State<T>& S, int32_t f) {
+  Vec3<T> nn, c;
+  if (loop_plane<T>(S, f, nn, c) == 0) { S.set_error("a face loop does not close (plane)"); return; }
+  const T len = length(nn);
   S.f_area[f] = T(0.5) * len;
   S.f_n[f] = len > T(0) ? nn * (T(1) / len) : Vec3<T>{0, 0, 0};
   S.f_c[f] = c;
 }
 
 // The same plane in double precision for output: unit normal n and offset d with n . x = d.
+// d is the largest n . v over the face's vertices (not n . centroid): the reported plane supports
+// the face's own vertices, so after merges (whose least-squares plane has vertices up to ~eps on
+// both sides) no hull vertex lies above its own face plane. The shift is at most the face's
+// planarity deviation, which validate() bounds by 2 eps.
 template <class T>
 void output_plane(const State<T>& S, int32_t f, double out[4]) {
+  Vec3<double> nn, c;
+  loop_plane<double>(S, f, nn, c);
+  const double len = length(nn);
+  if (len > 0) nn = nn * (1.0 / len);
+  double d = dot(nn, c);
   const int32_t e0 = S.f_edge[f];
-  Vec3<double> c{0, 0, 0};
-  int32_t k = 0, e = e0;
-  do { c = c + convert<double>(S.p[S.e_head[e]]); ++k; e = S.e_next[e]; } while (e != e0);
-  c = c * (1.0 / k);
-  Vec3<double> nn{0, 0, 0};
-  Vec3<double> a = convert<double>(S.p[S.e_head[S.e_prev[e0]]]) - c;
-  e = e0;
+  int32_t e = e0;
   do {
-    Vec3<double> b = convert<double>(S.p[S.e_head[e]]) - c;
-    nn.x += (a.y - b.y) * (a.z + b.z);
-    nn.y += (a.z - b.z) * (a.x + b.x);
-    nn.z += (a.x - b.x) * (a.y + b.y);
-    a = b;
+    d = std::max(d, dot(nn, convert<double>(S.p[S.e_head[e]])));
     e = S.e_next[e];
   } while (e != e0);
-  double len = length(nn);
-  if (len > 0) nn = nn * (1.0 / len);
-  out[0] = nn.x; out[1] = nn.y; out[2] = nn.z; out[3] = dot(nn, c);
+  out[0] = nn.x; out[1] = nn.y; out[2] = nn.z; out[3] = d;
 }
 
 }  // namespace qh

@@ -207,7 +207,8 @@ class Quickhull {
       const int32_t f = S.vis[k];
       int32_t e = S.f_edge[f];
       const int32_t e0 = e;
-      do { const int32_t nx = S.e_next[e]; S.free_edge(e); e = nx; } while (e != e0);
+      int32_t guard = 0;
+      do { const int32_t nx = S.e_next[e]; S.free_edge(e); e = nx; } while (e != e0 && ++guard <= S.ecap);
       S.f_alive[f] = 0;
       S.ffree.release(f);
     }
@@ -230,6 +231,7 @@ class Quickhull {
     S.e_twin[prev_e1] = first_e2;
     S.e_twin[first_e2] = prev_e1;
     merge_faces(S);
+    if (S.error) { msg = S.error; return false; }
     // resolve orphans against the faces created or changed in this iteration
     int32_t i = S.orphans;
     S.orphans = -1;
@@ -239,6 +241,7 @@ class Quickhull {
       i = nx;
     }
     if (S.orphans >= 0) { msg = "orphans left after repartition"; return false; }
+    if (S.error) { msg = S.error; return false; }
     return true;
   }
 

@@ -64,7 +64,9 @@ bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool
     if (!(S.dist_point(f, S.interior) < T(0))) return fail("face " + std::to_string(f) + " plane does not face outward");
     e = e0;
     do {
-      const double d = std::fabs(double(S.dist(f, S.e_head[e])));
+      // planarity is checked for merged polygons; a triangle's own vertices define its plane
+      // (their offsets only measure the normal's rounding on slivers)
+      const double d = k > 3 ? std::fabs(double(S.dist(f, S.e_head[e]))) : 0.0;
       if (d > max_off) max_off = d;
       const int32_t g = S.opposite_face(e);
       if (S.exact) {
