@@ -98,6 +98,7 @@ py::dict build(py::array_t<double, py::array::c_style | py::array::forcecast> pt
   st["seconds"] = R.seconds;
   st["max_vertex_offset_eps"] = R.max_vertex_offset_eps;
   st["max_concavity_eps"] = R.max_concavity_eps;
+  st["max_coplanar_eps"] = R.max_coplanar_eps;
   out["stats"] = st;
   if (trace) {
     py::list tl;

@@ -26,26 +26,35 @@ inline bool outside(State<T>& S, int32_t f, int32_t i, T& d) {
   return exact_side(S, f, i) > 0;
 }
 
-// Adds point i to the conflict list of the face in faces[0..nf) it is farthest above, or drops it
-// (it is inside or on the hull, the talk: "We can also remove internal points").
+// Adds point i to the conflict list of the face in faces[0..nf) it is farthest above, if it is
+// outside (the talk: "assign each point to its closest face"; "We can also remove internal
+// points"). A point within the fat plane of its best face (-eps < d <= eps) goes to that face's
+// coplanar list; anything deeper is inside the hull and dropped.
 template <class T>
 inline void partition_point(State<T>& S, const int32_t* faces, int32_t nf, int32_t i) {
+  S.count.plane_tests += nf;
   int32_t best = -1;
   T bd = T(0);
-  for (int32_t k = 0; k < nf; ++k) {
-    int32_t f = faces[k];
-    if (!S.f_alive[f]) continue;
-    T d;
-    if (S.exact) {
-      d = S.dist(f, i);
+  if (S.exact) {
+    for (int32_t k = 0; k < nf; ++k) {
+      const int32_t f = faces[k];
+      if (!S.f_alive[f]) continue;
+      const T d = S.dist(f, i);
       if ((best < 0 || d > bd) && exact_side(S, f, i) > 0) { best = f; bd = d; }
-    } else {
-      d = S.dist(f, i);
-      if (d > S.eps && (best < 0 || d > bd)) { best = f; bd = d; }
     }
+    if (best >= 0) S.add_conflict(best, i, bd);
+    return;
   }
-  S.count.plane_tests += nf;
-  if (best >= 0) S.add_conflict(best, i, bd);
+  const Vec3<T> q = S.p[i];
+  for (int32_t k = 0; k < nf; ++k) {
+    const int32_t f = faces[k];
+    if (!S.f_alive[f]) continue;
+    const T d = S.dist_point(f, q);
+    if (best < 0 || d > bd) { best = f; bd = d; }
+  }
+  if (best < 0) return;
+  if (bd > S.eps) S.add_conflict(best, i, bd);
+  else if (bd > -S.eps) S.add_coplanar(best, i, bd);
 }
 
 }  // namespace qh

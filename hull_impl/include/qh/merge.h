@@ -60,6 +60,11 @@ void connect_edges(State<T>& S, int32_t hp, int32_t h) {
   if (!S.f_alive[O] || O == f) { S.set_error("topological repair found a dead or self-adjacent face"); return; }
   if (S.f_edge[f] == hp) S.f_edge[f] = h;
   const int32_t th = S.e_twin[h], thp = S.e_twin[hp];
+  // v leaves the hull; it is an input point that may stick out up to ~eps beyond the repaired
+  // faces, so it is repartitioned with the orphans instead of being forgotten -- once: if the same
+  // configuration deletes it again it is dropped (re-adding it forever would livelock).
+  const int32_t v = S.e_head[hp];
+  if (!S.v_readded[v]) { S.v_readded[v] = 1; S.push_orphan(v); }
   int32_t hopp;
   if (S.face_size(O) == 3) {
     // case 1: O = (twin h, twin hp, third); h takes over the third edge's twin.

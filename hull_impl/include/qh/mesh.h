@@ -41,7 +41,7 @@ struct State {
 
   // ---- faces
   int32_t fcap = 0;
-  int32_t *f_edge = nullptr, *f_conf = nullptr, *f_far = nullptr;
+  int32_t *f_edge = nullptr, *f_conf = nullptr, *f_cop = nullptr, *f_far = nullptr;
   int32_t *f_visit = nullptr, *f_nvis = nullptr, *f_work = nullptr, *f_tri = nullptr;  // f_tri: 3 per face
   Vec3<T>*f_n = nullptr, *f_c = nullptr;
   T *f_area = nullptr, *f_fardist = nullptr;
@@ -52,6 +52,7 @@ struct State {
   int32_t* c_next = nullptr;  // conflict / orphan list links
   T* c_dist = nullptr;
   int32_t* v_mark = nullptr;  // stamps (horizon simplicity, validate)
+  uint8_t* v_readded = nullptr;  // deleted by a repair and repartitioned once already
 
   // ---- scratch (all bounded by ecap or fcap)
   int32_t *active = nullptr, nactive = 0;  // faces whose conflict list is non-empty
@@ -76,14 +77,14 @@ struct State {
     e_head = a.take<int32_t>(ecap); e_twin = a.take<int32_t>(ecap); e_next = a.take<int32_t>(ecap);
     e_prev = a.take<int32_t>(ecap); e_face = a.take<int32_t>(ecap); e_alive = a.take<uint8_t>(ecap);
     efree.stack = a.take<int32_t>(ecap); efree.cap = ecap;
-    f_edge = a.take<int32_t>(fcap); f_conf = a.take<int32_t>(fcap); f_far = a.take<int32_t>(fcap);
+    f_edge = a.take<int32_t>(fcap); f_conf = a.take<int32_t>(fcap); f_cop = a.take<int32_t>(fcap); f_far = a.take<int32_t>(fcap);
     f_visit = a.take<int32_t>(fcap); f_nvis = a.take<int32_t>(fcap); f_work = a.take<int32_t>(fcap);
     f_tri = a.take<int32_t>(3 * size_t(fcap));
     f_n = a.take<Vec3<T>>(fcap); f_c = a.take<Vec3<T>>(fcap);
     f_area = a.take<T>(fcap); f_fardist = a.take<T>(fcap);
     f_alive = a.take<uint8_t>(fcap); f_active = a.take<uint8_t>(fcap);
     ffree.stack = a.take<int32_t>(fcap); ffree.cap = fcap;
-    c_next = a.take<int32_t>(n); c_dist = a.take<T>(n); v_mark = a.take<int32_t>(n);
+    c_next = a.take<int32_t>(n); c_dist = a.take<T>(n); v_mark = a.take<int32_t>(n); v_readded = a.take<uint8_t>(n);
     active = a.take<int32_t>(fcap);
     stk_face = a.take<int32_t>(fcap); stk_end = a.take<int32_t>(fcap); stk_cur = a.take<int32_t>(fcap);
     vis = a.take<int32_t>(fcap);
@@ -115,7 +116,7 @@ struct State {
     int32_t f = ffree.alloc();
     if (f < 0) { exhausted = true; return -1; }
     if (fresh) f_active[f] = 0;  // f_active <=> f is in `active` exactly once; survives reuse
-    f_alive[f] = 1; f_conf[f] = -1; f_far[f] = -1; f_fardist[f] = T(0);
+    f_alive[f] = 1; f_conf[f] = -1; f_cop[f] = -1; f_far[f] = -1; f_fardist[f] = T(0);
     f_visit[f] = -1; f_nvis[f] = -1; f_work[f] = -1;
     return f;
   }
@@ -133,6 +134,16 @@ struct State {
     if (!f_active[f]) { f_active[f] = 1; active[nactive++] = f; }
   }
   void push_orphan(int32_t i) { c_next[i] = orphans; orphans = i; ++count.orphans; }
+  // Coplanar list (as Qhull's coplanar sets): points within the fat plane of their best face,
+  // -eps < d <= eps. They are not dropped, because the new faces of a later iteration can lie up
+  // to ~eps lower than the faces they replace; repartitioning them with the orphans keeps every
+  // input point within the plane thickness of the final hull instead of letting the error grow by
+  // ~eps per iteration.
+  void add_coplanar(int32_t f, int32_t i, T d) {
+    c_next[i] = f_cop[f];
+    f_cop[f] = i;
+    c_dist[i] = d;
+  }
   // Moves the whole conflict list of f to the orphan list (skipping `except`).
   void dump_conflicts(int32_t f, int32_t except = -1) {
     int32_t i = f_conf[f], guard = 0;
@@ -143,6 +154,15 @@ struct State {
       i = nx;
     }
     f_conf[f] = -1; f_far[f] = -1; f_fardist[f] = T(0);
+    i = f_cop[f];
+    guard = 0;
+    while (i >= 0) {
+      if (++guard > n) { set_error("a coplanar list does not end"); break; }
+      int32_t nx = c_next[i];
+      if (i != except) push_orphan(i);
+      i = nx;
+    }
+    f_cop[f] = -1;
   }
   // Kills face f (its conflicts become orphans). Its edges are freed by the caller.
   void kill_face(int32_t f) {

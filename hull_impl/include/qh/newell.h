@@ -57,14 +57,20 @@ int32_t loop_plane(const State<T>& S, int32_t f, Vec3<U>& nn, Vec3<U>& c) {
 
 // Recomputes normal, centroid and area of face f from its vertex loop. A face of zero area gets a
 // zero normal: every distance to it is 0, so the merge pass sees it as non-convex and merges it.
+//
+// The plane is accumulated in double even when the hull works in float: a float Newell sum on a
+// sliver face (the rim of a lens, a thin slab) has a normal error of ~eps_m / sin(angle), which
+// tilts the plane by more than the plane thickness and lets points that were judged inside end
+// up several eps outside the final face. Rounding the double result to float leaves a normal
+// error of one float ulp; the hot loops (distances over conflict lists) stay in T.
 template <class T>
 void compute_plane(State<T>& S, int32_t f) {
-  Vec3<T> nn, c;
-  if (loop_plane<T>(S, f, nn, c) == 0) { S.set_error("a face loop does not close (plane)"); return; }
-  const T len = length(nn);
-  S.f_area[f] = T(0.5) * len;
-  S.f_n[f] = len > T(0) ? nn * (T(1) / len) : Vec3<T>{0, 0, 0};
-  S.f_c[f] = c;
+  Vec3<double> nn, c;
+  if (loop_plane<double>(S, f, nn, c) == 0) { S.set_error("a face loop does not close (plane)"); return; }
+  const double len = length(nn);
+  S.f_area[f] = T(0.5 * len);
+  S.f_n[f] = len > 0 ? convert<T>(nn * (1.0 / len)) : Vec3<T>{0, 0, 0};
+  S.f_c[f] = convert<T>(c);
 }
 
 // The same plane in double precision for output: unit normal n and offset d with n . x = d.

@@ -59,7 +59,7 @@ struct Result {
   Counters count;
   int64_t pool_bytes = 0;
   int scale_exponent = 0;
-  double seconds = 0, max_vertex_offset_eps = 0, max_concavity_eps = 0;
+  double seconds = 0, max_vertex_offset_eps = 0, max_concavity_eps = 0, max_coplanar_eps = 0;
   std::vector<TraceEntry> trace;
 };
 
@@ -120,6 +120,7 @@ class Quickhull {
       }
       S.p[i] = {c[0], c[1], c[2]};
       S.v_mark[i] = -1;
+      S.v_readded[i] = 0;
     }
     S.pd = pd;
     X.M = std::max(mx[0], std::max(mx[1], mx[2]));
@@ -143,8 +144,11 @@ class Quickhull {
     }
     std::string msg;
     if (opt.trace && !validate(S, msg)) { R.message = "initial hull: " + msg; return; }
-    // main loop: at most n iterations (each eye leaves the conflict lists for good)
-    for (int32_t it = 0; it <= n; ++it) {
+    // main loop. Each eye leaves the conflict lists, except a vertex deleted by a topological
+    // repair, which is repartitioned; the cap turns a (never observed) livelock into "failed".
+    const int64_t max_iter = 4 * int64_t(n) + 16;
+    for (int64_t it = 0;; ++it) {
+      if (it >= max_iter) { R.message = "iteration limit reached (repairs keep re-adding points)"; return; }
       int32_t f0 = -1, eye = -1;
       T bd = 0;
       for (int32_t k = 0; k < S.nactive;) {
@@ -176,15 +180,16 @@ class Quickhull {
     if (S.eps > 0) {
       R.max_vertex_offset_eps = rep.max_vertex_offset / double(S.eps);
       R.max_concavity_eps = rep.max_concavity / double(S.eps);
+      R.max_coplanar_eps = rep.max_coplanar / double(S.eps);
     }
     emit(R, ex);
     R.status = Status::Ok;
     R.dimension = 3;
   }
 
-  void record(Result& R, int32_t it, int32_t eye, int64_t m0, int64_t r0, bool ok, const std::string& m) {
+  void record(Result& R, int64_t it, int32_t eye, int64_t m0, int64_t r0, bool ok, const std::string& m) {
     TraceEntry t;
-    t.iteration = it;
+    t.iteration = int32_t(it);
     t.eye = eye;
     t.new_faces = S.nhz;
     t.merges = S.count.merges - m0;
@@ -232,6 +237,14 @@ class Quickhull {
     S.e_twin[first_e2] = prev_e1;
     merge_faces(S);
     if (S.error) { msg = S.error; return false; }
+    // The faces just outside the horizon are candidates too. With exact arithmetic an orphan that
+    // is above no new face is inside the new hull, but with fat planes on nearly coplanar faces
+    // it can be within eps of every new face yet several eps above an old neighbour; dropping it
+    // would leave it outside the final hull.
+    for (int32_t k = 0; k < S.nhz; ++k) {
+      const int32_t t = S.hz_t[k];
+      if (S.e_alive[t] && S.f_alive[S.e_face[t]]) S.add_work(S.e_face[t]);
+    }
     // resolve orphans against the faces created or changed in this iteration
     int32_t i = S.orphans;
     S.orphans = -1;

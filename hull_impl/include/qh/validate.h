@@ -22,6 +22,7 @@ namespace qh {
 struct ValidateReport {
   double max_vertex_offset = 0;  // max |distance| of a face vertex to its face plane (working units)
   double max_concavity = 0;      // max distance of a face centroid above a neighbour plane
+  double max_coplanar = 0;       // max distance of a kept coplanar point above its face
 };
 
 template <class T>
@@ -30,7 +31,7 @@ bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool
   const int32_t st = ++S.stamp;
   int64_t F = 0, E = 0, V = 0, live_edges = 0;
   for (int32_t e = 0; e < S.efree.bump; ++e) live_edges += S.e_alive[e] ? 1 : 0;
-  double max_off = 0, max_conc = 0;
+  double max_off = 0, max_conc = 0, max_cop = 0;
   const double planar_tol = S.exact ? 0.0 : 2.0 * double(S.eps);
   for (int32_t f = 0; f < S.ffree.bump; ++f) {
     if (!S.f_alive[f]) continue;
@@ -87,6 +88,12 @@ bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool
       if (!outside(S, f, i, d)) return fail("conflict point " + std::to_string(i) + " is not outside face " + std::to_string(f));
     }
     if (final_check && S.f_conf[f] >= 0) return fail("face " + std::to_string(f) + " still has conflict points");
+    for (int32_t i = S.f_cop[f], guard = 0; i >= 0; i = S.c_next[i]) {
+      if (++guard > S.n) return fail("coplanar list of face " + std::to_string(f) + " loops");
+      const double d = double(S.dist(f, i));
+      if (d > max_cop) max_cop = d;
+      if (d > double(S.eps)) return fail("coplanar point " + std::to_string(i) + " is " + std::to_string(d / double(S.eps)) + " eps above face " + std::to_string(f));
+    }
   }
   if (E != live_edges) return fail("live edges outside every face loop: " + std::to_string(live_edges - E));
   if (E % 2) return fail("odd number of half-edges");
@@ -116,7 +123,7 @@ bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool
     return fail("Euler characteristic V - E + F = " + std::to_string(V - E / 2 + F) + " (V=" + std::to_string(V) + ", E=" + std::to_string(E / 2) + ", F=" + std::to_string(F) + ")");
   if (max_off > planar_tol && !S.exact)
     return fail("a face vertex lies " + std::to_string(max_off / double(S.eps)) + " eps off its face plane");
-  if (rep) { rep->max_vertex_offset = max_off; rep->max_concavity = max_conc; }
+  if (rep) { rep->max_vertex_offset = max_off; rep->max_concavity = max_conc; rep->max_coplanar = max_cop; }
   (void)st;
   return true;
 }
