@@ -45,7 +45,7 @@ inline void partition_point(State<T>& S, const int32_t* faces, int32_t nf, int32
     if (best >= 0) S.add_conflict(best, i, bd);
     return;
   }
-  const Vec3<T> q = S.p[i];
+  const Vec3<T> q = S.cn[i].q;
   for (int32_t k = 0; k < nf; ++k) {
     const int32_t f = faces[k];
     if (!S.f_alive[f]) continue;

@@ -4,7 +4,7 @@
 // stores its head vertex (as J. Lloyd's QuickHull3D does; the tail is head(prev)), its twin, the
 // next/prev edges of its face loop and its face. A face stores its first edge, its plane (unit
 // normal and centroid; the plane passes through the centroid), its area and the head of its
-// conflict list. Vertices are input indices; conflict lists are singly linked through c_next.
+// conflict list. Vertices are input indices; conflict lists are singly linked through cn[i].next.
 // Everything lives in one Arena sized from N before the first iteration; the iteration loop never
 // allocates.
 #pragma once
@@ -49,8 +49,14 @@ struct State {
   FreeList ffree;
 
   // ---- per input point
-  int32_t* c_next = nullptr;  // conflict / orphan list links
-  T* c_dist = nullptr;
+  // Conflict / coplanar / orphan list node: a copy of the point next to its link, so walking a
+  // list touches one cache line per point instead of three arrays (the lists visit points in
+  // input order, i.e. randomly in memory; this was the build's main cost on 1e6 points).
+  struct Node {
+    Vec3<T> q;
+    int32_t next;
+  };
+  Node* cn = nullptr;
   int32_t* v_mark = nullptr;  // stamps (horizon simplicity, validate)
   uint8_t* v_readded = nullptr;  // deleted by a repair and repartitioned once already
 
@@ -84,7 +90,7 @@ struct State {
     f_area = a.take<T>(fcap); f_fardist = a.take<T>(fcap);
     f_alive = a.take<uint8_t>(fcap); f_active = a.take<uint8_t>(fcap);
     ffree.stack = a.take<int32_t>(fcap); ffree.cap = fcap;
-    c_next = a.take<int32_t>(n); c_dist = a.take<T>(n); v_mark = a.take<int32_t>(n); v_readded = a.take<uint8_t>(n);
+    cn = a.take<Node>(n); v_mark = a.take<int32_t>(n); v_readded = a.take<uint8_t>(n);
     active = a.take<int32_t>(fcap);
     stk_face = a.take<int32_t>(fcap); stk_end = a.take<int32_t>(fcap); stk_cur = a.take<int32_t>(fcap);
     vis = a.take<int32_t>(fcap);
@@ -127,29 +133,28 @@ struct State {
   T dist_point(int32_t f, Vec3<T> q) const { return dot(f_n[f], q - f_c[f]); }
 
   void add_conflict(int32_t f, int32_t i, T d) {
-    c_next[i] = f_conf[f];
+    cn[i].next = f_conf[f];
     f_conf[f] = i;
-    c_dist[i] = d;
     if (f_far[f] < 0 || d > f_fardist[f]) { f_far[f] = i; f_fardist[f] = d; }
     if (!f_active[f]) { f_active[f] = 1; active[nactive++] = f; }
   }
-  void push_orphan(int32_t i) { c_next[i] = orphans; orphans = i; ++count.orphans; }
+  void push_orphan(int32_t i) { cn[i].next = orphans; orphans = i; ++count.orphans; }
   // Coplanar list (as Qhull's coplanar sets): points within the fat plane of their best face,
   // -eps < d <= eps. They are not dropped, because the new faces of a later iteration can lie up
   // to ~eps lower than the faces they replace; repartitioning them with the orphans keeps every
   // input point within the plane thickness of the final hull instead of letting the error grow by
   // ~eps per iteration.
   void add_coplanar(int32_t f, int32_t i, T d) {
-    c_next[i] = f_cop[f];
+    cn[i].next = f_cop[f];
     f_cop[f] = i;
-    c_dist[i] = d;
+    (void)d;
   }
   // Moves the whole conflict list of f to the orphan list (skipping `except`).
   void dump_conflicts(int32_t f, int32_t except = -1) {
     int32_t i = f_conf[f], guard = 0;
     while (i >= 0) {
       if (++guard > n) { set_error("a conflict list does not end"); break; }
-      int32_t nx = c_next[i];
+      int32_t nx = cn[i].next;
       if (i != except) push_orphan(i);
       i = nx;
     }
@@ -158,7 +163,7 @@ struct State {
     guard = 0;
     while (i >= 0) {
       if (++guard > n) { set_error("a coplanar list does not end"); break; }
-      int32_t nx = c_next[i];
+      int32_t nx = cn[i].next;
       if (i != except) push_orphan(i);
       i = nx;
     }

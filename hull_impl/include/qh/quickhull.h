@@ -119,6 +119,7 @@ class Quickhull {
         hi[k] = std::max(hi[k], v);
       }
       S.p[i] = {c[0], c[1], c[2]};
+      S.cn[i].q = S.p[i];
       S.v_mark[i] = -1;
       S.v_readded[i] = 0;
     }
@@ -249,7 +250,7 @@ class Quickhull {
     int32_t i = S.orphans;
     S.orphans = -1;
     while (i >= 0) {
-      const int32_t nx = S.c_next[i];
+      const int32_t nx = S.cn[i].next;
       partition_point(S, S.work, S.nwork, i);
       i = nx;
     }

@@ -82,13 +82,13 @@ bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool
       e = S.e_next[e];
     } while (e != e0);
     // conflict list
-    for (int32_t i = S.f_conf[f], guard = 0; i >= 0; i = S.c_next[i]) {
+    for (int32_t i = S.f_conf[f], guard = 0; i >= 0; i = S.cn[i].next) {
       if (++guard > S.n) return fail("conflict list of face " + std::to_string(f) + " loops");
       T d;
       if (!outside(S, f, i, d)) return fail("conflict point " + std::to_string(i) + " is not outside face " + std::to_string(f));
     }
     if (final_check && S.f_conf[f] >= 0) return fail("face " + std::to_string(f) + " still has conflict points");
-    for (int32_t i = S.f_cop[f], guard = 0; i >= 0; i = S.c_next[i]) {
+    for (int32_t i = S.f_cop[f], guard = 0; i >= 0; i = S.cn[i].next) {
       if (++guard > S.n) return fail("coplanar list of face " + std::to_string(f) + " loops");
       const double d = double(S.dist(f, i));
       if (d > max_cop) max_cop = d;
@@ -97,7 +97,7 @@ bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool
   }
   if (E != live_edges) return fail("live edges outside every face loop: " + std::to_string(live_edges - E));
   if (E % 2) return fail("odd number of half-edges");
-  // vertices and degrees: count outgoing half-edges per vertex with stamps in v_mark + c_dist free? use a second pass
+  // vertices: distinct heads of live half-edges
   const int32_t vst = ++S.stamp;
   for (int32_t e = 0; e < S.efree.bump; ++e) {
     if (!S.e_alive[e]) continue;
