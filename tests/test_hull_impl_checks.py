@@ -16,7 +16,10 @@ def check_ok_hull(points: np.ndarray, h, k: float = 2.0) -> None:
     p = np.asarray(points, dtype=np.float64)
     assert h.status == "ok", h.message
     assert h.dimension == 3
-    eps = h.epsilon
+    # judge in units of max|coord| (an exact power of two) so 1e300 and 1e-300 do not over/underflow
+    s = 2.0 ** np.frexp(np.abs(p).max())[1] if np.abs(p).max() > 0 else 1.0
+    p = p / s
+    eps = h.epsilon / s
     faces = h.faces
     F = len(faces)
     assert F >= 4 and h.planes.shape == (F, 4)
@@ -33,7 +36,7 @@ def check_ok_hull(points: np.ndarray, h, k: float = 2.0) -> None:
     assert V - E + F == 2, (V, E, F)
     assert min(per_vertex.values()) >= 3
     assert sorted(per_vertex) == h.vertex_ids.tolist()
-    n, d = h.planes[:, :3], h.planes[:, 3]
+    n, d = h.planes[:, :3], h.planes[:, 3] / s
     np.testing.assert_allclose(np.linalg.norm(n, axis=1), 1.0, rtol=1e-6)
     # outward: the vertex centroid is inside
     c = p[h.vertex_ids].mean(axis=0)

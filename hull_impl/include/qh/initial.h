@@ -38,7 +38,12 @@ std::vector<int32_t> polygon_2d(const State<T>& S, Vec3<double> a, Vec3<double> 
     for (auto& x : q) r.push_back(x.i);
     return r;
   }
-  auto crs = [](const P& o, const P& a2, const P& b) { return (a2.x - o.x) * (b.y - o.y) - (a2.y - o.y) * (b.x - o.x); };
+  // pop the middle point when it is not more than eps outside the chord (fat 2D convexity)
+  const double eps = double(S.eps);
+  auto crs = [eps](const P& o, const P& a2, const P& b) {
+    const double c = (a2.x - o.x) * (b.y - o.y) - (a2.y - o.y) * (b.x - o.x);
+    return c - eps * std::hypot(b.x - o.x, b.y - o.y);
+  };
   std::vector<P> h(2 * q.size());
   size_t k = 0;
   for (size_t i = 0; i < q.size(); ++i) {
