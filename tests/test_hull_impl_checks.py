@@ -48,10 +48,11 @@ def check_ok_hull(points: np.ndarray, h, k: float = 2.0) -> None:
     for f, nf in zip(faces, n):
         q = p[f] - p[f].mean(axis=0)
         e = np.roll(q, -1, axis=0) - q
-        turns = np.cross(e, np.roll(e, -1, axis=0)) @ nf
+        le = np.linalg.norm(e, axis=1)
+        turns = np.cross(e, np.roll(e, -1, axis=0)) @ nf / (le + np.roll(le, -1))
         newell = np.cross(q, np.roll(q, -1, axis=0)).sum(axis=0)
         assert newell @ nf > 0, "face is not CCW from outside"
-        assert turns.min() >= -4 * eps * np.abs(e).max() - 1e-300, "polygon not convex"
+        assert turns.min() >= -k * eps, "polygon not convex (a reflex vertex beyond k eps)"
     if h.mesh is not None:
         m = h.mesh
         tail, twin, nxt, prv = m["edge_tail"], m["edge_twin"], m["edge_next"], m["edge_prev"]
