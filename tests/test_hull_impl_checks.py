@@ -16,7 +16,10 @@ def check_ok_hull(points: np.ndarray, h, k: float = 2.0) -> None:
     p = np.asarray(points, dtype=np.float64)
     assert h.status == "ok", h.message
     assert h.dimension == 3
-    eps = h.epsilon
+    # judge in units of max|coord| (an exact power of two) so 1e300 and 1e-300 do not over/underflow
+    s = 2.0 ** np.frexp(np.abs(p).max())[1] if np.abs(p).max() > 0 else 1.0
+    p = p / s
+    eps = h.epsilon / s
     faces = h.faces
     F = len(faces)
     assert F >= 4 and h.planes.shape == (F, 4)
@@ -33,7 +36,7 @@ def check_ok_hull(points: np.ndarray, h, k: float = 2.0) -> None:
     assert V - E + F == 2, (V, E, F)
     assert min(per_vertex.values()) >= 3
     assert sorted(per_vertex) == h.vertex_ids.tolist()
-    n, d = h.planes[:, :3], h.planes[:, 3]
+    n, d = h.planes[:, :3], h.planes[:, 3] / s
     np.testing.assert_allclose(np.linalg.norm(n, axis=1), 1.0, rtol=1e-6)
     # outward: the vertex centroid is inside
     c = p[h.vertex_ids].mean(axis=0)
@@ -45,10 +48,11 @@ def check_ok_hull(points: np.ndarray, h, k: float = 2.0) -> None:
     for f, nf in zip(faces, n):
         q = p[f] - p[f].mean(axis=0)
         e = np.roll(q, -1, axis=0) - q
-        turns = np.cross(e, np.roll(e, -1, axis=0)) @ nf
+        le = np.linalg.norm(e, axis=1)
+        turns = np.cross(e, np.roll(e, -1, axis=0)) @ nf / (le + np.roll(le, -1))
         newell = np.cross(q, np.roll(q, -1, axis=0)).sum(axis=0)
         assert newell @ nf > 0, "face is not CCW from outside"
-        assert turns.min() >= -4 * eps * np.abs(e).max() - 1e-300, "polygon not convex"
+        assert turns.min() >= -k * eps, "polygon not convex (a reflex vertex beyond k eps)"
     if h.mesh is not None:
         m = h.mesh
         tail, twin, nxt, prv = m["edge_tail"], m["edge_twin"], m["edge_next"], m["edge_prev"]
