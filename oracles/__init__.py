@@ -114,7 +114,7 @@ def check(points, faces=None, *, epsilon, hull=None, convexity: str = "strict", 
     if "orientation" in wanted:
         out += check_orientation(p, polys, fp, eps)
     if "convexity" in wanted:
-        out += check_convexity(polys, fp, n, eps, convexity, k)
+        out += check_convexity(polys, fp, n, eps, convexity, k, resolved=eps_given >= eps)
     if "planarity" in wanted:
         out += check_planarity(p, polys, fp, eps, k)
     if "containment" in wanted:

@@ -12,6 +12,9 @@ concave if s > ε; coplanar if −ε ≤ s ≤ ε.
   float32, whose rounding is a sizeable fraction of ε), the oracle recomputes Newell planes in
   float64, so an edge the hull found just convex may measure just coplanar here.
   measure = (s + ε)/ε, how far past the −ε threshold.
+  When the claimed ε is below the float64 judging floor (``inputs.as_epsilon``; e.g. the ``exact``
+  strategy's 0), "coplanar" only means "convex by less than float64 can resolve", so those edges
+  are warnings, never errors.
 - ``weak`` (for libraries that triangulate): only concave edges.
 Edges not shared by exactly two faces are left to ``integrity``.
 """
@@ -38,7 +41,8 @@ def edge_face_pairs(polys: Polygons, n_points: int) -> tuple[np.ndarray, np.ndar
 
 
 def check_convexity(polys: Polygons, fp: FacePlanes, n_points: int, eps: float,
-                    mode: str = "strict", k: float = 2.0) -> list[Finding]:
+                    mode: str = "strict", k: float = 2.0, resolved: bool = True) -> list[Finding]:
+    """``resolved``: False when ε was raised to the float64 floor (see module docstring)."""
     if mode not in MODES:
         raise ValueError(f"convexity: expected 'strict' or 'weak', got {mode!r}")
     if polys.n_faces < 2:
@@ -60,7 +64,8 @@ def check_convexity(polys: Polygons, fp: FacePlanes, n_points: int, eps: float,
     if mode == "strict":
         flat = (s >= -eps) & ~concave
         clear = flat & (s >= -eps / k)
-        for mask, sev, what in ((clear, "error", f"within ε/{k:g} of"), (flat & ~clear, "warning", "within ε of")):
+        clear_sev = "error" if resolved else "warning"
+        for mask, sev, what in ((clear, clear_sev, f"within ε/{k:g} of"), (flat & ~clear, "warning", "within ε of")):
             if mask.any():
                 faces = np.unique(np.concatenate([f[mask], g[mask]]))
                 worst = float(s[mask].max())

@@ -313,3 +313,20 @@ def test_fat_hull_of_a_rotated_grid_is_quiet_though_the_exact_hull_is_finer(mach
     rest = [c for c in corners if c != corners[0]]
     broken = [np.array(rest)[f] for f in qhull_polygons(p[rest])]
     assert "lost_vertex" in fired(check(p, broken, epsilon=eps))
+
+
+def test_coplanar_below_the_judging_floor_is_only_a_warning():
+    """ε = 0 (the exact strategy): an exact hull's nearly coplanar facets cannot be told from
+    coplanar at float64 resolution, so strict convexity warns instead of failing."""
+    from qhlab.oracles import exact_hull
+
+    p = rotated_grid()
+    faces = exact_hull(p).faces
+    at_zero = check(p, faces, epsilon=0.0)
+    assert at_zero and {f.severity for f in at_zero} == {"warning"}
+    assert {f.oracle for f in at_zero} == {"convexity"}
+    at_talk = check(p, faces, epsilon=None)     # a claimed fat ε: unmerged facets are errors
+    assert "convexity" in fired(at_talk)
+    # concavity stays an error at ε = 0
+    q = np.vstack([cube(0), [[0.0, 0.0, 0.2]]])
+    assert "convexity" in fired(check(q, concave_tent(q, qhull_polygons(q), 8), epsilon=0.0))
