@@ -18,7 +18,7 @@ import numpy as np
 from .inputs import Polygons, distinct
 
 # Above this many (query × plane) pairs the dense evaluation switches to nearest-vertex candidates.
-DENSE_LIMIT = 4_000_000
+DENSE_LIMIT = 1_000_000
 KNN = 8
 CHUNK = 1 << 15
 

@@ -388,9 +388,9 @@ void exact_face_planes(const std::vector<P3>& pts, const int64_t* flat, const in
     if (k < 0) continue;
     const P3& c = pts[flat[k]];
     if (CGAL::collinear(a, b, c)) continue;
-    bool planar = true;
-    for (int64_t t = s + 1; t < e && planar; ++t)
-      planar = CGAL::orientation(a, b, c, pts[flat[t]]) == CGAL::COPLANAR;
+    bool planar = true;  // a triangle is; other corners are tested exactly
+    for (int64_t t = s + 1; t < e && planar && e - s > 3; ++t)
+      if (t != j && t != k) planar = CGAL::orientation(a, b, c, pts[flat[t]]) == CGAL::COPLANAR;
     if (!planar) continue;
     const auto pl = j < k ? exact_plane(a, b, c) : exact_plane(a, c, b);
     for (int q = 0; q < 4; ++q) planes[4 * f + q] = pl[q];
