@@ -15,7 +15,8 @@ quality(points, faces, epsilon, reference=None, k=2.0) -> dict:
   their longest edge (SLIVER_RATIO), or below ε — faces too thin to give stable contact normals.
 - lost: number of exact hull vertices more than k·ε outside the output (as ``lost_vertex``, but
   counting exact vertices that are output vertices too, which are never outside).
-ε is the same judged value as in ``check`` (raised to the float64 floor).
+ε is the same judged value as in ``check`` (raised to the float64 floor). Faces that fail the
+``polygon`` oracle are left out of every measure; an index out of range is a ValueError.
 """
 from __future__ import annotations
 
@@ -23,6 +24,7 @@ import numpy as np
 
 from .geometry import face_planes, max_plane_distance, polyhedron_volume
 from .inputs import as_epsilon, as_points, as_polygons, from_lists
+from .integrity import check_polygons
 
 SLIVER_RATIO = 1e-3
 
@@ -41,6 +43,9 @@ def quality(points, faces, epsilon, reference=None, k: float = 2.0) -> dict:
     polys = as_polygons(faces)
     if polys.n_faces and ((polys.flat < 0) | (polys.flat >= len(p))).any():
         raise ValueError("faces: index out of range")
+    if polys.n_faces:  # measure the usable polygons (check() reports the others under `polygon`)
+        _, valid = check_polygons(polys, len(p), p)
+        polys = polys.subset(valid) if not valid.all() else polys
     exact = resolve_reference(p, True if reference is None else reference)
     fp = face_planes(p, polys)
     ok = fp.area > 0
@@ -61,7 +66,7 @@ def quality(points, faces, epsilon, reference=None, k: float = 2.0) -> dict:
         starts = polys.offsets[:-1]
         per = np.add.reduceat(el, starts)
         longest = np.maximum.reduceat(el, starts)
-        width = np.where(per > 0, 2 * fp.area / np.where(per > 0, per, 1), 0.0)
+        width = 2 * fp.area / np.where(per > 0, per, 1.0)
         slivers = int(np.sum((width < SLIVER_RATIO * longest) | (width < eps)))
     return {
         "exact_faces": len(exact.faces) if exact.dimension == 3 else 0,

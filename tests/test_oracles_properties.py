@@ -62,3 +62,23 @@ def test_a_flipped_face_is_caught(c, pick):
     faces[i] = faces[i][::-1]
     found = {f.oracle for f in check(p, faces, epsilon=None)}
     assert {"integrity", "orientation"} <= found
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.integers(1, 12), st.lists(st.lists(st.integers(-2, 14), min_size=0, max_size=6), max_size=10),
+       st.integers(0, 2**32 - 1), st.sampled_from(["strict", "weak"]),
+       st.sampled_from([None, 0.0, 1e-9, 0.1]), st.sampled_from([0, 1, 2, 3]))
+def test_garbage_faces_never_crash(n, faces, seed, mode, eps, flat_dims):
+    """Any list of index lists on any small point set: findings or a ValueError, nothing else."""
+    rng = np.random.default_rng(seed)
+    p = rng.integers(-2, 3, size=(n, 3)).astype(float)
+    p[:, :3 - flat_dims] = p[:, :3 - flat_dims]          # keep integer grid
+    if flat_dims:
+        p[:, 3 - flat_dims:] = 0.0                       # coplanar / collinear / coincident input
+    try:
+        found = check(p, faces, epsilon=eps, convexity=mode)
+    except ValueError:
+        return
+    assert isinstance(found, list)
+    for f in found:
+        assert f.severity in ("error", "warning") and np.isfinite(f.measure)

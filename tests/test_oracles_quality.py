@@ -62,3 +62,10 @@ def test_degenerate_result_has_no_containment_numbers():
     q = quality(flat, [], 1e-6)
     assert q["containment_eps"] is None and q["volume_rel_err"] is None
     assert q["exact_faces"] == 0 and q["exact_vertices"] >= 3 and q["lost"] == 0
+
+
+def test_invalid_polygons_are_left_out_not_a_crash():
+    p = cube(0)
+    faces = qhull_polygons(p)
+    q = quality(p, faces + [[], [0, 0], [1]], 1e-6)
+    assert q["lost"] == 0 and q["containment_eps"] < 1e-3
