@@ -4,9 +4,10 @@
 - status "degenerate" with claimed dimension d (2 when not given) while the exact input is thicker
   than k·ε in the sense of d: error, measure = thickness/ε. Thickness, computed on the exact hull
   vertices (all that matters for distances to a flat):
-  * d = 2: half the minimum width over the exact facet normals (and the principal axis of least
-    spread) — the deviation from the best mid-plane in that direction, an upper bound of the
-    optimum within the factor the face-vertex/edge-edge width theorem allows (≤ 2);
+  * d = 2: half the minimum width over the principal axis of least spread and the (up to 64)
+    exact facet normals best aligned with it — the deviation from the mid-plane in that direction.
+    It can exceed the optimum (the true minimal width may be attained edge-to-edge), which is why
+    the claim is only refuted beyond k·ε;
   * d = 1: max distance from the principal line through the vertices' centroid;
   * d = 0: max distance from the bounding-box centre.
   Flagged only when the exact dimension exceeds d as well.
@@ -19,6 +20,7 @@ import numpy as np
 from .findings import Finding
 
 STATUSES = ("ok", "degenerate", "failed")
+MAX_DIRECTIONS = 64
 
 
 def thickness(points: np.ndarray, exact, d: int) -> float:
@@ -33,7 +35,12 @@ def thickness(points: np.ndarray, exact, d: int) -> float:
         return float(np.linalg.norm(r, axis=1).max())
     dirs = [vt[-1]]
     if len(exact.planes):
-        dirs.extend(np.asarray(exact.planes)[:, :3])
+        # facet normals closest to the axis of least spread (a slab's big facets), at most
+        # MAX_DIRECTIONS of them so a huge hull stays cheap
+        normals = np.asarray(exact.planes)[:, :3]
+        align = np.abs(normals @ vt[-1])
+        take = np.argsort(-align)[:MAX_DIRECTIONS]
+        dirs.extend(normals[take])
     dirs = np.asarray(dirs)
     proj = v @ dirs.T
     return float(0.5 * (proj.max(axis=0) - proj.min(axis=0)).min())
