@@ -10,9 +10,12 @@ finding and a rerun with the same ``out`` resumes:
 3. each finding whose signature is new gets its original corpus entry (atomic) and a shrink job;
 4. the case row and finding rows are committed to ``results.sqlite`` — from then on the task is
    done and a rerun skips it.
-Shrink trials run in the same workers (a crash case shrinks too) with priority over new cases;
-each shrink job is bounded by ``shrink_seconds``; when it ends the minimized entry is written
-beside the original (``minimized_from``).
+Shrink trials run in the same workers (a crash case shrinks too) with priority over new cases,
+but while cases are still drawn they leave one worker to them (when there are two or more). Each
+shrink job is bounded by ``shrink_seconds`` from its first trial, and all shrinking ends at most
+``shrink_seconds`` after drawing stops (jobs cut short keep their best so far; jobs never started
+are listed in ``summary.json`` ``unfinished_shrinks`` and resume on a rerun). When a job ends, the
+minimized entry is written beside the original (``minimized_from``).
 
 Cases are seed-addressed: case ``i`` of seed ``K`` comes from ``case_source(K, i, generators)``,
 a pure function, so any machine can run any slice of a campaign.
@@ -175,6 +178,7 @@ class _Campaign:
         self.shrinks: dict[str, dict] = {}     # signature -> {job, meta, outstanding}
         self.stats = {"cases": 0, "tasks": 0, "findings": 0, "new": [], "shrunk": 0}
         self.interrupted = False
+        self.unstarted: list[str] = []
 
     # -- set-up -----------------------------------------------------------------------------
     def _check_identity(self) -> None:
@@ -225,7 +229,7 @@ class _Campaign:
     def _start_shrink(self, sig: str, points: np.ndarray, meta: dict) -> None:
         if not self.cfg.shrink or sig in self.shrinks or len(points) == 0:
             return
-        job = ShrinkJob(points, time.monotonic() + self.cfg.shrink_seconds)
+        job = ShrinkJob(points, float("inf"))  # bounded from its first trial (see run)
         if job.done:
             return
         self.shrinks[sig] = {"job": job, "meta": meta, "outstanding": False,
@@ -316,18 +320,29 @@ class _Campaign:
         cases_open: dict[int, int] = {}   # case_index -> tasks in flight or queued
         next_index = 0
         in_flight: dict[tuple, tuple] = {}
+        trials_out = 0
+        drawing_ended: float | None = None
         pool = make_pool(cfg.executor, cfg.jobs, cfg.timeout, list(cfg.sys_path), cfg.scheduler)
         try:
             while True:
                 drawing = (time.monotonic() < deadline and
                            (cfg.cases is None or next_index < cfg.cases))
-                # fill idle workers: shrink trials first, then case tasks
+                # fill idle workers: shrink trials first (while cases are still being drawn,
+                # they leave one worker to the cases), then case tasks
+                now = time.monotonic()
+                if not drawing and drawing_ended is None:
+                    drawing_ended = now
+                slots = pool.idle + pool.busy
+                cap = slots - 1 if drawing and slots > 1 else slots
                 for sig, s in self.shrinks.items():
-                    if pool.idle == 0:
+                    if pool.idle == 0 or trials_out >= cap:
                         break
                     if not s["outstanding"]:
+                        if s["job"].deadline == float("inf"):  # its time bound starts now
+                            s["job"].deadline = now + cfg.shrink_seconds
                         pool.submit(("trial", sig), self._payload(s["job"].candidate, s["cell"]))
                         s["outstanding"] = True
+                        trials_out += 1
                 while pool.idle and (queue or drawing):
                     if not queue:
                         i = next_index
@@ -348,8 +363,15 @@ class _Campaign:
                     tid = ("case", case["case_index"], cell.key)
                     in_flight[tid] = (case, cell)
                     pool.submit(tid, self._payload(case["points"], cell))
-                if pool.busy == 0 and not queue and not drawing and not self.shrinks:
-                    break
+                if not in_flight and not queue and not drawing:
+                    if not self.shrinks:
+                        break
+                    if time.monotonic() >= drawing_ended + cfg.shrink_seconds:
+                        for sig in list(self.shrinks):  # out of time: keep the best so far
+                            if self.shrinks[sig]["job"].trials == 0:
+                                self.unstarted.append(sig)
+                            self._finish_shrink(sig)
+                        break
                 for tid, result in pool.poll(0.2):
                     if tid[0] == "case":
                         case, cell = in_flight.pop(tid)
@@ -359,7 +381,9 @@ class _Campaign:
                             del cases_open[case["case_index"]]
                             self.stats["cases"] += 1
                     else:
-                        self._handle_trial(tid[1], result)
+                        trials_out -= 1
+                        if tid[1] in self.shrinks:
+                            self._handle_trial(tid[1], result)
                 self._progress(elapsed=time.monotonic() - t0, seconds=cfg.seconds,
                                next_index=next_index, respawns=pool.respawns)
         except KeyboardInterrupt:  # Ctrl-C / SIGTERM: keep what is done, summarise, resumable
@@ -370,7 +394,7 @@ class _Campaign:
             self.store.finish_run(self.run_id, seconds)
         summary = build_summary(self.out, self.store, cfg, self.stats["new"])
         summary["interrupted"] = self.interrupted
-        summary["unfinished_shrinks"] = sorted(self.shrinks)
+        summary["unfinished_shrinks"] = sorted({*self.shrinks, *self.unstarted})
         atomic.write_json(self.out / "summary.json", summary)
         self.store.close()
         report = _write_report(self.out) if cfg.report else None

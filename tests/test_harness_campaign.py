@@ -174,3 +174,14 @@ def test_corpus_entry_keeps_failing_faces_and_minimized_messages(tmp_path):
     for m in metas.values():
         assert m["faces"] and all(max(f) < m["n_points"] for f in m["faces"])
     assert metas["minimized"]["findings"] != metas["original"]["findings"]  # its own message
+
+
+def test_shrinking_is_bounded_after_drawing_stops(tmp_path):
+    # every case hangs: each shrink trial costs the whole timeout; all shrinking must end
+    # within shrink_seconds of the last case, leaving unstarted signatures resumable
+    out = tmp_path / "run"
+    t0 = time.monotonic()
+    r = run_campaign(cfg(out, "segfault_or_hang", cases=12, timeout=0.5, shrink_seconds=1.5))
+    took = time.monotonic() - t0
+    assert r.summary["hangs"] > 0 and r.summary["crashes"] > 0
+    assert took < 12 * 0.5 + 1.5 + 4  # cases (worst case all hang) + one shrink bound + slack
