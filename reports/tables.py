@@ -9,7 +9,8 @@ exactly the counts the cases table holds. Counting rules (invariants):
   per oracle is ``failures[oracle] / cases`` and never exceeds 1); ``warnings[oracle]`` likewise
   for ``warning`` findings, which are no failures;
 - ``crashes``/``hangs``/``errors``: cases whose ``status`` is ``crash``/``hang``/``error``;
-- ``seconds_per_case`` = Σ seconds / cases, ``seconds_per_point`` = Σ seconds / Σ n;
+- ``seconds_per_case`` = Σ seconds / timed cases, ``seconds_per_point`` = Σ seconds / Σ n over
+  timed cases, where crashes and hangs are not timed (a hang's time is the timeout);
 - ``quality[key]`` = {"mean", "max"} over cases whose ``quality`` JSON has a finite number there.
 """
 from __future__ import annotations
@@ -60,7 +61,7 @@ def cells_from_results(db: str | Path, *, by: str = "cell", run_id: str | None =
         label = _label(parts)
         c = out.setdefault(label, {"cases": 0, "failed_cases": 0, "failures": {}, "warnings": {},
                                    "crashes": 0, "hangs": 0, "errors": 0, "quality": {}})
-        a = acc.setdefault(label, {"seconds": 0.0, "points": 0, "q": {}})
+        a = acc.setdefault(label, {"seconds": 0.0, "points": 0, "timed": 0, "q": {}})
         c["cases"] += 1
         c["failed_cases"] += int((nf or 0) > 0)
         for oracle in by_case.get(cid, ()):
@@ -69,8 +70,10 @@ def cells_from_results(db: str | Path, *, by: str = "cell", run_id: str | None =
             c["warnings"][oracle] = c["warnings"].get(oracle, 0) + 1
         if status in ("crash", "hang", "error"):
             c[{"crash": "crashes", "hang": "hangs", "error": "errors"}[status]] += 1
-        a["seconds"] += float(secs or 0.0)
-        a["points"] += int(n or 0)
+        if status not in ("crash", "hang"):
+            a["seconds"] += float(secs or 0.0)
+            a["points"] += int(n or 0)
+            a["timed"] += 1
         try:
             q = json.loads(quality) if quality else None
         except (TypeError, json.JSONDecodeError):
@@ -81,7 +84,7 @@ def cells_from_results(db: str | Path, *, by: str = "cell", run_id: str | None =
                     a["q"].setdefault(key, []).append(float(v))
     for label, c in out.items():
         a = acc[label]
-        c["seconds_per_case"] = a["seconds"] / c["cases"]
+        c["seconds_per_case"] = a["seconds"] / a["timed"] if a["timed"] else None
         c["seconds_per_point"] = a["seconds"] / a["points"] if a["points"] else None
         c["quality"] = {key: {"mean": sum(v) / len(v), "max": max(v)} for key, v in a["q"].items()}
     return out

@@ -46,6 +46,11 @@ def test_statuses_and_multi_oracle_cases_are_counted_once(tmp_path):
     con.close()
     c = cells_from_results(d / "results.sqlite", by="strategy")["talk"]
     assert c["crashes"] == 1 and c["hangs"] == 1
+    con = sqlite3.connect(d / "results.sqlite")
+    timed = con.execute("SELECT SUM(seconds), COUNT(*) FROM cases WHERE status NOT IN"
+                        " ('crash', 'hang')").fetchone()
+    con.close()
+    assert c["seconds_per_case"] == pytest.approx(timed[0] / timed[1])   # hangs are not timed
     assert c["failures"]["hang"] == 1          # two findings of one case count one case
     assert all(v <= c["cases"] for v in c["failures"].values())
 
