@@ -85,19 +85,38 @@ def family_bars(families: list[str], failed: list[int], cases: list[int], title:
     return _encode(fig)
 
 
+def _auto_scale(values: np.ndarray) -> tuple[str, dict]:
+    """Linear axis unless the non-zero magnitudes span more than 100×: then log (all positive) or
+    symlog (signs mixed), so one cell's huge value does not flatten every other bar to zero."""
+    v = values[np.isfinite(values)]
+    nz = np.abs(v[v != 0])
+    if len(nz) < 2 or nz.max() / nz.min() <= 100:
+        return "linear", {}
+    if (v > 0).all():
+        return "log", {}
+    return "symlog", {"linthresh": float(nz.min())}
+
+
 def metric_bars(labels: list[str], series: dict[str, list[float]], title: str, ylabel: str,
-                log: bool = False) -> str:
-    """Grouped bars: one group per cell, one bar per series (e.g. mean and worst)."""
+                log: bool | None = None) -> str:
+    """Grouped bars: one group per cell, one bar per series (e.g. mean and worst).
+
+    ``log``: True/False forces the scale; None chooses it from the data (``_auto_scale``)."""
     fig, ax = plt.subplots(figsize=(1.5 + 0.9 * len(labels), 2.8))
     k = max(1, len(series))
     w = 0.8 / k
+    allv = []
     for s, (name, vals) in enumerate(series.items()):
         v = np.asarray([np.nan if x is None else x for x in vals], float)
+        allv.append(v)
         ax.bar(np.arange(len(labels)) + (s - (k - 1) / 2) * w, v, w, label=name)
     ax.set_xticks(range(len(labels)), labels, rotation=30, ha="right")
     ax.set_ylabel(ylabel)
-    if log:
-        ax.set_yscale("log")
+    scale, kw = ("log", {}) if log else ("linear", {}) if log is False else \
+        _auto_scale(np.concatenate(allv) if allv else np.zeros(0))
+    if scale != "linear":
+        ax.set_yscale(scale, **kw)
+        ax.set_ylabel(f"{ylabel} ({scale})")
     if len(series) > 1:
         ax.legend(fontsize=8)
     ax.set_title(title, fontsize=10)

@@ -289,14 +289,12 @@ def _comparison(cells: list[Cell], what: str) -> dict:
     qrows = [{"key": k, "values": [(fmt_num(_quality_value(c.quality.get(k), "mean")),
                                     fmt_num(_quality_value(c.quality.get(k), "max"))) for c in cells]}
              for k in qkeys]
-    for k, ylabel, log in (("containment_eps", "containment (ε)", False),
-                           ("volume_rel_err", "relative volume error", True)):
+    for k, ylabel in (("containment_eps", "containment (ε)"),
+                      ("volume_rel_err", "relative volume error")):
         if k in qkeys:
             series = {"mean": [_quality_value(c.quality.get(k), "mean") for c in cells],
                       "worst": [_quality_value(c.quality.get(k), "max") for c in cells]}
-            positive = all(v is None or v > 0 for vs in series.values() for v in vs)
-            figs.append(figures.metric_bars(labels, series, f"quality: {k}", ylabel,
-                                            log=log and positive))
+            figs.append(figures.metric_bars(labels, series, f"quality: {k}", ylabel))
     if any(c.seconds_per_case is not None for c in cells):
         figs.append(figures.metric_bars(
             labels, {"per case": [c.seconds_per_case for c in cells]},
@@ -408,15 +406,21 @@ def build_context(run_dir: str | Path, *, history: str | Path | None = None,
         "compare": None, "leaderboard": None, "mutants": None,
         "history": _history(Path(history) if history else None),
     }
+    # Cells in the order the run used them (the heatmap's columns), not the JSON's key order.
+    order = {c: i for i, c in enumerate(ctx["heatmap"]["cols"])} if ctx["heatmap"] else {}
+
+    def ordered(cells: list[Cell]) -> list[Cell]:
+        return sorted(cells, key=lambda c: order.get(c.label, len(order)))
+
     if compare is not None:
         if not isinstance(compare, dict) or not isinstance(compare.get("strategies"), dict):
             raise ValueError(f"{run_dir / 'compare.json'}: expected {{\"strategies\": {{name: ...}}}}")
-        ctx["compare"] = _comparison(_cells(compare["strategies"]), "strategy")
+        ctx["compare"] = _comparison(ordered(_cells(compare["strategies"])), "strategy")
     if leader is not None:
         table = leader.get("impls") if isinstance(leader, dict) else None
         if not isinstance(table, dict):
             raise ValueError(f"{run_dir / 'leaderboard.json'}: expected {{\"impls\": {{name: ...}}}}")
-        ctx["leaderboard"] = _comparison(_cells(table), "implementation")
+        ctx["leaderboard"] = _comparison(ordered(_cells(table)), "implementation")
     if mutants is not None:
         if not isinstance(mutants, dict):
             raise ValueError(f"{run_dir / 'mutants.json'}: expected {{mutant: {{...}}}}")
