@@ -87,14 +87,15 @@ def family_bars(families: list[str], failed: list[int], cases: list[int], title:
 
 def _auto_scale(values: np.ndarray) -> tuple[str, dict]:
     """Linear axis unless the non-zero magnitudes span more than 100×: then log (all positive) or
-    symlog (signs mixed), so one cell's huge value does not flatten every other bar to zero."""
+    magnitudes on log ("abslog": signs mixed; the tables keep the signs), so one cell's huge value
+    does not flatten every other bar to zero."""
     v = values[np.isfinite(values)]
     nz = np.abs(v[v != 0])
     if len(nz) < 2 or nz.max() / nz.min() <= 100:
         return "linear", {}
     if (v > 0).all():
         return "log", {}
-    return "symlog", {"linthresh": float(nz.min())}
+    return "abslog", {}
 
 
 def metric_bars(labels: list[str], series: dict[str, list[float]], title: str, ylabel: str,
@@ -105,18 +106,22 @@ def metric_bars(labels: list[str], series: dict[str, list[float]], title: str, y
     fig, ax = plt.subplots(figsize=(1.5 + 0.9 * len(labels), 2.8))
     k = max(1, len(series))
     w = 0.8 / k
-    allv = []
-    for s, (name, vals) in enumerate(series.items()):
-        v = np.asarray([np.nan if x is None else x for x in vals], float)
-        allv.append(v)
+    vals = {name: np.asarray([np.nan if x is None else x for x in v], float)
+            for name, v in series.items()}
+    scale, kw = ("log", {}) if log else ("linear", {}) if log is False else \
+        _auto_scale(np.concatenate(list(vals.values())) if vals else np.zeros(0))
+    for s, (name, v) in enumerate(vals.items()):
+        if scale == "abslog":
+            v = np.abs(v)
         ax.bar(np.arange(len(labels)) + (s - (k - 1) / 2) * w, v, w, label=name)
     ax.set_xticks(range(len(labels)), labels, rotation=30, ha="right")
     ax.set_ylabel(ylabel)
-    scale, kw = ("log", {}) if log else ("linear", {}) if log is False else \
-        _auto_scale(np.concatenate(allv) if allv else np.zeros(0))
-    if scale != "linear":
-        ax.set_yscale(scale, **kw)
-        ax.set_ylabel(f"{ylabel} ({scale})")
+    if scale == "log":
+        ax.set_yscale("log")
+        ax.set_ylabel(f"{ylabel} (log)")
+    elif scale == "abslog":
+        ax.set_yscale("log")
+        ax.set_ylabel(f"|{ylabel}| (log)")
     if len(series) > 1:
         ax.legend(fontsize=8)
     ax.set_title(title, fontsize=10)

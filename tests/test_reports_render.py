@@ -230,3 +230,14 @@ def test_warning_findings_get_no_signature_section(tmp_path):
     con.close()
     html = write_report(d, history=False).read_text()
     assert 'id="sig-planarity-qhlab-talk-float32-cube"' not in html
+
+
+def test_axis_scale_follows_the_data():
+    import numpy as np
+
+    from qhlab.reports.figures import _auto_scale
+
+    assert _auto_scale(np.array([1.0, 2.0, 5.0]))[0] == "linear"
+    assert _auto_scale(np.array([1e-9, 1.0, 5e9]))[0] == "log"
+    assert _auto_scale(np.array([-0.6, 1e-16, -0.2]))[0] == "abslog"
+    assert _auto_scale(np.array([0.0, 0.0]))[0] == "linear"
