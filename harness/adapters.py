@@ -1,15 +1,29 @@
 """Adapters: every hull the lab can judge, behind one call ``build(points) -> HullResult``.
 
-An adapter also declares what its library promises (triangulated faces or convex polygons; output
-vertices are input points or not; its own tolerance), so the oracles judge it in the matching mode
-(``Adapter.convexity``: ``"weak"`` for triangulating libraries, whose coplanar triangles meet at
-exactly flat edges) and no library is flagged for what it never promised.
+An adapter also declares what its library promises, so the oracles judge it in the matching mode
+and no library is flagged for what it never promised:
+
+| name | faces | vertices are inputs | own ε (``HullResult.epsilon``) | says "degenerate" |
+|---|---|---|---|---|
+| ``qhlab`` | convex polygons | yes | its strategy's plane thickness | yes (its own check) |
+| ``qhull`` / ``qhull:OPTS`` | triangles (Qt) | yes | 2·DISTround; ``C-x``: x; ``QJ``: joggle | on QH6154 / QH6214 |
+| ``manifold3d`` | triangles | mapped back (nearest; recorded) | 1e-7·max|coord| | never |
+| ``cgal`` | exact polygons | yes | none (NaN) | yes (exact dimension) |
+| ``user:M:F`` | either | assumed | none (NaN) | never |
+
+``Adapter.convexity`` is ``"weak"`` for triangulating libraries (coplanar triangles meet at flat
+edges) and for the exact hull (faces a few ulps from coplanar are legitimately separate),
+``"strict"`` for fat-plane polygons. A NaN epsilon means "judge me at the harness's default"
+(``talk`` at float64).
 
 Invariants of every ``HullResult`` with ``status == "ok"``: ``faces`` are int32 arrays of indices
 into the points given to ``build``, each a polygon (a triangle for triangulating adapters) ordered
-counter-clockwise seen from outside. A library error is raised (the harness turns it into an
-``error`` finding) unless the library documents it as "this input is degenerate", in which case the
-adapter returns ``status="degenerate"`` with the affine dimension of the input (see ``_qhull``).
+counter-clockwise seen from outside and consistently wound (every directed edge once). A library
+error is raised (the harness turns it into an ``error`` finding) unless the library documents it
+as "this input is degenerate" — Qhull's QH6154 "initial simplex is flat" and QH6214 "not enough
+points" — in which case the adapter returns ``status="degenerate"`` with a float estimate of the
+affine dimension (``affine_dimension``), and the ``degenerate_status`` oracle decides whether the
+input really was. Bad points (wrong shape, NaN/inf, non-numeric) are a ``ValueError``.
 
 Names (DESIGN §6): ``qhlab``, ``qhull`` (or ``qhull:OPTIONS``, e.g. ``qhull:QJ``), ``manifold3d``,
 ``cgal``, ``user:MODULE:FUNCTION``.
