@@ -406,8 +406,7 @@ def _user(spec: str) -> Adapter:
         raise ValueError(f"--impl {spec!r}: {module}.{func} is not callable")
 
     def build(points: np.ndarray) -> HullResult:
-        faces = [np.asarray(f, dtype=np.int32).ravel()
-                 for f in fn(np.ascontiguousarray(points, np.float64))]
+        faces = [np.asarray(f, dtype=np.int32).ravel() for f in fn(_as_points(points))]
         return HullResult("ok", faces, float("nan"))
 
     # A user function may return triangles or polygons: judge it in the weaker (triangulated) mode.
