@@ -7,7 +7,7 @@ PIP := $(VENV)/bin/pip
 SECONDS_BUDGET ?= 60
 JOBS ?= 2
 SEED ?= 1
-SYS_HEADERS := /usr/include/CGAL/convex_hull_3.h /usr/include/gmp.h /usr/include/mpfr.h /usr/include/boost/version.hpp
+SYS_PACKAGES := libcgal-dev libgmp-dev libmpfr-dev libboost-dev
 CXX_SOURCES := $(shell find hull_impl oracles -name '*.cpp' -o -name '*.h' -o -name 'CMakeLists.txt' 2>/dev/null) CMakeLists.txt
 
 .PHONY: all setup sysdeps test fuzz bench clean
@@ -15,14 +15,17 @@ CXX_SOURCES := $(shell find hull_impl oracles -name '*.cpp' -o -name '*.h' -o -n
 all: test
 
 sysdeps:
-	@missing=0; for h in $(SYS_HEADERS); do [ -f $$h ] || missing=1; done; \
-	if [ $$missing = 1 ]; then \
+	@missing=""; for p in $(SYS_PACKAGES); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
 	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null; then \
-	    echo "installing system packages (CGAL, GMP, MPFR, Boost)"; \
-	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libcgal-dev libgmp-dev libmpfr-dev libboost-dev >/dev/null; \
+	    echo "installing system packages:$$missing"; \
+	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null; \
+	  elif [ -f /usr/include/CGAL/convex_hull_3.h ]; then :; \
 	  else \
-	    echo "missing system headers for the exact CGAL reference; run as root:"; \
-	    echo "  apt-get install -y libcgal-dev libgmp-dev libmpfr-dev libboost-dev"; exit 1; \
+	    echo "missing system packages for the exact CGAL reference:$$missing"; \
+	    echo "  run as root: apt-get install -y$$missing"; exit 1; \
 	  fi; \
 	fi
 
