@@ -29,6 +29,17 @@ def median_seconds(build, p: np.ndarray, repeats: int) -> float:
     return statistics.median(ts)
 
 
+def _uncached(build):
+    """The exact reference caches hulls per input; time a fresh build every repeat."""
+    from qhlab.oracles import reference
+
+    def run(p):
+        reference.clear_cache()
+        return build(p)
+
+    return run
+
+
 def main(sizes: list[int]) -> None:
     rng = np.random.default_rng(0)
     impls = ["qhull", "qhull:QJ", "manifold3d", "cgal", "qhlab"]
@@ -46,7 +57,10 @@ def main(sizes: list[int]) -> None:
             repeats = max(3, int(2e5 / n))
             base = median_seconds(adapters["qhull"].build, p, repeats)
             for name, a in adapters.items():
-                s = base if name == "qhull" else median_seconds(a.build, p, repeats)
+                build = a.build
+                if name == "cgal":
+                    build = _uncached(a.build)
+                s = base if name == "qhull" else median_seconds(build, p, repeats)
                 print(f"{cname:6} {n:8d} {name:12} {s:10.5f} {s / base:9.2f}")
 
 
