@@ -407,7 +407,12 @@ def build_context(run_dir: str | Path, *, history: str | Path | None = None,
         "history": _history(Path(history) if history else None),
     }
     # Cells in the order the run used them (the heatmap's columns), not the JSON's key order.
-    order = {c: i for i, c in enumerate(ctx["heatmap"]["cols"])} if ctx["heatmap"] else {}
+    # A leaderboard labels qhlab by impl alone while the heatmap says qhlab/talk/float64: match
+    # on the first part too.
+    order: dict[str, int] = {}
+    for i, col in enumerate(ctx["heatmap"]["cols"] if ctx["heatmap"] else []):
+        order.setdefault(col, i)
+        order.setdefault(col.split("/")[0], i)
 
     def ordered(cells: list[Cell]) -> list[Cell]:
         return sorted(cells, key=lambda c: order.get(c.label, len(order)))

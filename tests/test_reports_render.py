@@ -158,13 +158,15 @@ def test_markdown_summary_matches_compare_json(compare_run):
 
 
 def test_leaderboard_run_renders_impl_table(tmp_path):
-    impls = ("qhlab", "qhull", "manifold3d", "cgal")
+    impls = ("qhull", "qhlab", "manifold3d", "cgal")
     d = make_fixture_run(tmp_path / "lb", impls=impls, kind="leaderboard", with_mutants=False)
+    board = json.loads((d / "leaderboard.json").read_text())
+    (d / "leaderboard.json").write_text(json.dumps(board, sort_keys=True))   # JSON order ≠ run order
     html = write_report(d, history=False).read_text()
     tables = _tables(html)
     _, rows = _by_first_column(tables["leaderboard-table"])
     board = json.loads((d / "leaderboard.json").read_text())["impls"]
-    assert set(rows) == set(impls)
+    assert list(rows) == list(impls)            # in the run's order, qhlab matched to qhlab/talk/…
     for name in impls:
         assert int(rows[name]["cases"]) == board[name]["cases"]
     assert "mutants-table" not in tables and "compare-table" not in tables
