@@ -354,7 +354,7 @@ def _history(history: Path | None) -> dict | None:
         return None
     fig = figures.history_trend([r.run_id[-15:] for r in runs], [r.cases_per_s for r in runs],
                                 [r.signatures for r in runs], [r.new_signatures for r in runs],
-                                [r.known_signatures for r in runs]) if len(runs) >= 1 else None
+                                [r.known_signatures for r in runs])
     return {"runs": runs[-20:][::-1], "figure": fig, "path": str(history), "n": len(runs)}
 
 
