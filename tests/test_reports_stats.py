@@ -8,7 +8,7 @@ from qhlab.reports.stats import wilson_interval
 
 
 def test_known_values():
-    # Reference values: Wilson score interval, z = 1.96 (Brown, Cai & DasGupta 2001, Table 1 style).
+    # Worked by hand from Wilson's formula, z = 1.96: 1/24 → [0.00739, 0.2024]; 0/10 → [0, z²/(n+z²)].
     lo, hi = wilson_interval(1, 24)
     assert lo == pytest.approx(0.00739, abs=5e-5) and hi == pytest.approx(0.2024, abs=5e-4)
     lo, hi = wilson_interval(0, 10)
