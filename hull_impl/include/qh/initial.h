@@ -163,6 +163,7 @@ InitialResult initial_hull(State<T>& S) {
   }
   for (int k = 0; k < 4; ++k) compute_plane(S, R.faces[k]);
   S.interior = (S.p[a] + S.p[b] + S.p[c] + S.p[d]) * T(0.25);
+  S.interior_d[0] = double(S.interior.x); S.interior_d[1] = double(S.interior.y); S.interior_d[2] = double(S.interior.z);
   // conflict lists: each remaining point goes to the face it is farthest above; the rest is dropped
   for (int32_t i = 0; i < n; ++i) {
     if (i == a || i == b || i == c || i == d) continue;

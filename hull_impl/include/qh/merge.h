@@ -159,14 +159,29 @@ void merge_adjacent(State<T>& S, int32_t f, int32_t hadj) {
   S.add_work(f);
 }
 
-// Exact non-convexity of edge e of face f: is a vertex of the opposite face (off the edge) on or
-// above f's plane? (Both ways, as in the fat test.)
+// Exact side of face g's vertices against face f's reference plane: +1 if some vertex is above
+// (concave), 0 if all lie exactly in it (coplanar), -1 otherwise (convex). Every vertex is
+// tested because polygons can have vertices exactly on the line of the shared edge, and those
+// say nothing about the dihedral angle.
+template <class T>
+int exact_face_side(State<T>& S, int32_t f, int32_t g) {
+  int side = 0;
+  const int32_t e0 = S.f_edge[g];
+  int32_t e = e0, guard = 0;
+  do {
+    const int s = exact_side(S, f, S.e_head[e]);
+    if (s > 0) return 1;
+    if (s < 0) side = -1;
+    e = S.e_next[e];
+  } while (e != e0 && ++guard <= S.ecap);
+  return side;
+}
+
+// Exact non-convexity of edge e (both ways, as in the fat test): concave or exactly coplanar.
 template <class T>
 bool exact_nonconvex(State<T>& S, int32_t e) {
-  const int32_t f = S.e_face[e], tw = S.e_twin[e], g = S.e_face[tw];
-  const int32_t vg = S.e_head[S.e_next[tw]];
-  const int32_t vf = S.e_head[S.e_next[e]];
-  return exact_side(S, f, vg) >= 0 || exact_side(S, g, vf) >= 0;
+  const int32_t f = S.e_face[e], g = S.opposite_face(e);
+  return exact_face_side(S, f, g) >= 0 || exact_face_side(S, g, f) >= 0;
 }
 
 // Checks the edges of f and merges across the first non-convex one; true if it merged.
@@ -180,7 +195,9 @@ bool merge_one(State<T>& S, int32_t f, MergeTest test) {
     const int32_t g = S.opposite_face(e);
     bool merge = false;
     if (S.exact) {
-      merge = exact_nonconvex(S, e);
+      // exactly coplanar or concave; also a sliver whose plane is not representable in double
+      // (zero Newell normal), which no later plane test could use
+      merge = exact_nonconvex(S, e) || !(S.f_area[f] > T(0)) || !(S.f_area[g] > T(0));
     } else {
       const T d1 = S.dist_point(f, S.f_c[g]);  // g's centroid against f's plane
       const T d2 = S.dist_point(g, S.f_c[f]);  // f's centroid against g's plane

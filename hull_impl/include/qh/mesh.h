@@ -32,6 +32,7 @@ struct State {
   bool merge_larger = true;   // first merge pass judges convexity against the larger face
   bool keep_plane = false;    // on merge keep the better of the two planes instead of rebuilding
   Vec3<T> interior{0, 0, 0};  // centroid of the initial tetrahedron: strictly inside every face
+  double interior_d[3] = {0, 0, 0};
 
   // ---- half-edges
   int32_t ecap = 0;

@@ -14,6 +14,7 @@
 #include <algorithm>
 
 #include "mesh.h"
+#include "predicates.h"
 
 namespace qh {
 
@@ -82,6 +83,14 @@ template <class T>
 void output_plane(const State<T>& S, int32_t f, double out[4]) {
   Vec3<double> nn, c;
   loop_plane<double>(S, f, nn, c);
+  if (S.exact) {
+    // exactly planar faces: the plane of the reference triangle, its normal computed exactly
+    const int32_t* t = S.f_tri + 3 * size_t(f);
+    double x[3];
+    exact::cross_rounded(S.pd + 3 * size_t(t[0]), S.pd + 3 * size_t(t[1]), S.pd + 3 * size_t(t[2]), x);
+    const double m = std::max(std::fabs(x[0]), std::max(std::fabs(x[1]), std::fabs(x[2])));
+    if (m > 0) nn = {x[0] / m, x[1] / m, x[2] / m};  // pre-scale: tiny slivers must not underflow
+  }
   const double len = length(nn);
   if (len > 0) nn = nn * (1.0 / len);
   double d = dot(nn, c);

@@ -145,6 +145,27 @@ inline int orient3d_exact(const double* a, const double* b, const double* c, con
   return (s > 0) - (s < 0);
 }
 
+// Normal (b - a) x (c - a) evaluated exactly and rounded once per component: accurate even for
+// slivers whose double cross product is all cancellation (used for exact-strategy face planes).
+inline void cross_rounded(const double* a, const double* b, const double* c, double out[3]) {
+  double u[3][2], v[3][2];
+  for (int k = 0; k < 3; ++k) {
+    two_diff(b[k], a[k], u[k][1], u[k][0]);
+    two_diff(c[k], a[k], v[k][1], v[k][0]);
+  }
+  for (int i = 0; i < 3; ++i) {
+    const int j = (i + 1) % 3, k = (i + 2) % 3;
+    double p1[16], p2[16], cr[32];
+    int n1 = expansion_product(2, u[j], 2, v[k], p1);
+    int n2 = expansion_product(2, u[k], 2, v[j], p2);
+    negate(n2, p2);
+    int nc = expansion_sum(n1, p1, n2, p2, cr);
+    double s = 0;
+    for (int q = 0; q < nc; ++q) s += cr[q];  // increasing magnitude: the sum rounds well
+    out[i] = s;
+  }
+}
+
 // Filtered orient3d: the double evaluation decides whenever its error bound allows.
 inline int orient3d(const double* a, const double* b, const double* c, const double* d) {
   const double ux = b[0] - a[0], uy = b[1] - a[1], uz = b[2] - a[2];

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "classify.h"
+#include "merge.h"
 #include "mesh.h"
 
 namespace qh {
@@ -62,7 +63,13 @@ bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool
     const Vec3<T> n = S.f_n[f];
     const double nl = std::sqrt(double(dot(n, n)));
     if (!(std::fabs(nl - 1.0) < 1e-3)) return fail("face " + std::to_string(f) + " has a degenerate normal (|n| = " + std::to_string(nl) + ")");
-    if (!(S.dist_point(f, S.interior) < T(0))) return fail("face " + std::to_string(f) + " plane does not face outward");
+    if (S.exact) {
+      const int32_t* t = S.f_tri + 3 * size_t(f);
+      if (exact::orient3d(S.pd + 3 * size_t(t[0]), S.pd + 3 * size_t(t[1]), S.pd + 3 * size_t(t[2]), S.interior_d) >= 0)
+        return fail("face " + std::to_string(f) + " does not face outward (exact)");
+    } else if (!(S.dist_point(f, S.interior) < T(0))) {
+      return fail("face " + std::to_string(f) + " plane does not face outward");
+    }
     e = e0;
     do {
       // planarity is checked for merged polygons; a triangle's own vertices define its plane
@@ -71,7 +78,7 @@ bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool
       if (d > max_off) max_off = d;
       const int32_t g = S.opposite_face(e);
       if (S.exact) {
-        if (exact_side(S, f, S.e_head[S.e_next[S.e_twin[e]]]) > 0)
+        if (exact_face_side(S, f, g) > 0)
           return fail("edge " + std::to_string(e) + " between faces " + std::to_string(f) + " and " + std::to_string(g) + " is concave (exact)");
       } else {
         const double c = double(S.dist_point(f, S.f_c[g]));
