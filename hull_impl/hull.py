@@ -19,7 +19,8 @@ class Hull:
     Invariants when ``status == "ok"`` (checked by the C++ ``validate()`` before returning):
     ``faces`` form a closed 2-manifold of convex polygons (V − E + F = 2, ≥ 3 faces per vertex),
     each face CCW seen from outside, every plane outward, every edge convex up to ``epsilon``,
-    every face vertex within 2·``epsilon`` of its face plane.
+    every merged face's vertices within 4·``epsilon`` of their least-squares plane; the
+    reported plane is shifted out to the face's highest vertex, so no vertex is above it.
 
     Fields: ``status`` "ok" | "degenerate" | "failed"; ``dimension`` 3 when ok, 0/1/2 when
     degenerate (coincident/collinear/coplanar within epsilon), -1 when failed; ``faces`` list of

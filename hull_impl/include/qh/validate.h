@@ -33,7 +33,9 @@ bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool
   int64_t F = 0, E = 0, V = 0, live_edges = 0;
   for (int32_t e = 0; e < S.efree.bump; ++e) live_edges += S.e_alive[e] ? 1 : 0;
   double max_off = 0, max_conc = 0, max_cop = 0;
-  const double planar_tol = S.exact ? 0.0 : 2.0 * double(S.eps);
+  // 4 eps: merged faces are least-squares fits; the reported plane is pushed out to the highest
+  // vertex (newell.h), so this bounds flatness, not containment
+  const double planar_tol = S.exact ? 0.0 : 4.0 * double(S.eps);
   for (int32_t f = 0; f < S.ffree.bump; ++f) {
     if (!S.f_alive[f]) continue;
     ++F;
