@@ -1,0 +1,55 @@
+"""trace=True: one record per iteration, each validated; mesh arrays are consistent."""
+import numpy as np
+
+from qhlab.hull_impl import quickhull
+from test_hull_impl_checks import check_ok_hull
+
+
+def test_trace_records_every_iteration():
+    rng = np.random.default_rng(3)
+    p = rng.normal(size=(300, 3))
+    h = quickhull(p, trace=True)
+    check_ok_hull(p, h)
+    assert len(h.trace) == h.stats["iterations"] > 0
+    keys = {"iteration", "eye", "horizon", "new_faces", "merges", "repairs", "valid", "message"}
+    for k, t in enumerate(h.trace):
+        assert set(t) == keys and t["iteration"] == k and t["valid"] and t["message"] == ""
+        assert len(t["horizon"]) == t["new_faces"] >= 3
+        assert 0 <= t["eye"] < len(p) and t["eye"] not in t["horizon"]
+    assert sum(t["merges"] for t in h.trace) == h.stats["merges"]
+    # the last eye of a convex-position input is a hull vertex
+    assert h.trace[-1]["eye"] in h.vertex_ids
+
+
+def test_trace_off_is_none_and_same_hull():
+    rng = np.random.default_rng(4)
+    p = rng.random((500, 3))
+    a, b = quickhull(p), quickhull(p, trace=True)
+    assert a.trace is None
+    assert [f.tolist() for f in a.faces] == [f.tolist() for f in b.faces]
+
+
+def test_stats_and_pool_bounds():
+    rng = np.random.default_rng(5)
+    p = rng.random((1000, 3))
+    h = quickhull(p)
+    s = h.stats
+    for k in ["iterations", "merges", "repairs", "horizon_edges", "pool_bytes", "seconds", "faces", "vertices"]:
+        assert k in s
+    assert s["faces"] == len(h.faces) and s["vertices"] == len(h.vertex_ids)
+    # one pool sized from N: half-edges 2x(2x(3N-6)), faces 2x(2N-4), plus per-point arrays
+    assert 12 * len(p) * 4 * 5 < s["pool_bytes"] < 1200 * len(p) + 100_000
+    # mesh: face_edge loops reproduce faces (checked in check_ok_hull), E = 2 x edges
+    assert len(h.mesh["edge_tail"]) == sum(len(f) for f in h.faces)
+
+
+def test_merge_options_give_valid_hulls():
+    t = np.linspace(0, 2 * np.pi, 40, endpoint=False)
+    p = np.vstack([np.c_[np.cos(t), np.sin(t), np.zeros(40)], np.c_[np.cos(t), np.sin(t), np.ones(40)]])
+    for kw in [dict(merge_larger=False), dict(keep_plane=True), dict(merge_larger=False, keep_plane=True)]:
+        h = quickhull(p, precision="float64", **kw)
+        if h.status == "ok":
+            check_ok_hull(p, h)
+            assert len(h.faces) == 42
+        else:
+            assert h.status == "failed" and h.message
