@@ -26,35 +26,69 @@ inline bool outside(State<T>& S, int32_t f, int32_t i, T& d) {
   return exact_side(S, f, i) > 0;
 }
 
-// Adds point i to the conflict list of the face in faces[0..nf) it is farthest above, if it is
-// outside (the talk: "assign each point to its closest face"; "We can also remove internal
-// points"). A point within the fat plane of its best face (-eps < d <= eps) goes to that face's
-// coplanar list; anything deeper is inside the hull and dropped.
+// Repartitions the orphans S.orph[0..norph) over the faces faces[0..nf): each goes to the face
+// it is farthest above, if it is outside (the talk: "assign each point to its closest face";
+// "We can also remove internal points"); a point within the fat plane of its best face
+// (-eps < d <= eps) is kept as that face's coplanar point; anything deeper is inside and dropped.
+// Three streaming passes: classify, size the new segments, scatter.
 template <class T>
-inline void partition_point(State<T>& S, const int32_t* faces, int32_t nf, int32_t i) {
-  S.count.plane_tests += nf;
-  int32_t best = -1;
-  T bd = T(0);
-  if (S.exact) {
-    for (int32_t k = 0; k < nf; ++k) {
-      const int32_t f = faces[k];
-      if (!S.f_alive[f]) continue;
-      const T d = S.dist(f, i);
-      if ((best < 0 || d > bd) && exact_side(S, f, i) > 0) { best = f; bd = d; }
+inline void resolve_orphans(State<T>& S, const int32_t* faces, int32_t nf) {
+  using Rec = typename State<T>::Rec;
+  const int32_t no = S.norph;
+  S.count.plane_tests += int64_t(no) * nf;
+  for (int32_t w = 0; w < nf; ++w) S.w_cnt[w] = 0;
+  for (int32_t k = 0; k < no; ++k) {
+    const Vec3<T> q = S.orph[k].q;
+    int32_t best = -1;
+    T bd = T(0);
+    if (S.exact) {
+      const int32_t i = S.orph[k].i;
+      for (int32_t w = 0; w < nf; ++w) {
+        const int32_t f = faces[w];
+        if (!S.f_alive[f]) continue;
+        const T d = S.dist_point(f, q);
+        if ((best < 0 || d > bd) && exact_side(S, f, i) > 0) { best = w; bd = d; }
+      }
+    } else {
+      for (int32_t w = 0; w < nf; ++w) {
+        const int32_t f = faces[w];
+        if (!S.f_alive[f]) continue;
+        const T d = S.dist_point(f, q);
+        if (best < 0 || d > bd) { best = w; bd = d; }
+      }
+      if (best >= 0 && !(bd > -S.eps)) best = -1;  // inside: dropped
     }
-    if (best >= 0) S.add_conflict(best, i, bd);
-    return;
+    S.o_face[k] = best;
+    S.o_dist[k] = bd;
+    if (best >= 0) ++S.w_cnt[best];
   }
-  const Vec3<T> q = S.cn[i].q;
-  for (int32_t k = 0; k < nf; ++k) {
-    const int32_t f = faces[k];
-    if (!S.f_alive[f]) continue;
-    const T d = S.dist_point(f, q);
-    if (best < 0 || d > bd) { best = f; bd = d; }
+  // new segments: old records first, then room for the new ones
+  int64_t need = 0;
+  for (int32_t w = 0; w < nf; ++w)
+    if (S.w_cnt[w] > 0) need += S.w_cnt[w] + S.f_cnt[faces[w]];
+  if (S.segbump + need > S.segcap) S.compact_segments();
+  if (S.segbump + need > S.segcap) { S.set_error("conflict buffer full"); return; }
+  for (int32_t w = 0; w < nf; ++w) {
+    if (S.w_cnt[w] == 0) continue;
+    const int32_t f = faces[w];
+    Rec* dst = S.seg + S.segbump;
+    const Rec* src = S.seg + S.f_seg[f];
+    for (int32_t k = 0; k < S.f_cnt[f]; ++k) dst[k] = src[k];
+    S.f_seg[f] = int32_t(S.segbump);
+    S.segbump += S.f_cnt[f] + S.w_cnt[w];
   }
-  if (best < 0) return;
-  if (bd > S.eps) S.add_conflict(best, i, bd);
-  else if (bd > -S.eps) S.add_coplanar(best, i, bd);
+  for (int32_t k = 0; k < no; ++k) {
+    const int32_t w = S.o_face[k];
+    if (w < 0) continue;
+    const int32_t f = faces[w];
+    S.seg[S.f_seg[f] + S.f_cnt[f]++] = S.orph[k];
+    const T d = S.o_dist[k];
+    if (S.exact || d > S.eps) {
+      if (S.f_far[f] < 0 || d > S.f_fardist[f]) { S.f_far[f] = S.orph[k].i; S.f_fardist[f] = d; }
+      if (!S.f_active[f]) { S.f_active[f] = 1; S.active[S.nactive++] = f; }
+    }
+  }
+  S.norph = 0;
 }
 
 }  // namespace qh

@@ -165,10 +165,14 @@ InitialResult initial_hull(State<T>& S) {
   S.interior = (S.p[a] + S.p[b] + S.p[c] + S.p[d]) * T(0.25);
   S.interior_d[0] = double(S.interior.x); S.interior_d[1] = double(S.interior.y); S.interior_d[2] = double(S.interior.z);
   // conflict lists: each remaining point goes to the face it is farthest above; the rest is dropped
+  S.norph = 0;
   for (int32_t i = 0; i < n; ++i) {
     if (i == a || i == b || i == c || i == d) continue;
-    partition_point(S, R.faces, 4, i);
+    S.orph[S.norph].q = S.p[i];
+    S.orph[S.norph].i = i;
+    ++S.norph;
   }
+  resolve_orphans(S, R.faces, 4);
   return R;
 }
 

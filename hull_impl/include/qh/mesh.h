@@ -4,7 +4,7 @@
 // stores its head vertex (as J. Lloyd's QuickHull3D does; the tail is head(prev)), its twin, the
 // next/prev edges of its face loop and its face. A face stores its first edge, its plane (unit
 // normal and centroid; the plane passes through the centroid), its area and the head of its
-// conflict list. Vertices are input indices; conflict lists are singly linked through cn[i].next.
+// conflict segment (see below). Vertices are input indices.
 // Everything lives in one Arena sized from N before the first iteration; the iteration loop never
 // allocates.
 #pragma once
@@ -42,22 +42,36 @@ struct State {
 
   // ---- faces
   int32_t fcap = 0;
-  int32_t *f_edge = nullptr, *f_conf = nullptr, *f_cop = nullptr, *f_far = nullptr;
+  int32_t *f_edge = nullptr, *f_far = nullptr;
   int32_t *f_visit = nullptr, *f_nvis = nullptr, *f_work = nullptr, *f_tri = nullptr;  // f_tri: 3 per face
   Vec3<T>*f_n = nullptr, *f_c = nullptr;
   T *f_area = nullptr, *f_fardist = nullptr;
   uint8_t *f_alive = nullptr, *f_active = nullptr;
   FreeList ffree;
 
-  // ---- per input point
-  // Conflict / coplanar / orphan list node: a copy of the point next to its link, so walking a
-  // list touches one cache line per point instead of three arrays (the lists visit points in
-  // input order, i.e. randomly in memory; this was the build's main cost on 1e6 points).
-  struct Node {
+  // ---- conflict lists: contiguous segments of point records
+  // Each face owns one segment [f_seg, f_seg + f_cnt) of `seg`: its conflict points (d > eps,
+  // the farthest one in f_far) and its coplanar points (-eps < d <= eps). A record carries the
+  // point's coordinates, so repartitioning streams through memory instead of chasing indices
+  // over a million random points (that chase was 2/3 of the build time). Segments are bump
+  // allocated; when the buffer is full the live segments are compacted into the other buffer.
+  // Live records <= N, so two buffers of 2N records never overflow.
+  struct Rec {
     Vec3<T> q;
-    int32_t next;
+    int32_t i;
   };
-  Node* cn = nullptr;
+  Rec* segbuf[2] = {nullptr, nullptr};
+  Rec* seg = nullptr;
+  int64_t segcap = 0, segbump = 0;
+  int32_t *f_seg = nullptr, *f_cnt = nullptr;
+  // orphans of the current iteration, and their assignment scratch
+  Rec* orph = nullptr;
+  int32_t norph = 0, orphcap = 0;
+  int32_t* o_face = nullptr;
+  T* o_dist = nullptr;
+  int32_t* w_cnt = nullptr;  // per work-list entry: records assigned this iteration
+
+  // ---- per input point
   int32_t* v_mark = nullptr;  // stamps (horizon simplicity, validate)
   uint8_t* v_readded = nullptr;  // deleted by a repair and repartitioned once already
 
@@ -68,7 +82,6 @@ struct State {
   int32_t *hz = nullptr, *hz_a = nullptr, *hz_b = nullptr, *hz_t = nullptr, nhz = 0;
   int32_t *work = nullptr, nwork = 0;
   int32_t *shared = nullptr;
-  int32_t orphans = -1;
   int32_t stamp = 0, wstamp = 0;
 
   Counters count;
@@ -84,14 +97,19 @@ struct State {
     e_head = a.take<int32_t>(ecap); e_twin = a.take<int32_t>(ecap); e_next = a.take<int32_t>(ecap);
     e_prev = a.take<int32_t>(ecap); e_face = a.take<int32_t>(ecap); e_alive = a.take<uint8_t>(ecap);
     efree.stack = a.take<int32_t>(ecap); efree.cap = ecap;
-    f_edge = a.take<int32_t>(fcap); f_conf = a.take<int32_t>(fcap); f_cop = a.take<int32_t>(fcap); f_far = a.take<int32_t>(fcap);
+    f_edge = a.take<int32_t>(fcap); f_seg = a.take<int32_t>(fcap); f_cnt = a.take<int32_t>(fcap); f_far = a.take<int32_t>(fcap);
     f_visit = a.take<int32_t>(fcap); f_nvis = a.take<int32_t>(fcap); f_work = a.take<int32_t>(fcap);
     f_tri = a.take<int32_t>(3 * size_t(fcap));
     f_n = a.take<Vec3<T>>(fcap); f_c = a.take<Vec3<T>>(fcap);
     f_area = a.take<T>(fcap); f_fardist = a.take<T>(fcap);
     f_alive = a.take<uint8_t>(fcap); f_active = a.take<uint8_t>(fcap);
     ffree.stack = a.take<int32_t>(fcap); ffree.cap = fcap;
-    cn = a.take<Node>(n); v_mark = a.take<int32_t>(n); v_readded = a.take<uint8_t>(n);
+    segcap = 2 * int64_t(n) + 64;
+    segbuf[0] = a.take<Rec>(segcap); segbuf[1] = a.take<Rec>(segcap);
+    orphcap = n + 64;
+    orph = a.take<Rec>(orphcap); o_face = a.take<int32_t>(orphcap); o_dist = a.take<T>(orphcap);
+    w_cnt = a.take<int32_t>(fcap);
+    v_mark = a.take<int32_t>(n); v_readded = a.take<uint8_t>(n);
     active = a.take<int32_t>(fcap);
     stk_face = a.take<int32_t>(fcap); stk_end = a.take<int32_t>(fcap); stk_cur = a.take<int32_t>(fcap);
     vis = a.take<int32_t>(fcap);
@@ -123,7 +141,7 @@ struct State {
     int32_t f = ffree.alloc();
     if (f < 0) { exhausted = true; return -1; }
     if (fresh) f_active[f] = 0;  // f_active <=> f is in `active` exactly once; survives reuse
-    f_alive[f] = 1; f_conf[f] = -1; f_cop[f] = -1; f_far[f] = -1; f_fardist[f] = T(0);
+    f_alive[f] = 1; f_seg[f] = 0; f_cnt[f] = 0; f_far[f] = -1; f_fardist[f] = T(0);
     f_visit[f] = -1; f_nvis[f] = -1; f_work[f] = -1;
     return f;
   }
@@ -133,42 +151,38 @@ struct State {
   T dist(int32_t f, int32_t i) const { return dot(f_n[f], p[i] - f_c[f]); }
   T dist_point(int32_t f, Vec3<T> q) const { return dot(f_n[f], q - f_c[f]); }
 
-  void add_conflict(int32_t f, int32_t i, T d) {
-    cn[i].next = f_conf[f];
-    f_conf[f] = i;
-    if (f_far[f] < 0 || d > f_fardist[f]) { f_far[f] = i; f_fardist[f] = d; }
-    if (!f_active[f]) { f_active[f] = 1; active[nactive++] = f; }
+  void push_orphan(int32_t i) {
+    if (norph >= orphcap) { set_error("orphan buffer full"); return; }
+    orph[norph].q = p[i];
+    orph[norph].i = i;
+    ++norph;
+    ++count.orphans;
   }
-  void push_orphan(int32_t i) { cn[i].next = orphans; orphans = i; ++count.orphans; }
-  // Coplanar list (as Qhull's coplanar sets): points within the fat plane of their best face,
-  // -eps < d <= eps. They are not dropped, because the new faces of a later iteration can lie up
-  // to ~eps lower than the faces they replace; repartitioning them with the orphans keeps every
-  // input point within the plane thickness of the final hull instead of letting the error grow by
-  // ~eps per iteration.
-  void add_coplanar(int32_t f, int32_t i, T d) {
-    cn[i].next = f_cop[f];
-    f_cop[f] = i;
-    (void)d;
-  }
-  // Moves the whole conflict list of f to the orphan list (skipping `except`).
+  // Moves the whole segment of f (conflict and coplanar points) to the orphans, skipping `except`.
   void dump_conflicts(int32_t f, int32_t except = -1) {
-    int32_t i = f_conf[f], guard = 0;
-    while (i >= 0) {
-      if (++guard > n) { set_error("a conflict list does not end"); break; }
-      int32_t nx = cn[i].next;
-      if (i != except) push_orphan(i);
-      i = nx;
+    const Rec* r = seg + f_seg[f];
+    const int32_t c = f_cnt[f];
+    if (norph + int64_t(c) > orphcap) { set_error("orphan buffer full"); return; }
+    for (int32_t k = 0; k < c; ++k) {
+      if (r[k].i == except) continue;
+      orph[norph++] = r[k];
     }
-    f_conf[f] = -1; f_far[f] = -1; f_fardist[f] = T(0);
-    i = f_cop[f];
-    guard = 0;
-    while (i >= 0) {
-      if (++guard > n) { set_error("a coplanar list does not end"); break; }
-      int32_t nx = cn[i].next;
-      if (i != except) push_orphan(i);
-      i = nx;
+    count.orphans += c;
+    f_cnt[f] = 0; f_far[f] = -1; f_fardist[f] = T(0);
+  }
+  // Copies every live segment to the other buffer, densely.
+  void compact_segments() {
+    Rec* dst = segbuf[seg == segbuf[0] ? 1 : 0];
+    int64_t pos = 0;
+    for (int32_t f = 0; f < ffree.bump; ++f) {
+      if (!f_alive[f] || f_cnt[f] == 0) continue;
+      const Rec* src = seg + f_seg[f];
+      for (int32_t k = 0; k < f_cnt[f]; ++k) dst[pos + k] = src[k];
+      f_seg[f] = int32_t(pos);
+      pos += f_cnt[f];
     }
-    f_cop[f] = -1;
+    seg = dst;
+    segbump = pos;
   }
   // Kills face f (its conflicts become orphans). Its edges are freed by the caller.
   void kill_face(int32_t f) {

@@ -104,6 +104,8 @@ class Quickhull {
     if (S.exact) arena.take<double>(3 * size_t(n));
     if (!arena.allocate()) { R.message = "out of memory for the pool"; return; }
     S.carve(arena);
+    S.seg = S.segbuf[0];
+    S.segbump = 0;
     S.p = arena.take<Vec3<T>>(n);
     double* pd = S.exact ? arena.take<double>(3 * size_t(n)) : nullptr;
     Extents X;
@@ -119,7 +121,6 @@ class Quickhull {
         hi[k] = std::max(hi[k], v);
       }
       S.p[i] = {c[0], c[1], c[2]};
-      S.cn[i].q = S.p[i];
       S.v_mark[i] = -1;
       S.v_readded[i] = 0;
     }
@@ -154,7 +155,7 @@ class Quickhull {
       T bd = 0;
       for (int32_t k = 0; k < S.nactive;) {
         const int32_t f = S.active[k];
-        if (!S.f_alive[f] || S.f_conf[f] < 0) {
+        if (!S.f_alive[f] || S.f_far[f] < 0) {
           S.f_active[f] = 0;
           S.active[k] = S.active[--S.nactive];
           continue;
@@ -206,7 +207,7 @@ class Quickhull {
   bool add_point(int32_t eye, int32_t f0, std::string& msg) {
     if (!build_horizon(S, eye, f0, msg)) return false;
     // orphans: the visible faces' conflict points (not the eye, it becomes a vertex)
-    S.orphans = -1;
+    S.norph = 0;
     for (int32_t k = 0; k < S.nvis; ++k) S.dump_conflicts(S.vis[k], eye);
     // delete visible faces and their edges (horizon edges were recorded by their endpoints/twins)
     for (int32_t k = 0; k < S.nvis; ++k) {
@@ -247,14 +248,7 @@ class Quickhull {
       if (S.e_alive[t] && S.f_alive[S.e_face[t]]) S.add_work(S.e_face[t]);
     }
     // resolve orphans against the faces created or changed in this iteration
-    int32_t i = S.orphans;
-    S.orphans = -1;
-    while (i >= 0) {
-      const int32_t nx = S.cn[i].next;
-      partition_point(S, S.work, S.nwork, i);
-      i = nx;
-    }
-    if (S.orphans >= 0) { msg = "orphans left after repartition"; return false; }
+    resolve_orphans(S, S.work, S.nwork);
     if (S.error) { msg = S.error; return false; }
     return true;
   }

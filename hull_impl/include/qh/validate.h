@@ -91,18 +91,24 @@ bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool
       e = S.e_next[e];
     } while (e != e0);
     // conflict list
-    for (int32_t i = S.f_conf[f], guard = 0; i >= 0; i = S.cn[i].next) {
-      if (++guard > S.n) return fail("conflict list of face " + std::to_string(f) + " loops");
+    // conflict and coplanar points
+    const auto* r = S.seg + S.f_seg[f];
+    int32_t far = -1;
+    for (int32_t k = 0; k < S.f_cnt[f]; ++k) {
+      const int32_t i = r[k].i;
       T d;
-      if (!outside(S, f, i, d)) return fail("conflict point " + std::to_string(i) + " is not outside face " + std::to_string(f));
+      const bool out = outside(S, f, i, d);
+      if (out) {
+        if (far < 0 || d > S.dist(f, far)) far = i;
+        if (final_check) return fail("face " + std::to_string(f) + " still has conflict point " + std::to_string(i));
+      } else if (S.exact) {
+        return fail("conflict point " + std::to_string(i) + " is not outside face " + std::to_string(f));
+      } else {
+        if (!(double(d) > -double(S.eps))) return fail("coplanar point " + std::to_string(i) + " is below the fat plane of face " + std::to_string(f));
+        if (double(d) > max_cop) max_cop = double(d);
+      }
     }
-    if (final_check && S.f_conf[f] >= 0) return fail("face " + std::to_string(f) + " still has conflict points");
-    for (int32_t i = S.f_cop[f], guard = 0; i >= 0; i = S.cn[i].next) {
-      if (++guard > S.n) return fail("coplanar list of face " + std::to_string(f) + " loops");
-      const double d = double(S.dist(f, i));
-      if (d > max_cop) max_cop = d;
-      if (d > double(S.eps)) return fail("coplanar point " + std::to_string(i) + " is " + std::to_string(d / double(S.eps)) + " eps above face " + std::to_string(f));
-    }
+    if ((far < 0) != (S.f_far[f] < 0)) return fail("face " + std::to_string(f) + " farthest conflict point is stale");
   }
   if (E != live_edges) return fail("live edges outside every face loop: " + std::to_string(live_edges - E));
   if (E % 2) return fail("odd number of half-edges");
