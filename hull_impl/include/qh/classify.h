@@ -31,11 +31,13 @@ inline bool outside(State<T>& S, int32_t f, int32_t i, T& d) {
 // "We can also remove internal points"); a point within the fat plane of its best face
 // (-eps < d <= eps) is kept as that face's coplanar point; anything deeper is inside and dropped.
 // Three streaming passes: classify, size the new segments, scatter.
+// faces[0..nprimary) are tried first; the rest only for a point that is outside none of them.
 template <class T>
-inline void resolve_orphans(State<T>& S, const int32_t* faces, int32_t nf) {
+inline void resolve_orphans(State<T>& S, const int32_t* faces, int32_t nf, int32_t nprimary = -1) {
+  if (nprimary < 0 || nprimary > nf) nprimary = nf;
   using Rec = typename State<T>::Rec;
   const int32_t no = S.norph;
-  S.count.plane_tests += int64_t(no) * nf;
+  S.count.plane_tests += int64_t(no) * nprimary;
   for (int32_t w = 0; w < nf; ++w) S.w_cnt[w] = 0;
   for (int32_t k = 0; k < no; ++k) {
     const Vec3<T> q = S.orph[k].q;
@@ -50,11 +52,20 @@ inline void resolve_orphans(State<T>& S, const int32_t* faces, int32_t nf) {
         if ((best < 0 || d > bd) && exact_side(S, f, i) > 0) { best = w; bd = d; }
       }
     } else {
-      for (int32_t w = 0; w < nf; ++w) {
+      for (int32_t w = 0; w < nprimary; ++w) {
         const int32_t f = faces[w];
         if (!S.f_alive[f]) continue;
         const T d = S.dist_point(f, q);
         if (best < 0 || d > bd) { best = w; bd = d; }
+      }
+      if (!(best >= 0 && bd > S.eps)) {
+        for (int32_t w = nprimary; w < nf; ++w) {
+          const int32_t f = faces[w];
+          if (!S.f_alive[f]) continue;
+          ++S.count.plane_tests;
+          const T d = S.dist_point(f, q);
+          if (best < 0 || d > bd) { best = w; bd = d; }
+        }
       }
       if (best >= 0 && !(bd > -S.eps)) best = -1;  // inside: dropped
     }
@@ -84,9 +95,15 @@ inline void resolve_orphans(State<T>& S, const int32_t* faces, int32_t nf) {
     S.seg[S.f_seg[f] + S.f_cnt[f]++] = S.orph[k];
     const T d = S.o_dist[k];
     if (S.exact || d > S.eps) {
-      if (S.f_far[f] < 0 || d > S.f_fardist[f]) { S.f_far[f] = S.orph[k].i; S.f_fardist[f] = d; }
-      if (!S.f_active[f]) { S.f_active[f] = 1; S.active[S.nactive++] = f; }
+      if (S.f_far[f] < 0 || d > S.f_fardist[f]) { S.f_far[f] = S.orph[k].i; S.f_fardist[f] = d; S.w_cnt[w] = -1; }
     }
+  }
+  // a face whose farthest point changed gets a fresh heap entry (older ones become stale)
+  for (int32_t w = 0; w < nf; ++w) {
+    if (S.w_cnt[w] != -1) continue;
+    const int32_t f = faces[w];
+    ++S.f_ver[f];
+    S.heap_push(f);
   }
   S.norph = 0;
 }

@@ -46,7 +46,7 @@ struct State {
   int32_t *f_visit = nullptr, *f_nvis = nullptr, *f_work = nullptr, *f_tri = nullptr;  // f_tri: 3 per face
   Vec3<T>*f_n = nullptr, *f_c = nullptr;
   T *f_area = nullptr, *f_fardist = nullptr;
-  uint8_t *f_alive = nullptr, *f_active = nullptr;
+  uint8_t* f_alive = nullptr;
   FreeList ffree;
 
   // ---- conflict lists: contiguous segments of point records
@@ -76,7 +76,16 @@ struct State {
   uint8_t* v_readded = nullptr;  // deleted by a repair and repartitioned once already
 
   // ---- scratch (all bounded by ecap or fcap)
-  int32_t *active = nullptr, nactive = 0;  // faces whose conflict list is non-empty
+  // Eye selection: a binary max-heap of (farthest distance, face, version) with lazy deletion.
+  // Every change of a face's farthest point bumps f_ver, so older entries are skipped when popped.
+  // (A linear scan over faces with conflicts is O(F) per iteration: O(N^2) on a sphere.)
+  struct HeapEntry {
+    T d;
+    int32_t f, ver;
+  };
+  HeapEntry* heap = nullptr;
+  int32_t nheap = 0, heapcap = 0;
+  int32_t* f_ver = nullptr;
   int32_t *stk_face = nullptr, *stk_end = nullptr, *stk_cur = nullptr;
   int32_t *vis = nullptr, nvis = 0;
   int32_t *hz = nullptr, *hz_a = nullptr, *hz_b = nullptr, *hz_t = nullptr, nhz = 0;
@@ -102,7 +111,7 @@ struct State {
     f_tri = a.take<int32_t>(3 * size_t(fcap));
     f_n = a.take<Vec3<T>>(fcap); f_c = a.take<Vec3<T>>(fcap);
     f_area = a.take<T>(fcap); f_fardist = a.take<T>(fcap);
-    f_alive = a.take<uint8_t>(fcap); f_active = a.take<uint8_t>(fcap);
+    f_alive = a.take<uint8_t>(fcap);
     ffree.stack = a.take<int32_t>(fcap); ffree.cap = fcap;
     segcap = 2 * int64_t(n) + 64;
     segbuf[0] = a.take<Rec>(segcap); segbuf[1] = a.take<Rec>(segcap);
@@ -110,7 +119,9 @@ struct State {
     orph = a.take<Rec>(orphcap); o_face = a.take<int32_t>(orphcap); o_dist = a.take<T>(orphcap);
     w_cnt = a.take<int32_t>(fcap);
     v_mark = a.take<int32_t>(n); v_readded = a.take<uint8_t>(n);
-    active = a.take<int32_t>(fcap);
+    heapcap = 2 * fcap + 64;
+    heap = a.take<HeapEntry>(heapcap);
+    f_ver = a.take<int32_t>(fcap);
     stk_face = a.take<int32_t>(fcap); stk_end = a.take<int32_t>(fcap); stk_cur = a.take<int32_t>(fcap);
     vis = a.take<int32_t>(fcap);
     hz = a.take<int32_t>(ecap); hz_a = a.take<int32_t>(ecap); hz_b = a.take<int32_t>(ecap); hz_t = a.take<int32_t>(ecap);
@@ -140,7 +151,7 @@ struct State {
     bool fresh = ffree.top == 0;
     int32_t f = ffree.alloc();
     if (f < 0) { exhausted = true; return -1; }
-    if (fresh) f_active[f] = 0;  // f_active <=> f is in `active` exactly once; survives reuse
+    if (fresh) f_ver[f] = 0;  // versions keep growing across reuse of the slot
     f_alive[f] = 1; f_seg[f] = 0; f_cnt[f] = 0; f_far[f] = -1; f_fardist[f] = T(0);
     f_visit[f] = -1; f_nvis[f] = -1; f_work[f] = -1;
     return f;
@@ -169,6 +180,53 @@ struct State {
     }
     count.orphans += c;
     f_cnt[f] = 0; f_far[f] = -1; f_fardist[f] = T(0);
+    ++f_ver[f];
+  }
+  // ---- eye heap
+  void heap_push(int32_t f) {
+    if (nheap == heapcap) heap_rebuild();
+    HeapEntry x{f_fardist[f], f, f_ver[f]};
+    int32_t k = nheap++;
+    while (k > 0) {
+      const int32_t up = (k - 1) / 2;
+      if (!(heap[up].d < x.d)) break;
+      heap[k] = heap[up];
+      k = up;
+    }
+    heap[k] = x;
+  }
+  void heap_pop() {
+    const HeapEntry x = heap[--nheap];
+    int32_t k = 0;
+    for (;;) {
+      int32_t c = 2 * k + 1;
+      if (c >= nheap) break;
+      if (c + 1 < nheap && heap[c].d < heap[c + 1].d) ++c;
+      if (!(x.d < heap[c].d)) break;
+      heap[k] = heap[c];
+      k = c;
+    }
+    if (nheap > 0) heap[k] = x;
+  }
+  bool heap_valid(const HeapEntry& h) const { return f_alive[h.f] && f_ver[h.f] == h.ver && f_far[h.f] >= 0; }
+  // Drops stale entries: at most one live entry per face remains, so this always makes room.
+  void heap_rebuild() {
+    int32_t m = 0;
+    for (int32_t k = 0; k < nheap; ++k)
+      if (heap_valid(heap[k])) heap[m++] = heap[k];
+    nheap = 0;
+    for (int32_t k = 0; k < m; ++k) {
+      // re-insert (sift up) from the compacted prefix
+      HeapEntry x = heap[k];
+      int32_t j = nheap++;
+      while (j > 0) {
+        const int32_t up = (j - 1) / 2;
+        if (!(heap[up].d < x.d)) break;
+        heap[j] = heap[up];
+        j = up;
+      }
+      heap[j] = x;
+    }
   }
   // Copies every live segment to the other buffer, densely.
   void compact_segments() {

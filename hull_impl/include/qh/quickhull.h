@@ -91,6 +91,8 @@ class Quickhull {
     if (M > 0) std::frexp(M, &ex);
     R.scale_exponent = ex;
     const double scale_in = std::ldexp(1.0, -ex);  // exact
+    // x * 2^-ex is exact when the factor is a normal double; otherwise ldexp (slow but exact)
+    const bool mul_ok = ex > -1000 && ex < 1000;
 
     S.n = n;
     S.exact = opt.strategy == Strategy::Exact;
@@ -113,7 +115,8 @@ class Quickhull {
     for (int32_t i = 0; i < n; ++i) {
       T c[3];
       for (int k = 0; k < 3; ++k) {
-        c[k] = T(std::ldexp(pts[3 * size_t(i) + k], -ex));
+        const double x = pts[3 * size_t(i) + k];
+        c[k] = T(mul_ok ? x * scale_in : std::ldexp(x, -ex));
         const double v = double(c[k]);
         if (pd) pd[3 * size_t(i) + k] = v;
         mx[k] = std::max(mx[k], std::fabs(v));
@@ -153,16 +156,9 @@ class Quickhull {
       if (it >= max_iter) { R.message = "iteration limit reached (repairs keep re-adding points)"; return; }
       int32_t f0 = -1, eye = -1;
       T bd = 0;
-      for (int32_t k = 0; k < S.nactive;) {
-        const int32_t f = S.active[k];
-        if (!S.f_alive[f] || S.f_far[f] < 0) {
-          S.f_active[f] = 0;
-          S.active[k] = S.active[--S.nactive];
-          continue;
-        }
-        if (f0 < 0 || S.f_fardist[f] > bd) { f0 = f; bd = S.f_fardist[f]; eye = S.f_far[f]; }
-        ++k;
-      }
+      while (S.nheap > 0 && !S.heap_valid(S.heap[0])) S.heap_pop();
+      if (S.nheap > 0) { f0 = S.heap[0].f; eye = S.f_far[f0]; bd = S.f_fardist[f0]; }
+      (void)bd;
       if (f0 < 0) break;
       const int64_t m0 = S.count.merges, r0 = S.count.repairs_edge + S.count.repairs_triangle;
       ++S.count.iterations;
@@ -243,12 +239,13 @@ class Quickhull {
     // is above no new face is inside the new hull, but with fat planes on nearly coplanar faces
     // it can be within eps of every new face yet several eps above an old neighbour; dropping it
     // would leave it outside the final hull.
+    const int32_t nprimary = S.nwork;
     for (int32_t k = 0; k < S.nhz; ++k) {
       const int32_t t = S.hz_t[k];
       if (S.e_alive[t] && S.f_alive[S.e_face[t]]) S.add_work(S.e_face[t]);
     }
     // resolve orphans against the faces created or changed in this iteration
-    resolve_orphans(S, S.work, S.nwork);
+    resolve_orphans(S, S.work, S.nwork, nprimary);
     if (S.error) { msg = S.error; return false; }
     return true;
   }
