@@ -74,8 +74,30 @@ int32_t make_triangle(State<T>& S, int32_t i, int32_t j, int32_t k) {
   return f;
 }
 
+// Akl-Toussaint throw-away (S. G. Akl, G. T. Toussaint, "A fast convex hull algorithm", IPL 7(5),
+// 1978): the extreme points along 13 directions (axes, face and space diagonals) span a polytope
+// inside the hull; a point deeper than `margin` inside all of its planes can neither be a hull
+// vertex nor end up outside the hull, so it skips the conflict lists entirely. planes: (n, d) in
+// working units. Returns false for "keep the point".
+struct Prefilter {
+  std::vector<double> planes;  // k x 4
+  double margin = 0;
+  bool active() const { return !planes.empty(); }
+};
+
 template <class T>
-InitialResult initial_hull(State<T>& S) {
+inline bool deep_inside(const Prefilter& P, Vec3<T> q) {
+  const double x = double(q.x), y = double(q.y), z = double(q.z);
+  const size_t k = P.planes.size() / 4;
+  for (size_t j = 0; j < k; ++j) {
+    const double* pl = &P.planes[4 * j];
+    if (pl[0] * x + pl[1] * y + pl[2] * z - pl[3] > -P.margin) return false;
+  }
+  return true;
+}
+
+template <class T>
+InitialResult initial_hull(State<T>& S, const Prefilter* pre = nullptr) {
   InitialResult R;
   const int32_t n = S.n;
   const double eps = double(S.eps);
@@ -166,8 +188,10 @@ InitialResult initial_hull(State<T>& S) {
   S.interior_d[0] = double(S.interior.x); S.interior_d[1] = double(S.interior.y); S.interior_d[2] = double(S.interior.z);
   // conflict lists: each remaining point goes to the face it is farthest above; the rest is dropped
   S.norph = 0;
+  const bool filter = pre && pre->active();
   for (int32_t i = 0; i < n; ++i) {
     if (i == a || i == b || i == c || i == d) continue;
+    if (filter && deep_inside(*pre, S.p[i])) continue;
     S.orph[S.norph].q = S.p[i];
     S.orph[S.norph].i = i;
     ++S.norph;

@@ -135,7 +135,9 @@ class Quickhull {
     S.eps = T(eps_w);
     R.epsilon = std::ldexp(double(S.eps), ex);
 
-    InitialResult I = initial_hull(S);
+    Prefilter pre;
+    if (!S.exact && n >= 2048) make_prefilter(pre);
+    InitialResult I = initial_hull(S, &pre);
     if (I.dimension < 0) { R.message = "pool exhausted building the initial hull"; return; }
     if (I.dimension < 3) {
       R.status = Status::Degenerate;
@@ -183,6 +185,36 @@ class Quickhull {
     emit(R, ex);
     R.status = Status::Ok;
     R.dimension = 3;
+  }
+
+  // Extreme points along 13 directions, their hull (a nested build of <= 26 points), and its
+  // planes with a margin of 4 eps for the Akl-Toussaint throw-away (initial.h).
+  void make_prefilter(Prefilter& pre) {
+    static const double dirs[13][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 0}, {1, -1, 0}, {1, 0, 1}, {1, 0, -1},
+                                       {0, 1, 1}, {0, 1, -1}, {1, 1, 1}, {1, 1, -1}, {1, -1, 1}, {-1, 1, 1}};
+    int32_t lo[13], hi[13];
+    double vlo[13], vhi[13];
+    for (int k = 0; k < 13; ++k) { lo[k] = hi[k] = 0; vlo[k] = INFINITY; vhi[k] = -INFINITY; }
+    for (int32_t i = 0; i < S.n; ++i) {
+      const double x = double(S.p[i].x), y = double(S.p[i].y), z = double(S.p[i].z);
+      for (int k = 0; k < 13; ++k) {
+        const double v = dirs[k][0] * x + dirs[k][1] * y + dirs[k][2] * z;
+        if (v < vlo[k]) { vlo[k] = v; lo[k] = i; }
+        if (v > vhi[k]) { vhi[k] = v; hi[k] = i; }
+      }
+    }
+    std::vector<int32_t> ids(lo, lo + 13);
+    ids.insert(ids.end(), hi, hi + 13);
+    std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    std::vector<double> q;
+    for (int32_t i : ids) { q.push_back(double(S.p[i].x)); q.push_back(double(S.p[i].y)); q.push_back(double(S.p[i].z)); }
+    Quickhull<double> inner;
+    Options o;
+    const Result r = inner.build(q.data(), int32_t(ids.size()), o);
+    if (r.status != Status::Ok) return;
+    pre.planes = r.planes;
+    pre.margin = 4.0 * double(S.eps);
   }
 
   void record(Result& R, int64_t it, int32_t eye, int64_t m0, int64_t r0, bool ok, const std::string& m) {
