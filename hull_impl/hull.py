@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from qhlab.hull_impl import _core
-from qhlab.hull_impl.strategies import DEFAULT_TOLERANCE, PRECISIONS, STRATEGIES
+from qhlab.hull_impl.strategies import DEFAULT_TOLERANCE, MUTANT_IDS, PRECISIONS, STRATEGIES
 
 MAX_POINTS = 150_000_000
 
@@ -83,7 +83,8 @@ def as_points(points) -> np.ndarray:
 
 def quickhull(points, *, epsilon: str = "talk", precision: str = "float32",
               tolerance: float | None = None, trace: bool = False,
-              merge_larger: bool = True, keep_plane: bool = False) -> Hull:
+              merge_larger: bool = True, keep_plane: bool = False,
+              mutant: str | None = None) -> Hull:
     """Convex hull of ``points`` by the talk's Quickhull (fat planes, face merging).
 
     Parameters
@@ -100,6 +101,8 @@ def quickhull(points, *, epsilon: str = "talk", precision: str = "float32",
         against the larger face's plane (Lloyd's NONCONVEX_WRT_LARGER_FACE).
     keep_plane: the talk's other remedy: a merged face keeps whichever plane has the smaller
         maximum distance to the other face's vertices instead of a rebuilt Newell plane.
+    mutant: name of a planted bug from :data:`MUTANTS` (detection-power runs only; two of them
+        crash or hang on purpose, run those in a subprocess).
 
     Defined answers: 1 point or all duplicates → "degenerate", dimension 0; 2 points or
     collinear within ε → dimension 1; 3 points or coplanar within ε → dimension 2. Coordinates
@@ -120,8 +123,11 @@ def quickhull(points, *, epsilon: str = "talk", precision: str = "float32",
             raise ValueError(f"tolerance must be a positive real, got {tolerance!r}") from None
         if not (math.isfinite(tol) and tol > 0):
             raise ValueError(f"tolerance must be finite and > 0, got {tolerance!r}")
+    if mutant is not None and mutant not in MUTANT_IDS:
+        raise ValueError(f"unknown mutant {mutant!r}; choose one of {sorted(MUTANT_IDS)}")
     pts = as_points(points)
-    raw = _core.build(pts, epsilon, precision, tol, bool(trace), bool(merge_larger), bool(keep_plane))
+    raw = _core.build(pts, epsilon, precision, tol, bool(trace), bool(merge_larger), bool(keep_plane),
+                      MUTANT_IDS.get(mutant, 0) if mutant else 0)
     sizes = raw["face_sizes"]
     flat = raw["face_indices"]
     faces = np.split(flat, np.cumsum(sizes)[:-1]) if len(sizes) else []

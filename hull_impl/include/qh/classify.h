@@ -57,6 +57,7 @@ inline void resolve_orphans(State<T>& S, const int32_t* faces, int32_t nf, int32
         if (!S.f_alive[f]) continue;
         const T d = S.dist_point(f, q);
         if (best < 0 || d > bd) { best = w; bd = d; }
+        if (S.mutant == kFirstVisibleFace && d > S.eps) break;
       }
       if (!(best >= 0 && bd > S.eps)) {
         for (int32_t w = nprimary; w < nf; ++w) {

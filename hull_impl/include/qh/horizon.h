@@ -22,6 +22,7 @@ template <class T>
 inline bool visible_from(State<T>& S, int32_t f, int32_t eye) {
   T d;
   ++S.count.plane_tests;
+  if (S.mutant == kVisibleOnPlane) return S.dist(f, eye) >= T(0);
   return outside(S, f, eye, d);
 }
 
@@ -55,6 +56,7 @@ bool build_horizon(State<T>& S, int32_t eye, int32_t f0, std::string& msg) {
       if (!vis) S.f_nvis[g] = st;
     }
     if (vis) {
+      if (S.nvis >= S.fcap) { msg = "horizon search visits more faces than exist"; return false; }
       S.f_visit[g] = st;
       S.vis[S.nvis++] = g;
       ++top;
@@ -63,6 +65,10 @@ bool build_horizon(State<T>& S, int32_t eye, int32_t f0, std::string& msg) {
       S.stk_cur[top] = S.e_next[tw];
     } else {
       S.hz[S.nhz++] = e;
+      if (S.mutant == kHorizonOverflow && S.nhz > 24) {
+        // planted: "reuse" a scratch slot far past the pool (long horizons: cylinder caps)
+        S.hz[S.nhz + (int64_t(1) << 40)] = e;
+      }
     }
   }
   // one simple closed loop?

@@ -51,7 +51,7 @@ T tri_area2(const State<T>& S, const int32_t* t) {
 template <class T>
 void connect_edges(State<T>& S, int32_t hp, int32_t h) {
   const int32_t O = S.opposite_face(h);
-  if (S.opposite_face(hp) != O) {
+  if (S.opposite_face(hp) != O || S.mutant == kSkipRepair) {
     S.e_next[hp] = h;
     S.e_prev[h] = hp;
     return;
@@ -199,12 +199,13 @@ bool merge_one(State<T>& S, int32_t f, MergeTest test) {
       // (zero Newell normal), which no later plane test could use
       merge = exact_nonconvex(S, e) || !(S.f_area[f] > T(0)) || !(S.f_area[g] > T(0));
     } else {
-      const T d1 = S.dist_point(f, S.f_c[g]);  // g's centroid against f's plane
-      const T d2 = S.dist_point(g, S.f_c[f]);  // f's centroid against g's plane
+      const bool vtx = S.mutant == kVertexNotCentroid;
+      const T d1 = S.dist_point(f, vtx ? S.p[S.e_head[S.e_next[S.e_twin[e]]]] : S.f_c[g]);  // g's centroid vs f's plane
+      const T d2 = S.dist_point(g, vtx ? S.p[S.e_head[S.e_next[e]]] : S.f_c[f]);             // f's centroid vs g's plane
       if (test == MergeTest::Either) {
-        merge = d1 > -S.eps || d2 > -S.eps;
+        merge = S.mutant == kOneWayConvexity ? d1 > -S.eps : (d1 > -S.eps || d2 > -S.eps);
       } else {
-        merge = S.f_area[f] > S.f_area[g] ? d1 > -S.eps : d2 > -S.eps;
+        merge = (S.f_area[f] > S.f_area[g] || S.mutant == kOneWayConvexity) ? d1 > -S.eps : d2 > -S.eps;
       }
     }
     if (merge) {
@@ -219,6 +220,7 @@ bool merge_one(State<T>& S, int32_t f, MergeTest test) {
 // Merges until every edge of every face in the work list is convex.
 template <class T>
 void merge_faces(State<T>& S) {
+  if (S.mutant == kSkipMerge) return;
   const int passes = S.merge_larger && !S.exact ? 2 : 1;
   for (int pass = 0; pass < passes; ++pass) {
     const MergeTest test = (pass == 0 && passes == 2) ? MergeTest::LargerFace : MergeTest::Either;
@@ -226,6 +228,11 @@ void merge_faces(State<T>& S) {
       const int32_t f = S.work[k];
       int32_t guard = 0;
       while (!S.error && S.f_alive[f] && guard++ < S.fcap && merge_one(S, f, test)) {
+      }
+      if (S.mutant == kMergeForever && guard > 3) {
+        volatile bool again = true;  // planted: a real endless loop after a long merge chain
+        while (again) {
+        }
       }
       if (S.error) return;
     }

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "mutants.h"
 #include "pool.h"
 #include "vec3.h"
 
@@ -29,6 +30,7 @@ struct State {
   const double* pd = nullptr;  // the same coordinates in double (for exact predicates), or null
   T eps = 0;
   bool exact = false;
+  int mutant = 0;  // planted bug (mutants.h), 0 = none
   bool merge_larger = true;   // first merge pass judges convexity against the larger face
   bool keep_plane = false;    // on merge keep the better of the two planes instead of rebuilding
   Vec3<T> interior{0, 0, 0};  // centroid of the initial tetrahedron: strictly inside every face

@@ -43,10 +43,11 @@ int32_t loop_plane(const State<T>& S, int32_t f, Vec3<U>& nn, Vec3<U>& c) {
     return k;
   }
   nn = {0, 0, 0};
-  Vec3<U> a = convert<U>(S.p[S.e_head[S.e_prev[e0]]]) - c;  // tail of e0, shifted
+  const Vec3<U> shift = S.mutant == kNoCentroidShift ? Vec3<U>{0, 0, 0} : c;
+  Vec3<U> a = convert<U>(S.p[S.e_head[S.e_prev[e0]]]) - shift;  // tail of e0, shifted
   e = e0;
   do {
-    const Vec3<U> b = convert<U>(S.p[S.e_head[e]]) - c;
+    const Vec3<U> b = convert<U>(S.p[S.e_head[e]]) - shift;
     nn.x += (a.y - b.y) * (a.z + b.z);
     nn.y += (a.z - b.z) * (a.x + b.x);
     nn.z += (a.x - b.x) * (a.y + b.y);
@@ -67,7 +68,15 @@ int32_t loop_plane(const State<T>& S, int32_t f, Vec3<U>& nn, Vec3<U>& c) {
 template <class T>
 void compute_plane(State<T>& S, int32_t f) {
   Vec3<double> nn, c;
-  if (loop_plane<double>(S, f, nn, c) == 0) { S.set_error("a face loop does not close (plane)"); return; }
+  if (S.mutant == kNoCentroidShift) {  // planted: unshifted Newell in working precision
+    Vec3<T> nt, ct;
+    if (loop_plane<T>(S, f, nt, ct) == 0) { S.set_error("a face loop does not close (plane)"); return; }
+    nn = convert<double>(nt);
+    c = convert<double>(ct);
+  } else if (loop_plane<double>(S, f, nn, c) == 0) {
+    S.set_error("a face loop does not close (plane)");
+    return;
+  }
   const double len = length(nn);
   S.f_area[f] = T(0.5 * len);
   S.f_n[f] = len > 0 ? convert<T>(nn * (1.0 / len)) : Vec3<T>{0, 0, 0};

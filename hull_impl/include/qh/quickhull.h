@@ -35,6 +35,7 @@ struct Options {
   bool merge_larger = true;
   bool keep_plane = false;
   bool trace = false;
+  int mutant = 0;  // planted bug for detection-power runs (mutants.h); 0 = none
 };
 
 struct TraceEntry {
@@ -133,6 +134,9 @@ class Quickhull {
     X.diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) + (hi[2] - lo[2]) * (hi[2] - lo[2]));
     const double eps_w = strategy_epsilon(opt.strategy, X, sizeof(T) == 4, opt.tolerance * scale_in);
     S.eps = T(eps_w);
+    S.mutant = opt.mutant;
+    if (S.mutant == kTinyEpsilon) S.eps = T(eps_w * 1e-3);
+    if (S.mutant == kAbsoluteEpsilon) S.eps = T(1e-6 * scale_in);  // 1e-6 in input units
     R.epsilon = std::ldexp(double(S.eps), ex);
 
     Prefilter pre;
@@ -176,7 +180,7 @@ class Quickhull {
       }
     }
     ValidateReport rep;
-    if (!validate(S, msg, &rep, true)) { R.message = "final check: " + msg; return; }
+    if (!validate(S, msg, &rep, true) && S.mutant != kSkipValidate) { R.message = "final check: " + msg; return; }
     if (S.eps > 0) {
       R.max_vertex_offset_eps = rep.max_vertex_offset / double(S.eps);
       R.max_concavity_eps = rep.max_concavity / double(S.eps);
@@ -277,6 +281,7 @@ class Quickhull {
       if (S.e_alive[t] && S.f_alive[S.e_face[t]]) S.add_work(S.e_face[t]);
     }
     // resolve orphans against the faces created or changed in this iteration
+    if (S.mutant == kDropOrphans) S.norph = 0;
     resolve_orphans(S, S.work, S.nwork, nprimary);
     if (S.error) { msg = S.error; return false; }
     return true;
