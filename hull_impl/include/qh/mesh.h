@@ -4,13 +4,14 @@
 // stores its head vertex (as J. Lloyd's QuickHull3D does; the tail is head(prev)), its twin, the
 // next/prev edges of its face loop and its face. A face stores its first edge, its plane (unit
 // normal and centroid; the plane passes through the centroid), its area and the head of its
-// conflict list. Vertices are input indices; conflict lists are singly linked through cn[i].next.
+// conflict segment (see below). Vertices are input indices.
 // Everything lives in one Arena sized from N before the first iteration; the iteration loop never
 // allocates.
 #pragma once
 #include <cstdint>
 #include <limits>
 
+#include "mutants.h"
 #include "pool.h"
 #include "vec3.h"
 
@@ -29,9 +30,11 @@ struct State {
   const double* pd = nullptr;  // the same coordinates in double (for exact predicates), or null
   T eps = 0;
   bool exact = false;
+  int mutant = 0;  // planted bug (mutants.h), 0 = none
   bool merge_larger = true;   // first merge pass judges convexity against the larger face
   bool keep_plane = false;    // on merge keep the better of the two planes instead of rebuilding
   Vec3<T> interior{0, 0, 0};  // centroid of the initial tetrahedron: strictly inside every face
+  double interior_d[3] = {0, 0, 0};
 
   // ---- half-edges
   int32_t ecap = 0;
@@ -41,33 +44,55 @@ struct State {
 
   // ---- faces
   int32_t fcap = 0;
-  int32_t *f_edge = nullptr, *f_conf = nullptr, *f_cop = nullptr, *f_far = nullptr;
+  int32_t *f_edge = nullptr, *f_far = nullptr;
   int32_t *f_visit = nullptr, *f_nvis = nullptr, *f_work = nullptr, *f_tri = nullptr;  // f_tri: 3 per face
   Vec3<T>*f_n = nullptr, *f_c = nullptr;
   T *f_area = nullptr, *f_fardist = nullptr;
-  uint8_t *f_alive = nullptr, *f_active = nullptr;
+  uint8_t* f_alive = nullptr;
   FreeList ffree;
 
-  // ---- per input point
-  // Conflict / coplanar / orphan list node: a copy of the point next to its link, so walking a
-  // list touches one cache line per point instead of three arrays (the lists visit points in
-  // input order, i.e. randomly in memory; this was the build's main cost on 1e6 points).
-  struct Node {
+  // ---- conflict lists: contiguous segments of point records
+  // Each face owns one segment [f_seg, f_seg + f_cnt) of `seg`: its conflict points (d > eps,
+  // the farthest one in f_far) and its coplanar points (-eps < d <= eps). A record carries the
+  // point's coordinates, so repartitioning streams through memory instead of chasing indices
+  // over a million random points (that chase was 2/3 of the build time). Segments are bump
+  // allocated; when the buffer is full the live segments are compacted into the other buffer.
+  // Live records <= N, so two buffers of 2N records never overflow.
+  struct Rec {
     Vec3<T> q;
-    int32_t next;
+    int32_t i;
   };
-  Node* cn = nullptr;
+  Rec* segbuf[2] = {nullptr, nullptr};
+  Rec* seg = nullptr;
+  int64_t segcap = 0, segbump = 0;
+  int32_t *f_seg = nullptr, *f_cnt = nullptr;
+  // orphans of the current iteration, and their assignment scratch
+  Rec* orph = nullptr;
+  int32_t norph = 0, orphcap = 0;
+  int32_t* o_face = nullptr;
+  T* o_dist = nullptr;
+  int32_t* w_cnt = nullptr;  // per work-list entry: records assigned this iteration
+
+  // ---- per input point
   int32_t* v_mark = nullptr;  // stamps (horizon simplicity, validate)
   uint8_t* v_readded = nullptr;  // deleted by a repair and repartitioned once already
 
   // ---- scratch (all bounded by ecap or fcap)
-  int32_t *active = nullptr, nactive = 0;  // faces whose conflict list is non-empty
+  // Eye selection: a binary max-heap of (farthest distance, face, version) with lazy deletion.
+  // Every change of a face's farthest point bumps f_ver, so older entries are skipped when popped.
+  // (A linear scan over faces with conflicts is O(F) per iteration: O(N^2) on a sphere.)
+  struct HeapEntry {
+    T d;
+    int32_t f, ver;
+  };
+  HeapEntry* heap = nullptr;
+  int32_t nheap = 0, heapcap = 0;
+  int32_t* f_ver = nullptr;
   int32_t *stk_face = nullptr, *stk_end = nullptr, *stk_cur = nullptr;
   int32_t *vis = nullptr, nvis = 0;
   int32_t *hz = nullptr, *hz_a = nullptr, *hz_b = nullptr, *hz_t = nullptr, nhz = 0;
   int32_t *work = nullptr, nwork = 0;
   int32_t *shared = nullptr;
-  int32_t orphans = -1;
   int32_t stamp = 0, wstamp = 0;
 
   Counters count;
@@ -83,15 +108,22 @@ struct State {
     e_head = a.take<int32_t>(ecap); e_twin = a.take<int32_t>(ecap); e_next = a.take<int32_t>(ecap);
     e_prev = a.take<int32_t>(ecap); e_face = a.take<int32_t>(ecap); e_alive = a.take<uint8_t>(ecap);
     efree.stack = a.take<int32_t>(ecap); efree.cap = ecap;
-    f_edge = a.take<int32_t>(fcap); f_conf = a.take<int32_t>(fcap); f_cop = a.take<int32_t>(fcap); f_far = a.take<int32_t>(fcap);
+    f_edge = a.take<int32_t>(fcap); f_seg = a.take<int32_t>(fcap); f_cnt = a.take<int32_t>(fcap); f_far = a.take<int32_t>(fcap);
     f_visit = a.take<int32_t>(fcap); f_nvis = a.take<int32_t>(fcap); f_work = a.take<int32_t>(fcap);
     f_tri = a.take<int32_t>(3 * size_t(fcap));
     f_n = a.take<Vec3<T>>(fcap); f_c = a.take<Vec3<T>>(fcap);
     f_area = a.take<T>(fcap); f_fardist = a.take<T>(fcap);
-    f_alive = a.take<uint8_t>(fcap); f_active = a.take<uint8_t>(fcap);
+    f_alive = a.take<uint8_t>(fcap);
     ffree.stack = a.take<int32_t>(fcap); ffree.cap = fcap;
-    cn = a.take<Node>(n); v_mark = a.take<int32_t>(n); v_readded = a.take<uint8_t>(n);
-    active = a.take<int32_t>(fcap);
+    segcap = 2 * int64_t(n) + 64;
+    segbuf[0] = a.take<Rec>(segcap); segbuf[1] = a.take<Rec>(segcap);
+    orphcap = n + 64;
+    orph = a.take<Rec>(orphcap); o_face = a.take<int32_t>(orphcap); o_dist = a.take<T>(orphcap);
+    w_cnt = a.take<int32_t>(fcap);
+    v_mark = a.take<int32_t>(n); v_readded = a.take<uint8_t>(n);
+    heapcap = 2 * fcap + 64;
+    heap = a.take<HeapEntry>(heapcap);
+    f_ver = a.take<int32_t>(fcap);
     stk_face = a.take<int32_t>(fcap); stk_end = a.take<int32_t>(fcap); stk_cur = a.take<int32_t>(fcap);
     vis = a.take<int32_t>(fcap);
     hz = a.take<int32_t>(ecap); hz_a = a.take<int32_t>(ecap); hz_b = a.take<int32_t>(ecap); hz_t = a.take<int32_t>(ecap);
@@ -121,8 +153,8 @@ struct State {
     bool fresh = ffree.top == 0;
     int32_t f = ffree.alloc();
     if (f < 0) { exhausted = true; return -1; }
-    if (fresh) f_active[f] = 0;  // f_active <=> f is in `active` exactly once; survives reuse
-    f_alive[f] = 1; f_conf[f] = -1; f_cop[f] = -1; f_far[f] = -1; f_fardist[f] = T(0);
+    if (fresh) f_ver[f] = 0;  // versions keep growing across reuse of the slot
+    f_alive[f] = 1; f_seg[f] = 0; f_cnt[f] = 0; f_far[f] = -1; f_fardist[f] = T(0);
     f_visit[f] = -1; f_nvis[f] = -1; f_work[f] = -1;
     return f;
   }
@@ -132,42 +164,85 @@ struct State {
   T dist(int32_t f, int32_t i) const { return dot(f_n[f], p[i] - f_c[f]); }
   T dist_point(int32_t f, Vec3<T> q) const { return dot(f_n[f], q - f_c[f]); }
 
-  void add_conflict(int32_t f, int32_t i, T d) {
-    cn[i].next = f_conf[f];
-    f_conf[f] = i;
-    if (f_far[f] < 0 || d > f_fardist[f]) { f_far[f] = i; f_fardist[f] = d; }
-    if (!f_active[f]) { f_active[f] = 1; active[nactive++] = f; }
+  void push_orphan(int32_t i) {
+    if (norph >= orphcap) { set_error("orphan buffer full"); return; }
+    orph[norph].q = p[i];
+    orph[norph].i = i;
+    ++norph;
+    ++count.orphans;
   }
-  void push_orphan(int32_t i) { cn[i].next = orphans; orphans = i; ++count.orphans; }
-  // Coplanar list (as Qhull's coplanar sets): points within the fat plane of their best face,
-  // -eps < d <= eps. They are not dropped, because the new faces of a later iteration can lie up
-  // to ~eps lower than the faces they replace; repartitioning them with the orphans keeps every
-  // input point within the plane thickness of the final hull instead of letting the error grow by
-  // ~eps per iteration.
-  void add_coplanar(int32_t f, int32_t i, T d) {
-    cn[i].next = f_cop[f];
-    f_cop[f] = i;
-    (void)d;
-  }
-  // Moves the whole conflict list of f to the orphan list (skipping `except`).
+  // Moves the whole segment of f (conflict and coplanar points) to the orphans, skipping `except`.
   void dump_conflicts(int32_t f, int32_t except = -1) {
-    int32_t i = f_conf[f], guard = 0;
-    while (i >= 0) {
-      if (++guard > n) { set_error("a conflict list does not end"); break; }
-      int32_t nx = cn[i].next;
-      if (i != except) push_orphan(i);
-      i = nx;
+    const Rec* r = seg + f_seg[f];
+    const int32_t c = f_cnt[f];
+    if (norph + int64_t(c) > orphcap) { set_error("orphan buffer full"); return; }
+    for (int32_t k = 0; k < c; ++k) {
+      if (r[k].i == except) continue;
+      orph[norph++] = r[k];
     }
-    f_conf[f] = -1; f_far[f] = -1; f_fardist[f] = T(0);
-    i = f_cop[f];
-    guard = 0;
-    while (i >= 0) {
-      if (++guard > n) { set_error("a coplanar list does not end"); break; }
-      int32_t nx = cn[i].next;
-      if (i != except) push_orphan(i);
-      i = nx;
+    count.orphans += c;
+    f_cnt[f] = 0; f_far[f] = -1; f_fardist[f] = T(0);
+    ++f_ver[f];
+  }
+  // ---- eye heap
+  void heap_push(int32_t f) {
+    if (nheap == heapcap) heap_rebuild();
+    HeapEntry x{f_fardist[f], f, f_ver[f]};
+    int32_t k = nheap++;
+    while (k > 0) {
+      const int32_t up = (k - 1) / 2;
+      if (!(heap[up].d < x.d)) break;
+      heap[k] = heap[up];
+      k = up;
     }
-    f_cop[f] = -1;
+    heap[k] = x;
+  }
+  void heap_pop() {
+    const HeapEntry x = heap[--nheap];
+    int32_t k = 0;
+    for (;;) {
+      int32_t c = 2 * k + 1;
+      if (c >= nheap) break;
+      if (c + 1 < nheap && heap[c].d < heap[c + 1].d) ++c;
+      if (!(x.d < heap[c].d)) break;
+      heap[k] = heap[c];
+      k = c;
+    }
+    if (nheap > 0) heap[k] = x;
+  }
+  bool heap_valid(const HeapEntry& h) const { return f_alive[h.f] && f_ver[h.f] == h.ver && f_far[h.f] >= 0; }
+  // Drops stale entries: at most one live entry per face remains, so this always makes room.
+  void heap_rebuild() {
+    int32_t m = 0;
+    for (int32_t k = 0; k < nheap; ++k)
+      if (heap_valid(heap[k])) heap[m++] = heap[k];
+    nheap = 0;
+    for (int32_t k = 0; k < m; ++k) {
+      // re-insert (sift up) from the compacted prefix
+      HeapEntry x = heap[k];
+      int32_t j = nheap++;
+      while (j > 0) {
+        const int32_t up = (j - 1) / 2;
+        if (!(heap[up].d < x.d)) break;
+        heap[j] = heap[up];
+        j = up;
+      }
+      heap[j] = x;
+    }
+  }
+  // Copies every live segment to the other buffer, densely.
+  void compact_segments() {
+    Rec* dst = segbuf[seg == segbuf[0] ? 1 : 0];
+    int64_t pos = 0;
+    for (int32_t f = 0; f < ffree.bump; ++f) {
+      if (!f_alive[f] || f_cnt[f] == 0) continue;
+      const Rec* src = seg + f_seg[f];
+      for (int32_t k = 0; k < f_cnt[f]; ++k) dst[pos + k] = src[k];
+      f_seg[f] = int32_t(pos);
+      pos += f_cnt[f];
+    }
+    seg = dst;
+    segbump = pos;
   }
   // Kills face f (its conflicts become orphans). Its edges are freed by the caller.
   void kill_face(int32_t f) {

@@ -35,6 +35,7 @@ struct Options {
   bool merge_larger = true;
   bool keep_plane = false;
   bool trace = false;
+  int mutant = 0;  // planted bug for detection-power runs (mutants.h); 0 = none
 };
 
 struct TraceEntry {
@@ -91,6 +92,8 @@ class Quickhull {
     if (M > 0) std::frexp(M, &ex);
     R.scale_exponent = ex;
     const double scale_in = std::ldexp(1.0, -ex);  // exact
+    // x * 2^-ex is exact when the factor is a normal double; otherwise ldexp (slow but exact)
+    const bool mul_ok = ex > -1000 && ex < 1000;
 
     S.n = n;
     S.exact = opt.strategy == Strategy::Exact;
@@ -104,6 +107,8 @@ class Quickhull {
     if (S.exact) arena.take<double>(3 * size_t(n));
     if (!arena.allocate()) { R.message = "out of memory for the pool"; return; }
     S.carve(arena);
+    S.seg = S.segbuf[0];
+    S.segbump = 0;
     S.p = arena.take<Vec3<T>>(n);
     double* pd = S.exact ? arena.take<double>(3 * size_t(n)) : nullptr;
     Extents X;
@@ -111,7 +116,8 @@ class Quickhull {
     for (int32_t i = 0; i < n; ++i) {
       T c[3];
       for (int k = 0; k < 3; ++k) {
-        c[k] = T(std::ldexp(pts[3 * size_t(i) + k], -ex));
+        const double x = pts[3 * size_t(i) + k];
+        c[k] = T(mul_ok ? x * scale_in : std::ldexp(x, -ex));
         const double v = double(c[k]);
         if (pd) pd[3 * size_t(i) + k] = v;
         mx[k] = std::max(mx[k], std::fabs(v));
@@ -119,7 +125,6 @@ class Quickhull {
         hi[k] = std::max(hi[k], v);
       }
       S.p[i] = {c[0], c[1], c[2]};
-      S.cn[i].q = S.p[i];
       S.v_mark[i] = -1;
       S.v_readded[i] = 0;
     }
@@ -129,9 +134,14 @@ class Quickhull {
     X.diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) + (hi[2] - lo[2]) * (hi[2] - lo[2]));
     const double eps_w = strategy_epsilon(opt.strategy, X, sizeof(T) == 4, opt.tolerance * scale_in);
     S.eps = T(eps_w);
+    S.mutant = opt.mutant;
+    if (S.mutant == kTinyEpsilon) S.eps = T(eps_w * 1e-3);
+    if (S.mutant == kAbsoluteEpsilon) S.eps = T(1e-6 * scale_in);  // 1e-6 in input units
     R.epsilon = std::ldexp(double(S.eps), ex);
 
-    InitialResult I = initial_hull(S);
+    Prefilter pre;
+    if (!S.exact && n >= 2048) make_prefilter(pre);
+    InitialResult I = initial_hull(S, &pre);
     if (I.dimension < 0) { R.message = "pool exhausted building the initial hull"; return; }
     if (I.dimension < 3) {
       R.status = Status::Degenerate;
@@ -152,16 +162,9 @@ class Quickhull {
       if (it >= max_iter) { R.message = "iteration limit reached (repairs keep re-adding points)"; return; }
       int32_t f0 = -1, eye = -1;
       T bd = 0;
-      for (int32_t k = 0; k < S.nactive;) {
-        const int32_t f = S.active[k];
-        if (!S.f_alive[f] || S.f_conf[f] < 0) {
-          S.f_active[f] = 0;
-          S.active[k] = S.active[--S.nactive];
-          continue;
-        }
-        if (f0 < 0 || S.f_fardist[f] > bd) { f0 = f; bd = S.f_fardist[f]; eye = S.f_far[f]; }
-        ++k;
-      }
+      while (S.nheap > 0 && !S.heap_valid(S.heap[0])) S.heap_pop();
+      if (S.nheap > 0) { f0 = S.heap[0].f; eye = S.f_far[f0]; bd = S.f_fardist[f0]; }
+      (void)bd;
       if (f0 < 0) break;
       const int64_t m0 = S.count.merges, r0 = S.count.repairs_edge + S.count.repairs_triangle;
       ++S.count.iterations;
@@ -177,7 +180,7 @@ class Quickhull {
       }
     }
     ValidateReport rep;
-    if (!validate(S, msg, &rep, true)) { R.message = "final check: " + msg; return; }
+    if (!validate(S, msg, &rep, true) && S.mutant != kSkipValidate) { R.message = "final check: " + msg; return; }
     if (S.eps > 0) {
       R.max_vertex_offset_eps = rep.max_vertex_offset / double(S.eps);
       R.max_concavity_eps = rep.max_concavity / double(S.eps);
@@ -186,6 +189,36 @@ class Quickhull {
     emit(R, ex);
     R.status = Status::Ok;
     R.dimension = 3;
+  }
+
+  // Extreme points along 13 directions, their hull (a nested build of <= 26 points), and its
+  // planes with a margin of 4 eps for the Akl-Toussaint throw-away (initial.h).
+  void make_prefilter(Prefilter& pre) {
+    static const double dirs[13][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 0}, {1, -1, 0}, {1, 0, 1}, {1, 0, -1},
+                                       {0, 1, 1}, {0, 1, -1}, {1, 1, 1}, {1, 1, -1}, {1, -1, 1}, {-1, 1, 1}};
+    int32_t lo[13], hi[13];
+    double vlo[13], vhi[13];
+    for (int k = 0; k < 13; ++k) { lo[k] = hi[k] = 0; vlo[k] = INFINITY; vhi[k] = -INFINITY; }
+    for (int32_t i = 0; i < S.n; ++i) {
+      const double x = double(S.p[i].x), y = double(S.p[i].y), z = double(S.p[i].z);
+      for (int k = 0; k < 13; ++k) {
+        const double v = dirs[k][0] * x + dirs[k][1] * y + dirs[k][2] * z;
+        if (v < vlo[k]) { vlo[k] = v; lo[k] = i; }
+        if (v > vhi[k]) { vhi[k] = v; hi[k] = i; }
+      }
+    }
+    std::vector<int32_t> ids(lo, lo + 13);
+    ids.insert(ids.end(), hi, hi + 13);
+    std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    std::vector<double> q;
+    for (int32_t i : ids) { q.push_back(double(S.p[i].x)); q.push_back(double(S.p[i].y)); q.push_back(double(S.p[i].z)); }
+    Quickhull<double> inner;
+    Options o;
+    const Result r = inner.build(q.data(), int32_t(ids.size()), o);
+    if (r.status != Status::Ok) return;
+    pre.planes = r.planes;
+    pre.margin = 4.0 * double(S.eps);
   }
 
   void record(Result& R, int64_t it, int32_t eye, int64_t m0, int64_t r0, bool ok, const std::string& m) {
@@ -206,7 +239,7 @@ class Quickhull {
   bool add_point(int32_t eye, int32_t f0, std::string& msg) {
     if (!build_horizon(S, eye, f0, msg)) return false;
     // orphans: the visible faces' conflict points (not the eye, it becomes a vertex)
-    S.orphans = -1;
+    S.norph = 0;
     for (int32_t k = 0; k < S.nvis; ++k) S.dump_conflicts(S.vis[k], eye);
     // delete visible faces and their edges (horizon edges were recorded by their endpoints/twins)
     for (int32_t k = 0; k < S.nvis; ++k) {
@@ -242,19 +275,14 @@ class Quickhull {
     // is above no new face is inside the new hull, but with fat planes on nearly coplanar faces
     // it can be within eps of every new face yet several eps above an old neighbour; dropping it
     // would leave it outside the final hull.
+    const int32_t nprimary = S.nwork;
     for (int32_t k = 0; k < S.nhz; ++k) {
       const int32_t t = S.hz_t[k];
       if (S.e_alive[t] && S.f_alive[S.e_face[t]]) S.add_work(S.e_face[t]);
     }
     // resolve orphans against the faces created or changed in this iteration
-    int32_t i = S.orphans;
-    S.orphans = -1;
-    while (i >= 0) {
-      const int32_t nx = S.cn[i].next;
-      partition_point(S, S.work, S.nwork, i);
-      i = nx;
-    }
-    if (S.orphans >= 0) { msg = "orphans left after repartition"; return false; }
+    if (S.mutant == kDropOrphans) S.norph = 0;
+    resolve_orphans(S, S.work, S.nwork, nprimary);
     if (S.error) { msg = S.error; return false; }
     return true;
   }

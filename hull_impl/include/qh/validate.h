@@ -15,6 +15,7 @@
 #include <string>
 
 #include "classify.h"
+#include "merge.h"
 #include "mesh.h"
 
 namespace qh {
@@ -32,7 +33,9 @@ bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool
   int64_t F = 0, E = 0, V = 0, live_edges = 0;
   for (int32_t e = 0; e < S.efree.bump; ++e) live_edges += S.e_alive[e] ? 1 : 0;
   double max_off = 0, max_conc = 0, max_cop = 0;
-  const double planar_tol = S.exact ? 0.0 : 2.0 * double(S.eps);
+  // 4 eps: merged faces are least-squares fits; the reported plane is pushed out to the highest
+  // vertex (newell.h), so this bounds flatness, not containment
+  const double planar_tol = S.exact ? 0.0 : 4.0 * double(S.eps);
   for (int32_t f = 0; f < S.ffree.bump; ++f) {
     if (!S.f_alive[f]) continue;
     ++F;
@@ -62,7 +65,13 @@ bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool
     const Vec3<T> n = S.f_n[f];
     const double nl = std::sqrt(double(dot(n, n)));
     if (!(std::fabs(nl - 1.0) < 1e-3)) return fail("face " + std::to_string(f) + " has a degenerate normal (|n| = " + std::to_string(nl) + ")");
-    if (!(S.dist_point(f, S.interior) < T(0))) return fail("face " + std::to_string(f) + " plane does not face outward");
+    if (S.exact) {
+      const int32_t* t = S.f_tri + 3 * size_t(f);
+      if (exact::orient3d(S.pd + 3 * size_t(t[0]), S.pd + 3 * size_t(t[1]), S.pd + 3 * size_t(t[2]), S.interior_d) >= 0)
+        return fail("face " + std::to_string(f) + " does not face outward (exact)");
+    } else if (!(S.dist_point(f, S.interior) < T(0))) {
+      return fail("face " + std::to_string(f) + " plane does not face outward");
+    }
     e = e0;
     do {
       // planarity is checked for merged polygons; a triangle's own vertices define its plane
@@ -71,7 +80,7 @@ bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool
       if (d > max_off) max_off = d;
       const int32_t g = S.opposite_face(e);
       if (S.exact) {
-        if (exact_side(S, f, S.e_head[S.e_next[S.e_twin[e]]]) > 0)
+        if (exact_face_side(S, f, g) > 0)
           return fail("edge " + std::to_string(e) + " between faces " + std::to_string(f) + " and " + std::to_string(g) + " is concave (exact)");
       } else {
         const double c = double(S.dist_point(f, S.f_c[g]));
@@ -82,18 +91,24 @@ bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool
       e = S.e_next[e];
     } while (e != e0);
     // conflict list
-    for (int32_t i = S.f_conf[f], guard = 0; i >= 0; i = S.cn[i].next) {
-      if (++guard > S.n) return fail("conflict list of face " + std::to_string(f) + " loops");
+    // conflict and coplanar points
+    const auto* r = S.seg + S.f_seg[f];
+    int32_t far = -1;
+    for (int32_t k = 0; k < S.f_cnt[f]; ++k) {
+      const int32_t i = r[k].i;
       T d;
-      if (!outside(S, f, i, d)) return fail("conflict point " + std::to_string(i) + " is not outside face " + std::to_string(f));
+      const bool out = outside(S, f, i, d);
+      if (out) {
+        if (far < 0 || d > S.dist(f, far)) far = i;
+        if (final_check) return fail("face " + std::to_string(f) + " still has conflict point " + std::to_string(i));
+      } else if (S.exact) {
+        return fail("conflict point " + std::to_string(i) + " is not outside face " + std::to_string(f));
+      } else {
+        if (!(double(d) > -double(S.eps))) return fail("coplanar point " + std::to_string(i) + " is below the fat plane of face " + std::to_string(f));
+        if (double(d) > max_cop) max_cop = double(d);
+      }
     }
-    if (final_check && S.f_conf[f] >= 0) return fail("face " + std::to_string(f) + " still has conflict points");
-    for (int32_t i = S.f_cop[f], guard = 0; i >= 0; i = S.cn[i].next) {
-      if (++guard > S.n) return fail("coplanar list of face " + std::to_string(f) + " loops");
-      const double d = double(S.dist(f, i));
-      if (d > max_cop) max_cop = d;
-      if (d > double(S.eps)) return fail("coplanar point " + std::to_string(i) + " is " + std::to_string(d / double(S.eps)) + " eps above face " + std::to_string(f));
-    }
+    if ((far < 0) != (S.f_far[f] < 0)) return fail("face " + std::to_string(f) + " farthest conflict point is stale");
   }
   if (E != live_edges) return fail("live edges outside every face loop: " + std::to_string(live_edges - E));
   if (E % 2) return fail("odd number of half-edges");
