@@ -17,7 +17,7 @@ from .containment import check_containment, check_interior_vertex, check_lost_ve
 from .convexity import check_convexity
 from .degenerate import STATUSES, check_degenerate_status
 from .findings import ORACLES, SEVERITIES, Finding
-from .geometry import face_planes
+from .geometry import face_planes, refit_bent_faces
 from .inputs import as_epsilon, as_points, as_polygons
 from .integrity import check_mesh, check_polygons, check_soup
 from .orientation import check_orientation
@@ -110,7 +110,7 @@ def check(points, faces=None, *, epsilon, hull=None, convexity: str = "strict", 
         out += check_euler(polys)
     if "vertex_degree" in wanted:
         out += check_vertex_degree(polys)
-    fp = face_planes(p, polys)
+    fp = refit_bent_faces(p, polys, face_planes(p, polys), eps)
     if "orientation" in wanted:
         out += check_orientation(p, polys, fp, eps)
     if "convexity" in wanted:

@@ -1,8 +1,13 @@
 """Oracles ``containment``, ``lost_vertex`` and ``interior_vertex``: the output against the input
 and the exact hull, two-sided and tolerance-aware (DESIGN §5).
 
-out(p) = max over output faces of n_f·p − d_f (Newell planes), ex(p) = the exact hull's signed
-distance (reference.py). With slack k (default 2):
+out(p) = max over output faces of n_f·p − d'_f, ex(p) = the exact hull's signed distance
+(reference.py). n_f is the face's plane normal (exact for exactly coplanar corners, else Newell,
+refitted by least squares when that is flatter: geometry.refit_bent_faces) and d'_f the offset of
+the parallel plane through the face's highest corner, raised by at most k·ε above the fitted plane
+(geometry.supporting_offsets): a merged polygon of a fat hull is bent by up to its planarity
+deviation, and points are judged against the polygon, not against a plane through its middle.
+Triangles and exactly planar polygons have d'_f = d_f. With slack k (default 2):
 - containment: every input point has out(p) ≤ k·ε. By convexity of out() the worst input point
   is an exact hull vertex, so when the reference is there only exact vertices are evaluated first,
   and all points only when that worst value exceeds k·ε (to list the offenders).
@@ -18,13 +23,17 @@ from __future__ import annotations
 import numpy as np
 
 from .findings import Finding, preview
-from .geometry import FacePlanes, max_plane_distance
+from .geometry import FacePlanes, max_plane_distance, supporting_offsets
 from .inputs import Polygons
 
 
-def outside_output(points: np.ndarray, polys: Polygons, fp: FacePlanes, query_ids: np.ndarray) -> np.ndarray:
+def outside_output(points: np.ndarray, polys: Polygons, fp: FacePlanes, query_ids: np.ndarray,
+                   cap: float = 0.0) -> np.ndarray:
+    """max over faces of n_f·p − d'_f for the query points, with d'_f the supporting offsets
+    (geometry.supporting_offsets, raised by at most ``cap``)."""
     ok = fp.area > 0
-    planes = fp.planes[ok]
+    d_sup = supporting_offsets(points, polys, fp, cap)
+    planes = np.column_stack([fp.normal, d_sup])[ok]
     sub = polys.subset(ok) if not ok.all() else polys
     return max_plane_distance(points[query_ids], planes, points=points, polys=sub, query_ids=query_ids)
 
@@ -34,11 +43,11 @@ def check_containment(points, polys, fp, eps, k, exact=None) -> list[Finding]:
         return []
     tol = k * eps
     if exact is not None and len(exact.vertex_ids):
-        worst = outside_output(points, polys, fp, np.asarray(exact.vertex_ids, np.int64)).max()
+        worst = outside_output(points, polys, fp, np.asarray(exact.vertex_ids, np.int64), tol).max()
         if worst <= tol:
             return []
     ids = np.arange(len(points))
-    dist = outside_output(points, polys, fp, ids)
+    dist = outside_output(points, polys, fp, ids, tol)
     bad = dist > tol
     if not bad.any():
         return []
@@ -55,7 +64,7 @@ def check_lost_vertex(points, polys, fp, eps, k, exact) -> list[Finding]:
     cand = ev[~np.isin(ev, polys.vertices(), assume_unique=True)]
     if len(cand) == 0:
         return []
-    dist = outside_output(points, polys, fp, cand)
+    dist = outside_output(points, polys, fp, cand, k * eps)
     bad = dist > k * eps
     if not bad.any():
         return []

@@ -76,6 +76,55 @@ def face_planes(points: np.ndarray, polys: Polygons) -> FacePlanes:
     return FacePlanes(normal, d, centroid, 0.5 * length)
 
 
+def refit_bent_faces(points: np.ndarray, polys: Polygons, fp: FacePlanes, tol: float) -> FacePlanes:
+    """Replace the Newell plane of every polygon bent more than ``tol`` off it by its
+    least-squares plane when that one is flatter (returns ``fp`` itself, updated in place).
+
+    Newell's normal is a sum of cross products of corner offsets; on a needle or sliver polygon
+    (two clusters of nearly coincident corners, as duplicates with ulp jitter produce) those
+    cross products cancel and the float64 normal is tilted by ~DBL_EPSILON·L/w (L the length, w
+    the width of the polygon), which shows as corners thousands of ε off a plane they are in fact
+    within ε of. The smallest right singular vector of the centred corner matrix is backward
+    stable: its residuals |(v − c)·n| are within a few DBL_EPSILON·L of the best possible, so it
+    is a sound witness of flatness. Invariant kept: a face's plane is never replaced by one its
+    corners are farther from; orientation follows the Newell normal (or the area vector).
+    """
+    if polys.n_faces == 0:
+        return fp
+    sizes = polys.sizes
+    dev = np.maximum.reduceat(np.abs(corner_distances(points, polys, fp)), polys.offsets[:-1])
+    for f in np.flatnonzero((sizes > 3) & (dev > tol)):
+        v = points[polys.flat[polys.offsets[f]:polys.offsets[f + 1]]]
+        c = v.mean(axis=0)
+        rel = v - c
+        n = np.linalg.svd(rel)[2][-1]
+        ref = fp.normal[f] if fp.area[f] > 0 else n
+        if n @ ref < 0:
+            n = -n
+        d = float(n @ c)
+        if np.abs(v @ n - d).max() < dev[f]:
+            fp.normal[f] = n
+            fp.d[f] = d
+    return fp
+
+
+def supporting_offsets(points: np.ndarray, polys: Polygons, fp: FacePlanes, cap: float) -> np.ndarray:
+    """Offsets d'_f ≥ d_f of planes parallel to each face plane through its highest corner,
+    raised by at most ``cap``: d'_f = d_f + min(max_v (n_f·v − d_f)⁺, cap).
+
+    A fat hull's merged polygon has corners up to its bend on both sides of any plane fitted to
+    it (the hull itself reports the supporting plane, hull_impl ``output_plane``). Distances of
+    other points measured from the fitted middle plane overstate how far they stick out of the
+    polygon by up to that bend; measured from the supporting plane they do not. The cap (k·ε,
+    the planarity oracle's error threshold) keeps a badly bent polygon, which ``planarity``
+    reports, from hiding a point far outside.
+    """
+    if polys.n_faces == 0:
+        return fp.d.copy()
+    up = np.maximum.reduceat(corner_distances(points, polys, fp), polys.offsets[:-1])
+    return fp.d + np.clip(up, 0.0, cap)
+
+
 def corner_distances(points: np.ndarray, polys: Polygons, fp: FacePlanes) -> np.ndarray:
     """Signed distance of every corner (slot of ``polys.flat``) to its own face plane."""
     fo = polys.face_of

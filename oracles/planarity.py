@@ -1,7 +1,9 @@
 """Oracle ``planarity``: every polygon is flat within the plane thickness.
 
-dev_f = max over corners v of |n_f·v − d_f| with the face's Newell plane through its centroid
-(geometry.py). dev > k·ε is an error (the polygon is not a face of any fat hull); ε < dev ≤ k·ε is a
+dev_f = max over corners v of |n_f·v − d_f| with the face's plane (geometry.py): its Newell plane
+through the centroid, or its least-squares plane when that one is flatter (``refit_bent_faces``:
+Newell's normal is ill-conditioned on needle polygons, and any plane is a sound witness of
+flatness). dev > k·ε is an error (the polygon is not a face of any fat hull); ε < dev ≤ k·ε is a
 warning (bent more than the nominal thickness but within the slack that merging and re-fitting a
 plane can accumulate). measure = dev/ε. Triangles are flat by construction.
 """

@@ -1,0 +1,82 @@
+"""Bent polygons of fat hulls: planarity judged against the flattest plane found (Newell or least
+squares), containment against the face's supporting plane (capped at k·ε). Both ways each."""
+from __future__ import annotations
+
+import numpy as np
+
+from qhlab.oracles import check
+
+# Cube [0, 1]^3: corners, faces CCW from outside.
+CUBE = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0],
+                 [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]], float)
+CUBE_FACES = [[0, 3, 2, 1], [4, 5, 6, 7], [0, 1, 5, 4], [1, 2, 6, 5], [2, 3, 7, 6], [3, 0, 4, 7]]
+EPS = 1e-6
+
+
+def errors(findings):
+    return {f.oracle: f for f in findings if f.severity == "error"}
+
+
+def bent_cube(bend: float, above: float) -> np.ndarray:
+    """The cube with its top corners alternately ±bend in z, plus a point `above` over the
+    middle of the top face (index 8)."""
+    p = np.vstack([CUBE, [0.5, 0.5, 1.0 + above]])
+    p[[4, 6], 2] += bend
+    p[[5, 7], 2] -= bend
+    return p
+
+
+def judge(p):
+    return errors(check(p, CUBE_FACES, epsilon=EPS, reference=False,
+                        oracles=["containment", "planarity"]))
+
+
+def test_point_within_2eps_of_a_bent_faces_supporting_plane_is_contained():
+    # 2.5ε above the fitted (middle) plane, 1.6ε above the plane through the high corners
+    got = judge(bent_cube(0.9 * EPS, 2.5 * EPS))
+    assert got == {}
+
+
+def test_point_beyond_2eps_of_the_supporting_plane_still_fires():
+    got = judge(bent_cube(0.9 * EPS, 3.5 * EPS))
+    assert set(got) == {"containment"}
+    assert got["containment"].elements == [8]
+    assert 2.0 < got["containment"].measure < 3.0  # 3.5ε − 0.9ε
+
+
+def test_supporting_shift_is_capped_at_k_eps_for_badly_bent_faces():
+    # bent 5ε: planarity errs, and points are judged from at most 2ε above the fitted plane, so
+    # the high corners (3ε) and the point (6ε − 2ε) both stick out
+    got = judge(bent_cube(5 * EPS, 6 * EPS))
+    assert set(got) == {"containment", "planarity"}
+    assert got["containment"].elements == [4, 6, 8]
+    assert abs(got["containment"].measure - 4.0) < 1e-3
+
+
+# A needle quad [4, 3, 2, 0] (two pairs of points ~1e-11 apart, 0.5 apart from each other) from a
+# float64 `talk` hull of coincident_pairs. Newell's normal on it is tilted by ~1e-7, which put its
+# own corners ~9900ε off; the least-squares plane has them within the hull's ε.
+NEEDLE = np.array([[1583.7722149546676, 2432.1886005551423, -264.9383377103617],
+                   [1584.1532486782535, 2430.9374833182796, -265.11208496229034],
+                   [1583.4606687831433, 2431.989982190264, -265.113366546352],
+                   [1583.4606687831674, 2431.989982190268, -265.1133665463573],
+                   [1583.7722149547178, 2432.1886005551532, -264.9383377103984]])
+NEEDLE_FACES = [[1, 0, 2], [0, 1, 4], [1, 2, 3], [4, 3, 2, 0], [4, 1, 3]]
+NEEDLE_EPS = 2.8520220956760973e-12
+
+
+def test_needle_quad_is_flat_within_eps():
+    got = check(NEEDLE, NEEDLE_FACES, epsilon=NEEDLE_EPS)
+    assert errors(got) == {}
+    assert not [f for f in got if f.oracle == "planarity"]
+
+
+def test_needle_quad_with_a_corner_pushed_off_fires_planarity():
+    p = NEEDLE.copy()
+    # push corner 3 along the normal of triangle (2, 0, 4) by 20ε: no plane holds the quad then
+    n = np.cross(p[0] - p[2], p[4] - p[2])
+    n /= np.linalg.norm(n)
+    p[3] += 20 * NEEDLE_EPS * n
+    got = errors(check(p, NEEDLE_FACES, epsilon=NEEDLE_EPS, reference=False, oracles=["planarity"]))
+    assert "planarity" in got and got["planarity"].elements == [3]
+    assert got["planarity"].measure > 5
