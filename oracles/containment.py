@@ -7,7 +7,11 @@ refitted by least squares when that is flatter: geometry.refit_bent_faces) and d
 the parallel plane through the face's highest corner, raised by at most k·ε above the fitted plane
 (geometry.supporting_offsets): a merged polygon of a fat hull is bent by up to its planarity
 deviation, and points are judged against the polygon, not against a plane through its middle.
-Triangles and exactly planar polygons have d'_f = d_f. With slack k (default 2):
+Triangles and exactly planar polygons have d'_f = d_f. A point above k·ε by the planes is judged
+again against the surface itself (surface.refine_outside): inside a closed output and farther than
+k·ε from it → not outside; else the smaller of the plane value and its distance to the surface. This
+only changes non-convex outputs (a triangulated fat hull's slivers, whose extended planes cut
+through the hull); for convex ones the plane value stands. With slack k (default 2):
 - containment: every input point has out(p) ≤ k·ε. By convexity of out() the worst input point
   is an exact hull vertex, so when the reference is there only exact vertices are evaluated first,
   and all points only when that worst value exceeds k·ε (to list the offenders).
@@ -25,6 +29,7 @@ import numpy as np
 from .findings import Finding, preview
 from .geometry import FacePlanes, max_plane_distance, supporting_offsets
 from .inputs import Polygons
+from .surface import refine_outside
 
 
 def outside_output(points: np.ndarray, polys: Polygons, fp: FacePlanes, query_ids: np.ndarray,
@@ -47,7 +52,7 @@ def check_containment(points, polys, fp, eps, k, exact=None) -> list[Finding]:
         if worst <= tol:
             return []
     ids = np.arange(len(points))
-    dist = outside_output(points, polys, fp, ids, tol)
+    dist = refine_outside(points, polys, points, outside_output(points, polys, fp, ids, tol), tol)
     bad = dist > tol
     if not bad.any():
         return []
@@ -64,7 +69,7 @@ def check_lost_vertex(points, polys, fp, eps, k, exact) -> list[Finding]:
     cand = ev[~np.isin(ev, polys.vertices(), assume_unique=True)]
     if len(cand) == 0:
         return []
-    dist = outside_output(points, polys, fp, cand, k * eps)
+    dist = refine_outside(points, polys, points[cand], outside_output(points, polys, fp, cand, k * eps), k * eps)
     bad = dist > k * eps
     if not bad.any():
         return []

@@ -1,5 +1,6 @@
-"""Bent polygons of fat hulls: planarity judged against the flattest plane found (Newell or least
-squares), containment against the face's supporting plane (capped at k·ε). Both ways each."""
+"""Bent polygons and non-convex triangulations of fat hulls: planarity judged against the flattest
+plane found (Newell or least squares), containment against the face's supporting plane (capped at
+k·ε) and then against the surface itself. Both ways each."""
 from __future__ import annotations
 
 import numpy as np
@@ -44,12 +45,12 @@ def test_point_beyond_2eps_of_the_supporting_plane_still_fires():
     assert 2.0 < got["containment"].measure < 3.0  # 3.5ε − 0.9ε
 
 
-def test_supporting_shift_is_capped_at_k_eps_for_badly_bent_faces():
-    # bent 5ε: planarity errs, and points are judged from at most 2ε above the fitted plane, so
-    # the high corners (3ε) and the point (6ε − 2ε) both stick out
-    got = judge(bent_cube(5 * EPS, 6 * EPS))
+def test_badly_bent_face_reports_planarity_and_hides_no_far_point():
+    # bent 5ε: planarity errs. The supporting shift is capped at 2ε and the surface stage measures
+    # from the fan triangles (diagonal 4-6 at +5ε), so a point 9ε over the middle is 4ε out
+    got = judge(bent_cube(5 * EPS, 9 * EPS))
     assert set(got) == {"containment", "planarity"}
-    assert got["containment"].elements == [4, 6, 8]
+    assert got["containment"].elements == [8]
     assert abs(got["containment"].measure - 4.0) < 1e-3
 
 
@@ -80,3 +81,31 @@ def test_needle_quad_with_a_corner_pushed_off_fires_planarity():
     got = errors(check(p, NEEDLE_FACES, epsilon=NEEDLE_EPS, reference=False, oracles=["planarity"]))
     assert "planarity" in got and got["planarity"].elements == [3]
     assert got["planarity"].measure > 5
+
+
+# --- triangulated fat hull: a sliver's extended plane must not flag points inside the surface ---
+
+# Qhull's (Qt) hull of a minimized cube_surface case: five points of one cube face (x ≈ 65739.844,
+# bent by ~1e-12) split into slivers, plus an apex. A sliver's plane, extended, put one of the
+# hull's own points 24.5ε "outside"; by the surface it is inside.
+QT_POINTS = np.array([[65739.8442062287, 38796.6108870852, 190136.49029406646],
+                      [65739.8442062291, 38798.11324555985, 190137.84390877924],
+                      [65739.84420622955, 38798.25418119353, 190137.74625911744],
+                      [65737.8442062283, 38796.80514407215, 190137.7771693116],
+                      [65739.84420622856, 38798.45936066042, 190137.07296633552],
+                      [65739.84420622837, 38798.09627123361, 190136.5486679882]])
+QT_FACES = [[4, 3, 2], [5, 0, 3], [5, 3, 4], [1, 2, 3], [1, 3, 0], [1, 4, 2], [1, 0, 5], [1, 5, 4]]
+QT_EPS = 4.809515322712597e-10  # 2·DISTround, as the harness judges Qhull
+
+
+def test_triangulated_hull_is_not_judged_by_extended_sliver_planes():
+    got = errors(check(QT_POINTS, QT_FACES, epsilon=QT_EPS, convexity="weak",
+                       oracles=["containment", "lost_vertex"]))
+    assert got == {}
+
+
+def test_point_outside_a_triangulated_surface_still_fires():
+    p = np.vstack([QT_POINTS, QT_POINTS[[1, 4, 5]].mean(axis=0) + [6 * QT_EPS, 0, 0]])
+    got = errors(check(p, QT_FACES, epsilon=QT_EPS, reference=False, oracles=["containment"]))
+    assert set(got) == {"containment"} and got["containment"].elements == [6]
+    assert 5 < got["containment"].measure < 7
