@@ -26,6 +26,9 @@ import numpy as np
 from .inputs import Polygons
 
 CHUNK = 1 << 18  # query × triangle pairs per block
+#: At most this many query × triangle pairs are refined per call; flagged points beyond it keep
+#: their plane value (the stricter judgement), so a badly broken hull stays quick to judge.
+BUDGET = 20_000_000
 
 
 def fan_triangles(polys: Polygons) -> np.ndarray:
@@ -104,6 +107,8 @@ def refine_outside(points: np.ndarray, polys: Polygons, query: np.ndarray, plane
     hit = np.flatnonzero(out > tol)
     if len(hit) == 0 or polys.n_faces == 0:
         return out
+    n_tri = max(1, int(np.maximum(polys.sizes - 2, 0).sum()))
+    hit = hit[np.argsort(-out[hit], kind="stable")][:max(1, BUDGET // n_tri)]  # worst first
     d, w = surface_distance(points, polys, np.asarray(query, np.float64).reshape(-1, 3)[hit])
     closed = is_closed(polys, len(points))
     # CCW-from-outside faces give winding −1 inside with this sign convention; accept either sign

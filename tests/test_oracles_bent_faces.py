@@ -109,3 +109,17 @@ def test_point_outside_a_triangulated_surface_still_fires():
     got = errors(check(p, QT_FACES, epsilon=QT_EPS, reference=False, oracles=["containment"]))
     assert set(got) == {"containment"} and got["containment"].elements == [6]
     assert 5 < got["containment"].measure < 7
+
+
+def test_refinement_budget_refines_the_worst_and_keeps_the_rest(monkeypatch):
+    from qhlab.oracles import surface
+    from qhlab.oracles.inputs import as_polygons
+    out6 = QT_POINTS[[1, 4, 5]].mean(axis=0) + [6 * QT_EPS, 0, 0]
+    query = np.vstack([QT_POINTS.mean(axis=0), out6])  # deep inside; 6ε outside
+    plane = np.array([30.0, 10.0]) * QT_EPS              # what a sliver plane might claim
+    polys = as_polygons(QT_FACES)
+    full = surface.refine_outside(QT_POINTS, polys, query, plane, 2 * QT_EPS)
+    assert full[0] == 0.0 and 5.5 * QT_EPS < full[1] < 6.5 * QT_EPS
+    monkeypatch.setattr(surface, "BUDGET", 1)  # room for one query: the worst
+    part = surface.refine_outside(QT_POINTS, polys, query, plane, 2 * QT_EPS)
+    assert part[0] == 0.0 and part[1] == plane[1]
