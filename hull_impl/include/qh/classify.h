@@ -39,6 +39,7 @@ inline void resolve_orphans(State<T>& S, const int32_t* faces, int32_t nf, int32
   const int32_t no = S.norph;
   S.count.plane_tests += int64_t(no) * nprimary;
   for (int32_t w = 0; w < nf; ++w) S.w_cnt[w] = 0;
+  const bool first_fit = S.mutant == kFirstVisibleFace;  // hoisted: free when off
   for (int32_t k = 0; k < no; ++k) {
     const Vec3<T> q = S.orph[k].q;
     int32_t best = -1;
@@ -57,7 +58,7 @@ inline void resolve_orphans(State<T>& S, const int32_t* faces, int32_t nf, int32
         if (!S.f_alive[f]) continue;
         const T d = S.dist_point(f, q);
         if (best < 0 || d > bd) { best = w; bd = d; }
-        if (S.mutant == kFirstVisibleFace && d > S.eps) break;
+        if (first_fit && d > S.eps) break;
       }
       if (!(best >= 0 && bd > S.eps)) {
         for (int32_t w = nprimary; w < nf; ++w) {
