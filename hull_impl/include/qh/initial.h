@@ -86,17 +86,6 @@ struct Prefilter {
 };
 
 template <class T>
-inline bool deep_inside(const Prefilter& P, Vec3<T> q) {
-  const double x = double(q.x), y = double(q.y), z = double(q.z);
-  const size_t k = P.planes.size() / 4;
-  for (size_t j = 0; j < k; ++j) {
-    const double* pl = &P.planes[4 * j];
-    if (pl[0] * x + pl[1] * y + pl[2] * z - pl[3] > -P.margin) return false;
-  }
-  return true;
-}
-
-template <class T>
 InitialResult initial_hull(State<T>& S, const Prefilter* pre = nullptr) {
   InitialResult R;
   const int32_t n = S.n;
@@ -189,12 +178,38 @@ InitialResult initial_hull(State<T>& S, const Prefilter* pre = nullptr) {
   // conflict lists: each remaining point goes to the face it is farthest above; the rest is dropped
   S.norph = 0;
   const bool filter = pre && pre->active();
-  for (int32_t i = 0; i < n; ++i) {
-    if (i == a || i == b || i == c || i == d) continue;
-    if (filter && deep_inside(*pre, S.p[i])) continue;
-    S.orph[S.norph].q = S.p[i];
-    S.orph[S.norph].i = i;
-    ++S.norph;
+  // Blocks of points in structure-of-arrays form, planes in the outer loop: the inner loop is a
+  // branch-free multiply-add and compare the compiler vectorises. Working precision T is enough:
+  // the margin (4 eps) dwarfs the rounding of one dot product.
+  constexpr int32_t kBlock = 256;
+  T bx[kBlock], by[kBlock], bz[kBlock];
+  uint8_t keep[kBlock];
+  const size_t np = filter ? pre->planes.size() / 4 : 0;
+  const T margin = T(filter ? pre->margin : 0.0);
+  for (int32_t i0 = 0; i0 < n; i0 += kBlock) {
+    const int32_t m = std::min(kBlock, n - i0);
+    for (int32_t k = 0; k < m; ++k) {
+      bx[k] = S.p[i0 + k].x; by[k] = S.p[i0 + k].y; bz[k] = S.p[i0 + k].z;
+      keep[k] = filter ? 0 : 1;
+    }
+    for (size_t j = 0; j < np; ++j) {
+      const double* pl = &pre->planes[4 * j];
+      const T nx = T(pl[0]), ny = T(pl[1]), nz = T(pl[2]), dd = T(pl[3]) - margin;
+      int32_t any_in = 0;
+      for (int32_t k = 0; k < m; ++k) {
+        const uint8_t out = (nx * bx[k] + ny * by[k] + nz * bz[k] > dd) ? 1 : 0;
+        keep[k] |= out;
+        any_in += 1 - keep[k];
+      }
+      if (any_in == 0) break;  // every point of the block is already kept
+    }
+    for (int32_t k = 0; k < m; ++k) {
+      const int32_t i = i0 + k;
+      if (!keep[k] || i == a || i == b || i == c || i == d) continue;
+      S.orph[S.norph].q = S.p[i];
+      S.orph[S.norph].i = i;
+      ++S.norph;
+    }
   }
   resolve_orphans(S, R.faces, 4);
   return R;
