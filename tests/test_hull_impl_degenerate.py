@@ -4,11 +4,14 @@ Each family is small and seeded. For every ok result: closed 2-manifold of conve
 V − E + F = 2, ≥ 3 faces per vertex, outward planes, every input point ≤ 2ε outside every face
 plane (checked by ``check_ok_hull``). Degenerate results must be honest (really flat).
 """
+import os
+import sys
 import numpy as np
 import pytest
 
 from qhlab.hull_impl import quickhull
-from test_hull_impl_checks import check_ok_hull
+sys.path.insert(0, os.path.dirname(__file__))  # helpers live beside the tests
+from test_hull_impl_checks import check_ok_hull  # noqa: E402
 
 
 def rot(seed):

@@ -1,9 +1,12 @@
 """Bad and awkward input: every case gets a clear ValueError or a defined status."""
+import os
+import sys
 import numpy as np
 import pytest
 
 from qhlab.hull_impl import quickhull
-from test_hull_impl_checks import check_ok_hull
+sys.path.insert(0, os.path.dirname(__file__))  # helpers live beside the tests
+from test_hull_impl_checks import check_ok_hull  # noqa: E402
 
 BOX = np.array([[i & 1, (i >> 1) & 1, (i >> 2) & 1] for i in range(8)], dtype=float)
 

@@ -1,5 +1,6 @@
 """Planted bugs: each changes behaviour on some input; the crash and the hang stay contained in a
 subprocess. The unmutated hull is the reference."""
+import os
 import subprocess
 import sys
 import textwrap
@@ -9,8 +10,9 @@ import pytest
 
 from qhlab.hull_impl import MUTANTS, quickhull
 from qhlab.hull_impl.strategies import MUTANT_IDS
-from test_hull_impl_checks import check_ok_hull
-from test_hull_impl_degenerate import FAMILIES
+sys.path.insert(0, os.path.dirname(__file__))  # helpers live beside the tests
+from test_hull_impl_checks import check_ok_hull  # noqa: E402
+from test_hull_impl_degenerate import FAMILIES  # noqa: E402
 
 CRASHING = {"horizon_overflow", "merge_forever"}
 

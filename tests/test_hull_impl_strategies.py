@@ -1,9 +1,12 @@
 """Epsilon strategies: each formula as documented (DESIGN.md §4), and each gives valid hulls."""
+import os
+import sys
 import numpy as np
 import pytest
 
 from qhlab.hull_impl import STRATEGIES, quickhull
-from test_hull_impl_checks import check_ok_hull
+sys.path.insert(0, os.path.dirname(__file__))  # helpers live beside the tests
+from test_hull_impl_checks import check_ok_hull  # noqa: E402
 
 F32, F64 = float(np.finfo(np.float32).eps), float(np.finfo(np.float64).eps)
 

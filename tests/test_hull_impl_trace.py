@@ -1,8 +1,11 @@
 """trace=True: one record per iteration, each validated; mesh arrays are consistent."""
+import os
+import sys
 import numpy as np
 
 from qhlab.hull_impl import quickhull
-from test_hull_impl_checks import check_ok_hull
+sys.path.insert(0, os.path.dirname(__file__))  # helpers live beside the tests
+from test_hull_impl_checks import check_ok_hull  # noqa: E402
 
 
 def test_trace_records_every_iteration():
