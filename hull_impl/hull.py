@@ -130,7 +130,9 @@ def quickhull(points, *, epsilon: str = "talk", precision: str = "float32",
                       MUTANT_IDS.get(mutant, 0) if mutant else 0)
     sizes = raw["face_sizes"]
     flat = raw["face_indices"]
-    faces = np.split(flat, np.cumsum(sizes)[:-1]) if len(sizes) else []
+    # views into one flat array (np.split costs microseconds per face: 0.5 s on a 1e5 sphere)
+    offs = np.concatenate([[0], np.cumsum(sizes)]).tolist()
+    faces = [flat[a:b] for a, b in zip(offs[:-1], offs[1:])]
     stats = dict(raw["stats"])
     stats["faces"] = len(sizes)
     stats["vertices"] = int(len(raw["vertex_ids"]))
@@ -141,7 +143,7 @@ def quickhull(points, *, epsilon: str = "talk", precision: str = "float32",
         status=raw["status"],
         dimension=int(raw["dimension"]),
         message=raw["message"],
-        faces=list(faces),
+        faces=faces,
         vertex_ids=raw["vertex_ids"],
         planes=raw["planes"],
         epsilon=float(raw["epsilon"]),
