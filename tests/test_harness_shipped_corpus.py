@@ -38,7 +38,7 @@ def _hull_and_oracles_available() -> bool:
 def test_shipped_corpus_replays_clean_against_our_hull():
     from qhlab.harness.replay import replay
 
-    outcomes = replay([CORPUS], jobs=2, timeout=60)
+    outcomes = replay([CORPUS], jobs=2, timeout=30)
     failing = {o.path.parent.name: [f"{f['oracle']}: {f['message']}" for f in o.findings]
                for o in outcomes if o.still_failing}
     assert not failing, json.dumps(failing, indent=1)
