@@ -7,7 +7,7 @@ judged here: out-of-range or repeated indices are findings of the ``polygon`` or
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -41,6 +41,7 @@ class Polygons:
     flat: np.ndarray      # int64 indices
     offsets: np.ndarray   # int64, length F + 1
     nxt: np.ndarray       # slot of the next corner in the same face (cyclic)
+    cache: dict = field(default_factory=dict, repr=False, compare=False)  # derived arrays
 
     @property
     def n_faces(self) -> int:
@@ -54,6 +55,42 @@ class Polygons:
     def face_of(self) -> np.ndarray:
         return np.repeat(np.arange(self.n_faces), self.sizes)
 
+    def pairs(self, n_points: int) -> tuple[np.ndarray, np.ndarray]:
+        """(twin, single): for each half-edge slot the slot of its reverse (b, a) or -1, and
+        whether its directed edge (a, b) occurs only once. Computed once per Polygons."""
+        hit = self.cache.get("pairs")
+        if hit is None:
+            # Sort half-edges by (undirected edge, direction): a directed edge and its reverse
+            # become neighbours, equal directed edges become equal neighbours. No binary search.
+            a, b = self.flat, self.flat[self.nxt]
+            key = (np.minimum(a, b) * n_points + np.maximum(a, b)) * 2 + (a > b)
+            order = np.argsort(key)
+            ks = key[order]
+            m = len(ks)
+            same = ks[1:] == ks[:-1]
+            single_sorted = np.ones(m, bool)
+            single_sorted[1:] &= ~same
+            single_sorted[:-1] &= ~same
+            # the reverse of sorted position i sits at i + 1 (forward) or i - 1 (backward)
+            twin_sorted = np.full(m, -1, np.int64)
+            if m > 1:
+                fwd = np.flatnonzero((ks[1:] == ks[:-1] + 1) & (ks[:-1] % 2 == 0))
+                twin_sorted[fwd] = order[fwd + 1]
+                twin_sorted[fwd + 1] = order[fwd]
+            single = np.empty(m, bool)
+            single[order] = single_sorted
+            twin = np.empty(m, np.int64)
+            twin[order] = twin_sorted
+            hit = self.cache["pairs"] = (twin, single)
+        return hit
+
+    def vertices(self) -> np.ndarray:
+        """Sorted distinct indices used by the faces (indices must be valid, ≥ 0)."""
+        hit = self.cache.get("vertices")
+        if hit is None:
+            hit = self.cache["vertices"] = distinct(self.flat)
+        return hit
+
     def face(self, f: int) -> np.ndarray:
         return self.flat[self.offsets[f]:self.offsets[f + 1]]
 
@@ -61,6 +98,17 @@ class Polygons:
         """The faces where ``keep`` is True, in order (indices of the result are renumbered)."""
         keep = np.asarray(keep, bool)
         return from_lists([self.face(f) for f in np.flatnonzero(keep)])
+
+
+def distinct(x: np.ndarray, return_counts: bool = False):
+    """Sorted distinct values (np.unique by sorting; several times faster on int arrays)."""
+    s = np.sort(x)
+    if len(s) == 0:
+        return (s, np.zeros(0, np.int64)) if return_counts else s
+    start = np.flatnonzero(np.r_[True, s[1:] != s[:-1]])
+    if not return_counts:
+        return s[start]
+    return s[start], np.diff(np.r_[start, len(s)])
 
 
 def _cyclic_next(offsets: np.ndarray) -> np.ndarray:

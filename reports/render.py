@@ -169,6 +169,11 @@ def _element_sets(findings: list[dict]) -> tuple[list[int], list[list[int]]]:
     return sorted(set(pts)), fcs
 
 
+def _join(x) -> str:
+    """summary.json's ``impl`` is a string, or a list when a run had several."""
+    return ", ".join(map(str, x)) if isinstance(x, (list, tuple)) else str(x or "")
+
+
 def _is_int(x) -> bool:
     return isinstance(x, (int, np.integer)) and not isinstance(x, bool)
 
@@ -178,6 +183,7 @@ def _signatures(run_dir: Path, draw: bool) -> list[dict]:
     db = run_dir / "results.sqlite"
     rows = _query(db, "SELECT signature, oracle, impl, strategy, precision, generator, COUNT(*),"
                       " MIN(message), MAX(new), MIN(corpus_path) FROM findings"
+                      " WHERE COALESCE(severity, 'error') != 'warning'"   # warnings are no failures
                       " GROUP BY signature ORDER BY COUNT(*) DESC, signature")
     sigs: dict[str, dict] = {}
     for sig, oracle, impl, strat, prec, gen, count, msg, new, cpath in rows:
@@ -198,6 +204,8 @@ def _signatures(run_dir: Path, draw: bool) -> list[dict]:
                 finds = [f for f in meta.get("findings", []) if isinstance(f, dict)]
                 s["entries"].append({"file": str(j.relative_to(run_dir)), "meta": meta,
                                      "points": pts, "findings": finds,
+                                     "role": str(meta.get("role", "")),
+                                     "n_points": None if pts is None else int(len(pts)),
                                      "replay": meta.get("replay", f"qhlab replay {j}")})
                 if not s["oracle"] and finds:
                     s["oracle"] = finds[0].get("oracle", "")
@@ -207,14 +215,35 @@ def _signatures(run_dir: Path, draw: bool) -> list[dict]:
     out = list(sigs.values())
     for i, s in enumerate(out):
         s["figure"] = None
+        # The harness keeps a case's original beside its minimized form: show the minimized first.
+        s["entries"].sort(key=lambda e: (e["meta"].get("role") != "minimized", e["file"]))
         e = next((e for e in s["entries"] if e["points"] is not None), None)
         s["n_points"] = None if e is None else int(len(e["points"]))
+        s["from_points"] = None
+        if e is not None:
+            shrink = e["meta"].get("shrink") if isinstance(e["meta"].get("shrink"), dict) else {}
+            src = shrink.get("original_points", e["meta"].get("minimized_from"))
+            s["from_points"] = int(src) if _is_int(src) and src != s["n_points"] else None
         if draw and e is not None and i < MAX_DRAWN_SIGNATURES:
             hot_p, hot_f = _element_sets(e["findings"])
             faces = e["meta"].get("faces")
-            s["figure"] = figures.points_3d(e["points"], faces if isinstance(faces, list) else None,
-                                            hot_p, hot_f, f"{len(e['points'])} points")
+            faces = faces if isinstance(faces, list) else None
+            s["figure"] = figures.points_3d(e["points"], faces, hot_p, hot_f,
+                                            f"{len(e['points'])} points", _outline(e["points"]))
     return out
+
+
+def _outline(points: np.ndarray) -> list[list[int]] | None:
+    """Qhull's hull of the drawn points, as a grey reference outline; None when it has none."""
+    p = np.asarray(points, float).reshape(-1, 3)
+    if len(p) < 4 or not np.isfinite(p).all():
+        return None
+    try:
+        from scipy.spatial import ConvexHull, QhullError
+
+        return ConvexHull(p).simplices.tolist()
+    except (QhullError, ValueError):
+        return None
 
 
 def _heatmap(run_dir: Path) -> dict | None:
@@ -242,8 +271,12 @@ def _heatmap(run_dir: Path) -> dict | None:
                "rate": fmt_rate(int(failed[:, j].sum()), int(counts[:, j].sum())),
                "ci": fmt_ci(int(failed[:, j].sum()), int(counts[:, j].sum()))}
               for j, c in enumerate(cols)]
-    return {"figure": figures.heatmap(fams, cols, rate, counts, "failure rate: family × cell"),
-            "families": fams, "cols": cols, "totals": totals}
+    if len(cols) == 1:
+        fig = figures.family_bars(fams, [int(k) for k in failed[:, 0]], [int(n) for n in counts[:, 0]],
+                                  f"failure rate per family: {cols[0]}")
+    else:
+        fig = figures.heatmap(fams, cols, rate, counts, "failure rate: family × cell")
+    return {"figure": fig, "families": fams, "cols": cols, "totals": totals}
 
 
 def _comparison(cells: list[Cell], what: str) -> dict:
@@ -256,14 +289,12 @@ def _comparison(cells: list[Cell], what: str) -> dict:
     qrows = [{"key": k, "values": [(fmt_num(_quality_value(c.quality.get(k), "mean")),
                                     fmt_num(_quality_value(c.quality.get(k), "max"))) for c in cells]}
              for k in qkeys]
-    for k, ylabel, log in (("containment_eps", "containment (ε)", False),
-                           ("volume_rel_err", "relative volume error", True)):
+    for k, ylabel in (("containment_eps", "containment (ε)"),
+                      ("volume_rel_err", "relative volume error")):
         if k in qkeys:
             series = {"mean": [_quality_value(c.quality.get(k), "mean") for c in cells],
                       "worst": [_quality_value(c.quality.get(k), "max") for c in cells]}
-            positive = all(v is None or v > 0 for vs in series.values() for v in vs)
-            figs.append(figures.metric_bars(labels, series, f"quality: {k}", ylabel,
-                                            log=log and positive))
+            figs.append(figures.metric_bars(labels, series, f"quality: {k}", ylabel))
     if any(c.seconds_per_case is not None for c in cells):
         figs.append(figures.metric_bars(
             labels, {"per case": [c.seconds_per_case for c in cells]},
@@ -273,7 +304,36 @@ def _comparison(cells: list[Cell], what: str) -> dict:
             labels, {"per point": [c.seconds_per_point for c in cells]},
             "speed: seconds per point", "seconds"))
     return {"cells": cells, "oracles": oracles, "figures": figs, "quality": qrows,
-            "fmt_rate": fmt_rate, "fmt_seconds": fmt_seconds}
+            "fmt_rate": fmt_rate, "fmt_seconds": fmt_seconds, "verdict": _verdict(cells, what)}
+
+
+def _verdict(cells: list[Cell], what: str) -> list[str]:
+    """At-a-glance lines: which cell fails least, which most, costs least quality, runs fastest."""
+    run = [c for c in cells if c.cases]
+    if not run:
+        return []
+    out = []
+    best = min(run, key=lambda c: (c.failed / c.cases, c.label))
+    worst = max(run, key=lambda c: (c.failed / c.cases, c.label))
+    out.append(f"fewest failures: {best.label} ({best.failed}/{best.cases} = {best.rate}, "
+               f"95 % CI {best.ci})")
+    if worst is not best and worst.failed:
+        top = max(worst.failures.items(), key=lambda kv: kv[1], default=None)
+        out.append(f"most failures: {worst.label} ({worst.failed}/{worst.cases} = {worst.rate}"
+                   + (f", mostly {top[0]}" if top else "") + ")")
+    lows = [(c, _quality_value(c.quality.get("containment_eps"), "max")) for c in run]
+    lows = [(c, v) for c, v in lows if v is not None]
+    if lows:
+        c, v = min(lows, key=lambda cv: cv[1])
+        out.append(f"tightest hull: {c.label} (worst containment {fmt_num(v)} ε)")
+    speeds = [c for c in run if c.seconds_per_case is not None]
+    if speeds:
+        f = min(speeds, key=lambda c: c.seconds_per_case)
+        s = max(speeds, key=lambda c: c.seconds_per_case)
+        ratio = s.seconds_per_case / f.seconds_per_case if f.seconds_per_case else float("inf")
+        out.append(f"fastest: {f.label} ({fmt_seconds(f.seconds_per_case)} per case; "
+                   f"slowest {s.label} is {ratio:.2g}× slower)")
+    return out
 
 
 def _mutants(data: dict) -> list[dict]:
@@ -294,7 +354,7 @@ def _history(history: Path | None) -> dict | None:
         return None
     fig = figures.history_trend([r.run_id[-15:] for r in runs], [r.cases_per_s for r in runs],
                                 [r.signatures for r in runs], [r.new_signatures for r in runs],
-                                [r.known_signatures for r in runs]) if len(runs) >= 1 else None
+                                [r.known_signatures for r in runs])
     return {"runs": runs[-20:][::-1], "figure": fig, "path": str(history), "n": len(runs)}
 
 
@@ -340,21 +400,32 @@ def build_context(run_dir: str | Path, *, history: str | Path | None = None,
         "headline": {"cases": cases, "findings": int(_num(summary.get("findings"))),
                      "signatures": int(_num(summary.get("signatures"))), "seconds": seconds,
                      "cases_per_s": cases / seconds if seconds > 0 else None,
-                     "impl": summary.get("impl", ""), "seed": summary.get("seed", "")},
+                     "impl": _join(summary.get("impl", "")), "seed": summary.get("seed", "")},
         "heatmap": _heatmap(run_dir),
         "signatures": _signatures(run_dir, draw),
         "compare": None, "leaderboard": None, "mutants": None,
         "history": _history(Path(history) if history else None),
     }
+    # Cells in the order the run used them (the heatmap's columns), not the JSON's key order.
+    # A leaderboard labels qhlab by impl alone while the heatmap says qhlab/talk/float64: match
+    # on the first part too.
+    order: dict[str, int] = {}
+    for i, col in enumerate(ctx["heatmap"]["cols"] if ctx["heatmap"] else []):
+        order.setdefault(col, i)
+        order.setdefault(col.split("/")[0], i)
+
+    def ordered(cells: list[Cell]) -> list[Cell]:
+        return sorted(cells, key=lambda c: order.get(c.label, len(order)))
+
     if compare is not None:
         if not isinstance(compare, dict) or not isinstance(compare.get("strategies"), dict):
             raise ValueError(f"{run_dir / 'compare.json'}: expected {{\"strategies\": {{name: ...}}}}")
-        ctx["compare"] = _comparison(_cells(compare["strategies"]), "strategy")
+        ctx["compare"] = _comparison(ordered(_cells(compare["strategies"])), "strategy")
     if leader is not None:
         table = leader.get("impls") if isinstance(leader, dict) else None
         if not isinstance(table, dict):
             raise ValueError(f"{run_dir / 'leaderboard.json'}: expected {{\"impls\": {{name: ...}}}}")
-        ctx["leaderboard"] = _comparison(_cells(table), "implementation")
+        ctx["leaderboard"] = _comparison(ordered(_cells(table)), "implementation")
     if mutants is not None:
         if not isinstance(mutants, dict):
             raise ValueError(f"{run_dir / 'mutants.json'}: expected {{mutant: {{...}}}}")

@@ -1,0 +1,261 @@
+// Half-edge mesh and all per-build state, as flat parallel arrays with int32 indices.
+//
+// Layout follows the talk's "Implementation: Half-Edge Mesh" slides, but index-based: a half-edge
+// stores its head vertex (as J. Lloyd's QuickHull3D does; the tail is head(prev)), its twin, the
+// next/prev edges of its face loop and its face. A face stores its first edge, its plane (unit
+// normal and centroid; the plane passes through the centroid), its area and the head of its
+// conflict segment (see below). Vertices are input indices.
+// Everything lives in one Arena sized from N before the first iteration; the iteration loop never
+// allocates.
+#pragma once
+#include <cstdint>
+#include <limits>
+
+#include "mutants.h"
+#include "pool.h"
+#include "vec3.h"
+
+namespace qh {
+
+struct Counters {
+  int64_t iterations = 0, merges = 0, repairs_triangle = 0, repairs_edge = 0, horizon_edges = 0,
+          max_horizon = 0, orphans = 0, plane_tests = 0, exact_tests = 0;
+};
+
+template <class T>
+struct State {
+  // ---- input, rescaled by a power of two and rounded to T
+  int32_t n = 0;
+  Vec3<T>* p = nullptr;
+  const double* pd = nullptr;  // the same coordinates in double (for exact predicates), or null
+  T eps = 0;
+  bool exact = false;
+  int mutant = 0;  // planted bug (mutants.h), 0 = none
+  bool merge_larger = true;   // first merge pass judges convexity against the larger face
+  bool keep_plane = false;    // on merge keep the better of the two planes instead of rebuilding
+  Vec3<T> interior{0, 0, 0};  // centroid of the initial tetrahedron: strictly inside every face
+  double interior_d[3] = {0, 0, 0};
+
+  // ---- half-edges
+  int32_t ecap = 0;
+  int32_t *e_head = nullptr, *e_twin = nullptr, *e_next = nullptr, *e_prev = nullptr, *e_face = nullptr;
+  uint8_t* e_alive = nullptr;
+  FreeList efree;
+
+  // ---- faces
+  int32_t fcap = 0;
+  int32_t *f_edge = nullptr, *f_far = nullptr;
+  int32_t *f_visit = nullptr, *f_nvis = nullptr, *f_work = nullptr, *f_tri = nullptr;  // f_tri: 3 per face
+  Vec3<T>*f_n = nullptr, *f_c = nullptr;
+  T *f_area = nullptr, *f_fardist = nullptr;
+  uint8_t* f_alive = nullptr;
+  FreeList ffree;
+
+  // ---- conflict lists: contiguous segments of point records
+  // Each face owns one segment [f_seg, f_seg + f_cnt) of `seg`: its conflict points (d > eps,
+  // the farthest one in f_far) and its coplanar points (-eps < d <= eps). A record carries the
+  // point's coordinates, so repartitioning streams through memory instead of chasing indices
+  // over a million random points (that chase was 2/3 of the build time). Segments are bump
+  // allocated; when the buffer is full the live segments are compacted into the other buffer.
+  // Live records <= N, so two buffers of 2N records never overflow.
+  struct Rec {
+    Vec3<T> q;
+    int32_t i;
+  };
+  Rec* segbuf[2] = {nullptr, nullptr};
+  Rec* seg = nullptr;
+  int64_t segcap = 0, segbump = 0;
+  int32_t *f_seg = nullptr, *f_cnt = nullptr;
+  // orphans of the current iteration, and their assignment scratch
+  Rec* orph = nullptr;
+  int32_t norph = 0, orphcap = 0;
+  int32_t* o_face = nullptr;
+  T* o_dist = nullptr;
+  int32_t* w_cnt = nullptr;  // per work-list entry: records assigned this iteration
+
+  // ---- per input point
+  int32_t* v_mark = nullptr;  // stamps (horizon simplicity, validate)
+  uint8_t* v_readded = nullptr;  // deleted by a repair and repartitioned once already
+
+  // ---- scratch (all bounded by ecap or fcap)
+  // Eye selection: a binary max-heap of (farthest distance, face, version) with lazy deletion.
+  // Every change of a face's farthest point bumps f_ver, so older entries are skipped when popped.
+  // (A linear scan over faces with conflicts is O(F) per iteration: O(N^2) on a sphere.)
+  struct HeapEntry {
+    T d;
+    int32_t f, ver;
+  };
+  HeapEntry* heap = nullptr;
+  int32_t nheap = 0, heapcap = 0;
+  int32_t* f_ver = nullptr;
+  int32_t *stk_face = nullptr, *stk_end = nullptr, *stk_cur = nullptr;
+  int32_t *vis = nullptr, nvis = 0;
+  int32_t *hz = nullptr, *hz_a = nullptr, *hz_b = nullptr, *hz_t = nullptr, nhz = 0;
+  int32_t *work = nullptr, nwork = 0;
+  int32_t *shared = nullptr;
+  int32_t stamp = 0, wstamp = 0;
+
+  Counters count;
+  bool exhausted = false;
+  // First broken-topology condition met inside an operation (a loop that does not close, a face
+  // killed twice...). Every loop over a face or list is bounded; on overflow it sets this and
+  // returns, and the iteration ends the build with status failed instead of hanging or crashing.
+  const char* error = nullptr;
+  void set_error(const char* m) { if (!error) error = m; }
+
+  // Carves every array out of `a`; called once measuring and once for real.
+  void carve(Arena& a) {
+    e_head = a.take<int32_t>(ecap); e_twin = a.take<int32_t>(ecap); e_next = a.take<int32_t>(ecap);
+    e_prev = a.take<int32_t>(ecap); e_face = a.take<int32_t>(ecap); e_alive = a.take<uint8_t>(ecap);
+    efree.stack = a.take<int32_t>(ecap); efree.cap = ecap;
+    f_edge = a.take<int32_t>(fcap); f_seg = a.take<int32_t>(fcap); f_cnt = a.take<int32_t>(fcap); f_far = a.take<int32_t>(fcap);
+    f_visit = a.take<int32_t>(fcap); f_nvis = a.take<int32_t>(fcap); f_work = a.take<int32_t>(fcap);
+    f_tri = a.take<int32_t>(3 * size_t(fcap));
+    f_n = a.take<Vec3<T>>(fcap); f_c = a.take<Vec3<T>>(fcap);
+    f_area = a.take<T>(fcap); f_fardist = a.take<T>(fcap);
+    f_alive = a.take<uint8_t>(fcap);
+    ffree.stack = a.take<int32_t>(fcap); ffree.cap = fcap;
+    segcap = 2 * int64_t(n) + 64;
+    segbuf[0] = a.take<Rec>(segcap); segbuf[1] = a.take<Rec>(segcap);
+    orphcap = n + 64;
+    orph = a.take<Rec>(orphcap); o_face = a.take<int32_t>(orphcap); o_dist = a.take<T>(orphcap);
+    w_cnt = a.take<int32_t>(fcap);
+    v_mark = a.take<int32_t>(n); v_readded = a.take<uint8_t>(n);
+    heapcap = 2 * fcap + 64;
+    heap = a.take<HeapEntry>(heapcap);
+    f_ver = a.take<int32_t>(fcap);
+    stk_face = a.take<int32_t>(fcap); stk_end = a.take<int32_t>(fcap); stk_cur = a.take<int32_t>(fcap);
+    vis = a.take<int32_t>(fcap);
+    hz = a.take<int32_t>(ecap); hz_a = a.take<int32_t>(ecap); hz_b = a.take<int32_t>(ecap); hz_t = a.take<int32_t>(ecap);
+    work = a.take<int32_t>(fcap);
+    shared = a.take<int32_t>(ecap);
+  }
+
+  // ---- topology helpers
+  int32_t tail(int32_t e) const { return e_head[e_prev[e]]; }
+  int32_t opposite_face(int32_t e) const { return e_face[e_twin[e]]; }
+  int32_t face_size(int32_t f) {
+    int32_t k = 0, e = f_edge[f];
+    do { ++k; e = e_next[e]; } while (e != f_edge[f] && k <= ecap);
+    if (k > ecap) set_error("a face loop does not close");
+    return k;
+  }
+
+  int32_t new_edge() {
+    int32_t e = efree.alloc();
+    if (e < 0) { exhausted = true; return -1; }
+    e_alive[e] = 1;
+    return e;
+  }
+  void free_edge(int32_t e) { e_alive[e] = 0; efree.release(e); }
+
+  int32_t new_face() {
+    bool fresh = ffree.top == 0;
+    int32_t f = ffree.alloc();
+    if (f < 0) { exhausted = true; return -1; }
+    if (fresh) f_ver[f] = 0;  // versions keep growing across reuse of the slot
+    f_alive[f] = 1; f_seg[f] = 0; f_cnt[f] = 0; f_far[f] = -1; f_fardist[f] = T(0);
+    f_visit[f] = -1; f_nvis[f] = -1; f_work[f] = -1;
+    return f;
+  }
+
+  // ---- conflict lists
+  // Signed distance of point i above face f, measured from the face centroid: n . (p - c).
+  T dist(int32_t f, int32_t i) const { return dot(f_n[f], p[i] - f_c[f]); }
+  T dist_point(int32_t f, Vec3<T> q) const { return dot(f_n[f], q - f_c[f]); }
+
+  void push_orphan(int32_t i) {
+    if (norph >= orphcap) { set_error("orphan buffer full"); return; }
+    orph[norph].q = p[i];
+    orph[norph].i = i;
+    ++norph;
+    ++count.orphans;
+  }
+  // Moves the whole segment of f (conflict and coplanar points) to the orphans, skipping `except`.
+  void dump_conflicts(int32_t f, int32_t except = -1) {
+    const Rec* r = seg + f_seg[f];
+    const int32_t c = f_cnt[f];
+    if (norph + int64_t(c) > orphcap) { set_error("orphan buffer full"); return; }
+    for (int32_t k = 0; k < c; ++k) {
+      if (r[k].i == except) continue;
+      orph[norph++] = r[k];
+    }
+    count.orphans += c;
+    f_cnt[f] = 0; f_far[f] = -1; f_fardist[f] = T(0);
+    ++f_ver[f];
+  }
+  // ---- eye heap
+  void heap_push(int32_t f) {
+    if (nheap == heapcap) heap_rebuild();
+    HeapEntry x{f_fardist[f], f, f_ver[f]};
+    int32_t k = nheap++;
+    while (k > 0) {
+      const int32_t up = (k - 1) / 2;
+      if (!(heap[up].d < x.d)) break;
+      heap[k] = heap[up];
+      k = up;
+    }
+    heap[k] = x;
+  }
+  void heap_pop() {
+    const HeapEntry x = heap[--nheap];
+    int32_t k = 0;
+    for (;;) {
+      int32_t c = 2 * k + 1;
+      if (c >= nheap) break;
+      if (c + 1 < nheap && heap[c].d < heap[c + 1].d) ++c;
+      if (!(x.d < heap[c].d)) break;
+      heap[k] = heap[c];
+      k = c;
+    }
+    if (nheap > 0) heap[k] = x;
+  }
+  bool heap_valid(const HeapEntry& h) const { return f_alive[h.f] && f_ver[h.f] == h.ver && f_far[h.f] >= 0; }
+  // Drops stale entries: at most one live entry per face remains, so this always makes room.
+  void heap_rebuild() {
+    int32_t m = 0;
+    for (int32_t k = 0; k < nheap; ++k)
+      if (heap_valid(heap[k])) heap[m++] = heap[k];
+    nheap = 0;
+    for (int32_t k = 0; k < m; ++k) {
+      // re-insert (sift up) from the compacted prefix
+      HeapEntry x = heap[k];
+      int32_t j = nheap++;
+      while (j > 0) {
+        const int32_t up = (j - 1) / 2;
+        if (!(heap[up].d < x.d)) break;
+        heap[j] = heap[up];
+        j = up;
+      }
+      heap[j] = x;
+    }
+  }
+  // Copies every live segment to the other buffer, densely.
+  void compact_segments() {
+    Rec* dst = segbuf[seg == segbuf[0] ? 1 : 0];
+    int64_t pos = 0;
+    for (int32_t f = 0; f < ffree.bump; ++f) {
+      if (!f_alive[f] || f_cnt[f] == 0) continue;
+      const Rec* src = seg + f_seg[f];
+      for (int32_t k = 0; k < f_cnt[f]; ++k) dst[pos + k] = src[k];
+      f_seg[f] = int32_t(pos);
+      pos += f_cnt[f];
+    }
+    seg = dst;
+    segbump = pos;
+  }
+  // Kills face f (its conflicts become orphans). Its edges are freed by the caller.
+  void kill_face(int32_t f) {
+    if (!f_alive[f]) { set_error("a face was deleted twice"); return; }
+    dump_conflicts(f);
+    f_alive[f] = 0;
+    ffree.release(f);
+  }
+  void add_work(int32_t f) {
+    if (f_work[f] == wstamp) return;
+    f_work[f] = wstamp;
+    work[nwork++] = f;
+  }
+};
+
+}  // namespace qh

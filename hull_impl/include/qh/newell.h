@@ -1,0 +1,115 @@
+// Face planes by Newell's method with a centroid shift.
+//
+// Newell's normal (the talk, "Face Merging: Newell Plane"; M. E. Newell, via Ericson, Real-Time
+// Collision Detection §12.3.1):
+//   n_x = sum (y_i - y_{i+1}) (z_i + z_{i+1}),  n_y = sum (z_i - z_{i+1}) (x_i + x_{i+1}),
+//   n_z = sum (x_i - x_{i+1}) (y_i + y_{i+1}),  p = (1/N) sum v_i.
+// It is a least-squares best fit for non-planar polygons, but in floating point the sums of
+// products of large coordinates cancel and the normal can keep only a few digits. As E. Catto
+// shows in "A troublesome triangle" (box2d.org blog, 2023), moving the polygon next to the origin
+// first restores them; we subtract the centroid before summing. The plane is stored as (n, c):
+// unit normal and the centroid it passes through, so distances are n . (x - c) and stay accurate
+// for points near the face even far from the origin.
+#pragma once
+#include <algorithm>
+
+#include "mesh.h"
+#include "predicates.h"
+
+namespace qh {
+
+// Plane of face f's vertex loop evaluated in arithmetic U: unnormalised normal nn and centroid c.
+// Returns the vertex count (0 if the loop does not close).
+template <class U, class T>
+int32_t loop_plane(const State<T>& S, int32_t f, Vec3<U>& nn, Vec3<U>& c) {
+  const int32_t e0 = S.f_edge[f];
+  c = {0, 0, 0};
+  int32_t k = 0, e = e0;
+  do { c = c + convert<U>(S.p[S.e_head[e]]); ++k; e = S.e_next[e]; } while (e != e0 && k <= S.ecap);
+  if (k > S.ecap) return 0;
+  c = c * (U(1) / U(k));
+  if (k == 3) {
+    // Triangles: the cross product of the two shortest edges. Its rounding error relative to the
+    // result is ~eps_m / sin(angle between them), and the angle between the two shortest edges is
+    // the largest one, so this is the best-conditioned of the three choices (as Jolt's
+    // ConvexHullBuilder does). Newell on a triangle equals one of the other choices.
+    const Vec3<U> v0 = convert<U>(S.p[S.e_head[e0]]), v1 = convert<U>(S.p[S.e_head[S.e_next[e0]]]),
+                  v2 = convert<U>(S.p[S.e_head[S.e_prev[e0]]]);
+    const Vec3<U> d0 = v1 - v0, d1 = v2 - v1, d2 = v0 - v2;
+    const U l0 = length2(d0), l1 = length2(d1), l2 = length2(d2);
+    if (l0 >= l1 && l0 >= l2) nn = cross(d1, d2);  // d0 is the longest
+    else if (l1 >= l2) nn = cross(d2, d0);         // d1 is the longest
+    else nn = cross(d0, d1);                       // d2 is the longest
+    return k;
+  }
+  nn = {0, 0, 0};
+  const Vec3<U> shift = S.mutant == kNoCentroidShift ? Vec3<U>{0, 0, 0} : c;
+  Vec3<U> a = convert<U>(S.p[S.e_head[S.e_prev[e0]]]) - shift;  // tail of e0, shifted
+  e = e0;
+  do {
+    const Vec3<U> b = convert<U>(S.p[S.e_head[e]]) - shift;
+    nn.x += (a.y - b.y) * (a.z + b.z);
+    nn.y += (a.z - b.z) * (a.x + b.x);
+    nn.z += (a.x - b.x) * (a.y + b.y);
+    a = b;
+    e = S.e_next[e];
+  } while (e != e0);
+  return k;
+}
+
+// Recomputes normal, centroid and area of face f from its vertex loop. A face of zero area gets a
+// zero normal: every distance to it is 0, so the merge pass sees it as non-convex and merges it.
+//
+// The plane is accumulated in double even when the hull works in float: a float Newell sum on a
+// sliver face (the rim of a lens, a thin slab) has a normal error of ~eps_m / sin(angle), which
+// tilts the plane by more than the plane thickness and lets points that were judged inside end
+// up several eps outside the final face. Rounding the double result to float leaves a normal
+// error of one float ulp; the hot loops (distances over conflict lists) stay in T.
+template <class T>
+void compute_plane(State<T>& S, int32_t f) {
+  Vec3<double> nn, c;
+  if (S.mutant == kNoCentroidShift) {  // planted: unshifted Newell in working precision
+    Vec3<T> nt, ct;
+    if (loop_plane<T>(S, f, nt, ct) == 0) { S.set_error("a face loop does not close (plane)"); return; }
+    nn = convert<double>(nt);
+    c = convert<double>(ct);
+  } else if (loop_plane<double>(S, f, nn, c) == 0) {
+    S.set_error("a face loop does not close (plane)");
+    return;
+  }
+  const double len = length(nn);
+  S.f_area[f] = T(0.5 * len);
+  S.f_n[f] = len > 0 ? convert<T>(nn * (1.0 / len)) : Vec3<T>{0, 0, 0};
+  S.f_c[f] = convert<T>(c);
+}
+
+// The same plane in double precision for output: unit normal n and offset d with n . x = d.
+// d is the largest n . v over the face's vertices (not n . centroid): the reported plane supports
+// the face's own vertices, so after merges (whose least-squares plane has vertices up to ~eps on
+// both sides) no hull vertex lies above its own face plane. The shift is at most the face's
+// planarity deviation, which validate() bounds by 2 eps.
+template <class T>
+void output_plane(const State<T>& S, int32_t f, double out[4]) {
+  Vec3<double> nn, c;
+  loop_plane<double>(S, f, nn, c);
+  if (S.exact) {
+    // exactly planar faces: the plane of the reference triangle, its normal computed exactly
+    const int32_t* t = S.f_tri + 3 * size_t(f);
+    double x[3];
+    exact::cross_rounded(S.pd + 3 * size_t(t[0]), S.pd + 3 * size_t(t[1]), S.pd + 3 * size_t(t[2]), x);
+    const double m = std::max(std::fabs(x[0]), std::max(std::fabs(x[1]), std::fabs(x[2])));
+    if (m > 0) nn = {x[0] / m, x[1] / m, x[2] / m};  // pre-scale: tiny slivers must not underflow
+  }
+  const double len = length(nn);
+  if (len > 0) nn = nn * (1.0 / len);
+  double d = dot(nn, c);
+  const int32_t e0 = S.f_edge[f];
+  int32_t e = e0;
+  do {
+    d = std::max(d, dot(nn, convert<double>(S.p[S.e_head[e]])));
+    e = S.e_next[e];
+  } while (e != e0);
+  out[0] = nn.x; out[1] = nn.y; out[2] = nn.z; out[3] = d;
+}
+
+}  // namespace qh
