@@ -325,6 +325,18 @@ def show(path: Path = typer.Argument(..., help="A run folder or a corpus entry .
     raise typer.Exit(2)
 
 
+@app.command()
+def report(run_dir: Path = typer.Argument(..., help="A run folder written by fuzz or compare.")) -> None:
+    """(Re)write RUN_DIR/report.html (and summary.md) from what the run folder holds."""
+    from qhlab.reports import write_report
+
+    try:
+        console.print(f"report: {write_report(run_dir)}")
+    except ValueError as e:
+        console.print(f"[red]error:[/red] {e}")
+        raise typer.Exit(2)
+
+
 @app.command("list")
 def list_(what: str = typer.Argument(..., help="generators, strategies, impls or oracles.")) -> None:
     """List generator families, epsilon strategies (and precisions), hulls, or oracle names."""

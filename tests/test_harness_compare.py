@@ -52,3 +52,19 @@ def test_compare_our_strategies_on_real_cases(tmp_path):
     assert set(data["strategies"]) == {"talk/float32", "exact/float64"}
     assert {c["cases"] for c in data["strategies"].values()} == {4}
     assert any(c["quality"] for c in data["strategies"].values())
+
+
+@pytest.mark.skipif(not _ours(), reason="hull_impl not built yet")
+def test_compare_cli_writes_compare_json(tmp_path):
+    import subprocess
+    import sys
+
+    out = tmp_path / "c"
+    p = subprocess.run([sys.executable, "-m", "qhlab.harness.cli", "compare", "--cases", "3",
+                        "--seconds", "0", "--strategy", "talk", "--strategy", "qhull",
+                        "--no-shrink", "--no-report", "--out", str(out)],
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stdout + p.stderr
+    data = json.loads((out / "compare.json").read_text())
+    assert set(data["strategies"]) == {"talk", "qhull"} and data["cases"] == 3
+    assert "talk" in p.stdout and "rate [95% CI]" in p.stdout
