@@ -7,7 +7,9 @@ says exactly which (case_index, cell) pairs are done and a rerun skips them. WAL
 from __future__ import annotations
 
 import json
+import os
 import sqlite3
+import uuid
 from pathlib import Path
 
 SCHEMA = """
@@ -34,10 +36,32 @@ class Store:
 
     def __init__(self, path: str | Path) -> None:
         self.path = Path(path)
+        if not self.path.exists():
+            self._create()
         self.db = sqlite3.connect(self.path, timeout=30)
         self.db.execute("PRAGMA journal_mode=WAL")
-        self.db.executescript(SCHEMA)
+        self.db.executescript(SCHEMA)  # a no-op on a complete file; upgrades an older one
         self.db.commit()
+
+    def _create(self) -> None:
+        """Build the schema in a temporary file and rename it into place, so a reader polling
+        ``results.sqlite`` (a report, a test, a progress monitor) never opens a database whose
+        tables are half created. ``os.link`` does not replace a file another process created in
+        the meantime (that one is complete too)."""
+        tmp = self.path.with_name(f".{self.path.name}.{uuid.uuid4().hex[:8]}.tmp")
+        try:
+            db = sqlite3.connect(tmp)
+            db.executescript(SCHEMA)
+            db.execute("PRAGMA journal_mode=WAL")
+            db.commit()
+            db.close()
+            try:
+                os.link(tmp, self.path)
+            except FileExistsError:
+                pass
+        finally:
+            for f in (tmp, tmp.with_name(tmp.name + "-wal"), tmp.with_name(tmp.name + "-shm")):
+                f.unlink(missing_ok=True)
 
     def start_run(self, run_id: str, kind: str, started: float, seed: int, config: dict) -> None:
         self.db.execute("INSERT INTO runs VALUES (?,?,?,?,?,?)",
@@ -55,7 +79,16 @@ class Store:
 
     def add_case(self, run_id: str, case_index: int, case: dict, cell: dict, result: dict,
                  findings: list[dict]) -> int:
-        """Insert one task's case row and its finding rows in one transaction; return case id."""
+        """Insert one task's case row and its finding rows in one transaction; return case id.
+
+        ``with self.db`` rolls the transaction back on any exception, KeyboardInterrupt included
+        (SIGTERM arrives as one): a case row is never committed without its findings, which a
+        resume would then skip for good."""
+        with self.db:
+            return self._add_case(run_id, case_index, case, cell, result, findings)
+
+    def _add_case(self, run_id: str, case_index: int, case: dict, cell: dict, result: dict,
+                  findings: list[dict]) -> int:
         cur = self.db.execute(
             "INSERT INTO cases(run_id, case_index, generator, n, params, transforms, impl, strategy,"
             " precision, status, dimension, seconds, n_vertices, n_faces, epsilon, n_findings,"
@@ -74,7 +107,6 @@ class Store:
             [(run_id, case_id, case_index, case["generator"], cell["impl"], cell["strategy"],
               cell["precision"], f["oracle"], f["severity"], f["message"], f["measure"],
               f["signature"], int(f["new"]), f.get("corpus_path")) for f in findings])
-        self.db.commit()
         return case_id
 
     def query(self, sql: str, args: tuple = ()) -> list[tuple]:

@@ -1,3 +1,4 @@
+import contextlib
 import json
 import os
 import signal
@@ -136,8 +137,12 @@ def test_case_source_error_is_a_finding_and_campaign_goes_on(tmp_path):
 
 
 def recorded_cases(out) -> int:
+    db = out / "results.sqlite"
+    if not db.exists():  # connecting would create an empty file under the campaign's feet
+        return 0
     try:
-        return rows(out, "SELECT COUNT(*) FROM cases")[0][0]
+        with contextlib.closing(sqlite3.connect(f"file:{db}?mode=ro", uri=True, timeout=30)) as con:
+            return con.execute("SELECT COUNT(*) FROM cases").fetchone()[0]
     except sqlite3.OperationalError:  # the campaign has not created its tables yet
         return 0
 
@@ -156,6 +161,14 @@ def test_sigterm_stops_cleanly_with_summary_and_resumes(tmp_path):
     stdout, _ = proc.communicate(timeout=30)
     s = json.loads((out / "summary.json").read_text())
     assert s["interrupted"] and 3 <= s["cases"] < 200 and "resume" in stdout
+    # no case row was committed without its findings (the interrupt may land mid-transaction)
+    assert rows(out, "SELECT COUNT(*) FROM cases WHERE n_findings > 0") == rows(
+        out, "SELECT COUNT(DISTINCT case_id) FROM findings WHERE severity='error'")
+    # rerunning into the same folder resumes: two more cases, none run twice
+    more = [a if a != "200" else str(s["cases"] + 2) for a in args]
+    subprocess.run(more, cwd=ROOT, capture_output=True, text=True, timeout=120, check=True)
+    s2 = json.loads((out / "summary.json").read_text())
+    assert s2["cases"] == s2["tasks"] == s["cases"] + 2 and not s2["interrupted"] and s2["runs"] == 2
 
 
 def test_warnings_are_recorded_but_never_signatures(tmp_path):
