@@ -109,6 +109,9 @@ class CampaignConfig:
             raise ValueError(f"--executor {self.executor!r}: expected one of {', '.join(EXECUTORS)}")
         if self.scheduler and self.executor != "dask":
             raise ValueError("--scheduler needs --executor dask")
+        for p in reversed(self.sys_path):  # the parent imports user code the way workers do
+            if str(p) not in sys.path:
+                sys.path.insert(0, str(p))
         for c in self.cells:
             check_cell(c)
         for spec in (self.case_source, self.checker):
@@ -224,6 +227,9 @@ class _Campaign:
                 "n": case["n_requested"], "oracle": sig.split("-", 1)[0], "role": "original"}
         if self.cfg.checker != DEFAULT_CHECKER:
             meta["checker"] = self.cfg.checker
+        if self.cfg.sys_path and (cell.impl.startswith("user:") or "checker" in meta):
+            # where the user's module was imported from: replay adds these folders
+            meta["sys_path"] = [str(Path(p).resolve()) for p in self.cfg.sys_path]
         return meta
 
     def _start_shrink(self, sig: str, points: np.ndarray, meta: dict) -> None:
@@ -333,7 +339,8 @@ class _Campaign:
                 if not drawing and drawing_ended is None:
                     drawing_ended = now
                 slots = pool.idle + pool.busy
-                cap = slots - 1 if drawing and slots > 1 else slots
+                per_worker = getattr(pool, "depth", 1)  # slots one worker thread stands for
+                cap = slots - per_worker if drawing and slots > per_worker else slots
                 for sig, s in self.shrinks.items():
                     if pool.idle == 0 or trials_out >= cap:
                         break

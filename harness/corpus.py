@@ -16,6 +16,7 @@ import hashlib
 import json
 import os
 import platform
+import shlex
 from pathlib import Path
 
 import numpy as np
@@ -43,17 +44,31 @@ def versions() -> dict:
     return out
 
 
+def repo_root() -> Path | None:
+    """The checkout this package runs from (an editable install), or None (a wheel)."""
+    root = Path(__file__).resolve().parent.parent
+    return root if (root / "pyproject.toml").is_file() and (root / "harness").is_dir() else None
+
+
 def _display_path(path: Path) -> str:
-    """Relative to the current folder when inside it (a repository checkout), else absolute."""
+    """Relative to the repository root when inside it (the shipped ``corpus/``, or a run folder
+    under ``runs/``, which a fresh checkout of the same tree has at the same place), else
+    absolute. Relative to the *root*, not to the current folder: the command starts with
+    ``.venv/bin/qhlab``, so it is run from the root whatever folder the campaign ran in."""
+    path = Path(path).resolve()
+    base = repo_root() or Path.cwd().resolve()
     try:
-        rel = os.path.relpath(path)
+        return str(path.relative_to(base))
     except ValueError:
-        return str(Path(path).resolve())
-    return str(Path(path).resolve()) if rel.startswith("..") else rel
+        return str(path)
 
 
 def replay_command(json_path: Path) -> str:
-    return f".venv/bin/qhlab replay {_display_path(json_path)}"
+    """One shell line, run from a checkout's root (where ``.venv/`` is), reproducing the entry.
+
+    Everything else it needs is in the entry: points in the ``.npy``, the cell, the checker and
+    ``sys_path`` (folders a ``user:`` hull or plug-in was imported from, which replay adds)."""
+    return f".venv/bin/qhlab replay {shlex.quote(_display_path(json_path))}"
 
 
 def write_entry(corpus_dir: str | Path, points: np.ndarray, meta: dict) -> Path:

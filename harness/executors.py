@@ -29,10 +29,17 @@ def _run_on_dask_worker(payload: dict, timeout: float, sys_path: list[str]) -> d
 
 
 class DaskPool:
-    """``WorkerPool``-compatible front to a Dask cluster (one task per worker thread)."""
+    """``WorkerPool``-compatible front to a Dask cluster.
+
+    It offers ``depth`` tasks per worker thread: a Dask round trip (client → scheduler → worker
+    → child and back) costs milliseconds, about as much as a small hull, so with one task per
+    thread the workers would idle between tasks, and shrinking — one trial per signature at a
+    time — would crawl. Queued tasks do not count against their timeout: the child on the worker
+    times the hull itself.
+    """
 
     def __init__(self, jobs: int, timeout: float, sys_path: list[str],
-                 scheduler: str | None = None) -> None:
+                 scheduler: str | None = None, depth: int = 4) -> None:
         from distributed import Client, LocalCluster
 
         if int(jobs) < 1:
@@ -46,7 +53,9 @@ class DaskPool:
             self.cluster = LocalCluster(n_workers=int(jobs), threads_per_worker=1, processes=True,
                                         dashboard_address=None)
             self.client = Client(self.cluster)
-        self.slots = max(1, sum(self.client.nthreads().values()))
+        self.threads = max(1, sum(self.client.nthreads().values()))
+        self.depth = max(1, int(depth))   # slots per worker thread (the engine reads it)
+        self.slots = self.threads * self.depth
         self.futures: dict = {}
         self.respawns = 0
 

@@ -70,7 +70,9 @@ def replay(paths: list[str | Path], *, impl: str | None = None, strategy: str | 
         points, meta = corpus.load_entry(js)
         loaded.append((js, points, meta, entry_cell(meta, impl, strategy, precision)))
     outcomes: dict[int, ReplayOutcome] = {}
-    with WorkerPool(max(1, min(jobs, len(loaded))), timeout) as pool:
+    # folders the entries' ``user:`` hulls / checkers were imported from (when they exist here)
+    extra = [p for _, _, meta, _ in loaded for p in meta.get("sys_path") or [] if Path(p).is_dir()]
+    with WorkerPool(max(1, min(jobs, len(loaded))), timeout, list(dict.fromkeys(extra))) as pool:
         nxt = 0
         while len(outcomes) < len(loaded):
             while pool.idle and nxt < len(loaded):

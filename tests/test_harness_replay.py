@@ -80,3 +80,44 @@ def test_plugin_module_is_import_light():
             "print(bad); sys.exit(1 if bad else 0)")
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert p.returncode == 0, p.stdout + p.stderr
+
+
+PLANTED = '''
+import numpy as np
+from scipy.spatial import ConvexHull
+
+
+def hull(points):
+    """Leaves the point of largest x out of the hull (a planted containment failure)."""
+    rest = np.delete(np.arange(len(points)), int(np.argmax(points[:, 0])))
+    return [rest[s] for s in ConvexHull(points[rest]).simplices]
+'''
+
+
+def test_replay_line_is_run_from_the_root_and_finds_a_user_hull_from_elsewhere(tmp_path):
+    # a team's hull lives in its own folder, the campaign ran there and wrote elsewhere
+    from qhlab.harness.campaign import CampaignConfig, run_campaign
+    from qhlab.harness.cells import Cell
+
+    team = tmp_path / "team"
+    team.mkdir()
+    (team / "planted_hull_x.py").write_text(PLANTED)
+    run_campaign(CampaignConfig(out=tmp_path / "run", seed=1, cases=1, jobs=1, shrink=False,
+                                report=False, cells=[Cell("user:planted_hull_x:hull")],
+                                case_source="tests.fixtures.standins:draw_case", checker=CHECK,
+                                sys_path=[str(team)]))
+    [js] = (tmp_path / "run" / "corpus").rglob("*.json")
+    line = __import__("json").loads(js.read_text())["replay"]
+    assert line.startswith(".venv/bin/qhlab replay /")  # outside the checkout: absolute
+    cmd = line.replace(".venv/bin/qhlab", f"{sys.executable} -m qhlab.harness.cli", 1)
+    p = subprocess.run(cmd, shell=True, cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert p.returncode == 1, p.stdout + p.stderr
+    assert "still failing" in p.stdout and "containment" in p.stdout  # not an import error
+
+
+def test_replay_paths_are_relative_to_the_checkout_root_not_the_current_folder(tmp_path, monkeypatch):
+    root = corpus.repo_root()
+    assert root is not None and (root / "pyproject.toml").is_file()
+    monkeypatch.chdir(tmp_path)
+    assert corpus.replay_command(root / "corpus" / "s" / "a.json") == ".venv/bin/qhlab replay corpus/s/a.json"
+    assert corpus.replay_command(tmp_path / "c" / "a.json").endswith(f" {tmp_path.resolve()}/c/a.json")
