@@ -48,3 +48,43 @@ def test_dask_local_cluster_gives_the_same_campaign_as_local(tmp_path):
     assert set(a["by_signature"]) == set(b["by_signature"])
     sigs = lambda d: sorted(p.name for p in (d / "corpus").iterdir())
     assert sigs(tmp_path / "local") == sigs(tmp_path / "dask")
+
+
+def test_a_dask_worker_lost_mid_run_loses_no_finding(tmp_path):
+    # a worker process is killed while it holds units: Dask re-runs them elsewhere (they are
+    # seed-addressed and pure) and the campaign, which alone writes findings, records each once
+    distributed = pytest.importorskip("distributed")
+    import os
+    import signal
+
+    common = dict(seed=3, seconds=0, cases=24, jobs=2, timeout=5.0, shrink=False, report=False,
+                  cells=[Cell("user:tests.fixtures.bad_hulls:slow_drops")],
+                  case_source="tests.fixtures.standins:draw_case",
+                  checker="tests.fixtures.standins:check")
+    want = run_campaign(CampaignConfig(out=tmp_path / "local", **common)).summary
+    assert want["findings"] > 0
+    # (no Client of the test's own: a second Client in the campaign's process would share
+    # futures' event loops with it, which is not what a real run does)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        pids = lambda: {n.process.process.pid for n in cluster.workers.values() if n.process}
+        before = pids()
+        killed = []
+
+        def kill_one(progress: dict) -> None:
+            if not killed and progress["tasks"] >= 4:
+                victim = sorted(before)[0]
+                os.kill(victim, signal.SIGKILL)
+                killed.append(victim)
+
+        got = run_campaign(CampaignConfig(out=tmp_path / "dask", executor="dask",
+                                          scheduler=cluster.scheduler_address, **common),
+                           on_progress=kill_one).summary
+        assert killed and killed[0] not in pids()  # it did die (the nanny started another)
+    import sqlite3
+    errs = sqlite3.connect(tmp_path / "dask" / "results.sqlite").execute(
+        "SELECT message FROM findings WHERE oracle='error'").fetchall()
+    for k in ("cases", "tasks", "findings", "signatures", "failed_cases", "by_oracle"):
+        assert got[k] == want[k], (k, errs)  # errs: units Dask gave up on
+    assert got["errors"] == 0  # no unit became a dask error
+    assert set(got["by_signature"]) == set(want["by_signature"])
