@@ -13,8 +13,11 @@ Per cell (``compare.json`` = ``{"strategies": {label: CELL}, ...}``, label = str
   22(158), 1927; via ``scipy.stats.binomtest(...).proportion_ci(method="wilson")``);
 - ``crashes``, ``hangs``, ``errors``, ``degenerate``, ``failed_status`` (hull said "failed");
 - ``quality`` {key: {"mean", "max", "n"}} over cases with quality (non-finite values skipped);
+  ``max`` is the worst case: for the signed ``volume_rel_err`` the largest magnitude, sign kept;
 - ``seconds_per_case`` (mean build time, crashes and hangs excluded) and ``seconds_per_point``
-  (total build time / total points over the same cases), ``mean_vertices``, ``mean_faces``.
+  (total build time / total points over the same cases), ``mean_vertices``, ``mean_faces``;
+- quality also gets ``faces_vs_exact``, ``vertices_vs_exact`` per ok case: the hull's faces and
+  vertices over the exact hull's merged polygons and vertices (1 = as coarse as exact).
 """
 from __future__ import annotations
 
@@ -40,6 +43,15 @@ def wilson(k: int, n: int) -> dict | None:
 
     ci = binomtest(int(k), int(n)).proportion_ci(confidence_level=Z95, method="wilson")
     return {"rate": k / n, "lo": float(ci.low), "hi": float(ci.high)}
+
+
+SIGNED = ("volume_rel_err",)  # quality keys whose worst is the largest magnitude, sign kept
+
+
+def _worst(key: str, values: list[float]) -> float:
+    """The worst value of a quality key: the largest, or for signed errors the largest in
+    magnitude with its sign (a hull that lost 30 % of the volume is worse than one 1e-12 too big)."""
+    return max(values, key=abs) if key in SIGNED else max(values)
 
 
 def compare_cells(strategies: list[str], precisions: list[str], tolerance: float | None = None
@@ -82,7 +94,14 @@ def build_compare(out: str | Path, cells: list[Cell]) -> dict:
         quality: dict = defaultdict(list)
         for r in rows:
             if r[8]:
-                for k, v in json.loads(r[8]).items():
+                q = json.loads(r[8])
+                # the hull's own size against the exact hull's merged polygons (1 = as coarse
+                # as exact; below 1 = merged more, above = kept near-coplanar facets apart)
+                if r[2] == "ok" and q.get("exact_faces"):
+                    q["faces_vs_exact"] = (r[6] or 0) / q["exact_faces"]
+                if r[2] == "ok" and q.get("exact_vertices"):
+                    q["vertices_vs_exact"] = (r[5] or 0) / q["exact_vertices"]
+                for k, v in q.items():
                     if isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v):
                         quality[k].append(float(v))
         label = labels[c.key]
@@ -94,7 +113,7 @@ def build_compare(out: str | Path, cells: list[Cell]) -> dict:
             "errors": failures.get("error", 0),
             "degenerate": sum(r[2] == "degenerate" for r in rows),
             "failed_status": sum(r[2] == "failed" for r in rows),
-            "quality": {k: {"mean": sum(v) / len(v), "max": max(v), "n": len(v)}
+            "quality": {k: {"mean": sum(v) / len(v), "max": _worst(k, v), "n": len(v)}
                         for k, v in sorted(quality.items())},
             "seconds_per_case": secs / len(timed) if timed else None,
             "seconds_per_point": secs / pts if pts else None,

@@ -254,8 +254,15 @@ def _heatmap(run_dir: Path) -> dict | None:
                   " GROUP BY generator, impl, strategy, precision ORDER BY MIN(id)")
     if not rows:
         return None
-    # Columns in the order the run first used them (the order strategies/impls were asked for).
+    # Columns in the order the cells were asked for (summary.json ``cells``, the command line's
+    # order), else the order the run first recorded them (which is completion order).
     keys = list(dict.fromkeys((r[1] or "", r[2] or "", r[3] or "") for r in rows))
+    try:
+        asked = [(c.get("impl", ""), c.get("strategy", ""), c.get("precision", "")) for c in
+                 json.loads((run_dir / "summary.json").read_text()).get("cells") or []]
+    except (OSError, ValueError, AttributeError):
+        asked = []
+    keys.sort(key=lambda k: asked.index(k) if k in asked else len(asked))
     labels = _cell_labels(keys)
     cols = list(dict.fromkeys(labels[k] for k in keys))
     fams = sorted({r[0] or "?" for r in rows})

@@ -19,7 +19,8 @@ def test_compare_runs_identical_cases_per_cell(tmp_path):
     # two peer "strategies" stand in for ours until the hull lands: a good and a planted-bad hull
     cells = [Cell("user:tests.fixtures.bad_hulls:good"),
              Cell("user:tests.fixtures.bad_hulls:drops_far_point")]
-    cfg = CampaignConfig(out=tmp_path / "cmp", seed=4, seconds=2.0, jobs=2, cells=cells,
+    # a budget in cases, not seconds: under load a 2 s budget drew too few cases to compare
+    cfg = CampaignConfig(out=tmp_path / "cmp", seed=4, seconds=120, cases=12, jobs=2, cells=cells,
                          shrink=False, report=False, case_source="tests.fixtures.standins:draw_case",
                          checker="tests.fixtures.standins:check")
     res, data = run_compare(cfg)
@@ -28,7 +29,7 @@ def test_compare_runs_identical_cases_per_cell(tmp_path):
     assert set(data["strategies"]) == {c.impl for c in cells}  # labels: the part that varies
     db, dbb = (data["strategies"][c.impl] for c in cells)
     assert build_compare(tmp_path / "cmp", cells[:1])["strategies"][cells[0].impl]["cases"] == db["cases"]
-    assert db["cases"] == dbb["cases"] == res.cases > 5  # identical case counts per cell
+    assert db["cases"] == dbb["cases"] == res.cases == 12  # identical case counts per cell
     assert db["failed_cases"] == 0 and dbb["failed_cases"] > 0
     assert dbb["failures"]["containment"] == dbb["failed_cases"]
     assert dbb["rates"]["any"]["lo"] <= dbb["failed_cases"] / dbb["cases"] <= dbb["rates"]["any"]["hi"]
