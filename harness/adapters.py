@@ -255,7 +255,7 @@ def _cgal() -> Adapter:
 
 # --- user ---------------------------------------------------------------------------------------
 
-def _user(spec: str) -> Adapter:
+def _user(spec: str, options: dict | None = None) -> Adapter:
     try:
         _, module, func = spec.split(":", 2)
     except ValueError:
@@ -269,9 +269,11 @@ def _user(spec: str) -> Adapter:
     if not callable(fn):
         raise ValueError(f"--impl {spec!r}: {module}.{func} is not callable")
 
+    kwargs = dict(options or {})
+
     def build(points: np.ndarray) -> HullResult:
         faces = [np.asarray(f, dtype=np.int32).ravel()
-                 for f in fn(np.ascontiguousarray(points, np.float64))]
+                 for f in fn(np.ascontiguousarray(points, np.float64), **kwargs)]
         return HullResult("ok", faces, float("nan"))
 
     # A user function may return triangles or polygons: judge it in the weaker (triangulated) mode.
@@ -283,7 +285,8 @@ def get_adapter(name: str, *, strategy: str = "talk", precision: str = "float32"
     """Return the adapter called ``name`` (see DESIGN §6 and ``list_impls``).
 
     ``options``: for ``qhlab``, extra ``quickhull`` keyword arguments (dict); for ``qhull``, Qhull
-    option text (a string, or ``{"qhull_options": "..."}``), also writable as ``qhull:OPTIONS``.
+    option text (a string, or ``{"qhull_options": "..."}``), also writable as ``qhull:OPTIONS``;
+    for ``user:MODULE:FUNCTION``, keyword arguments passed to the function on every call.
     ``strategy``/``precision``/``tolerance`` apply to ``qhlab`` only; peers have no fat planes.
     """
     if name == "qhlab":
@@ -302,5 +305,7 @@ def get_adapter(name: str, *, strategy: str = "talk", precision: str = "float32"
     if name == "cgal":
         return _cgal()
     if name.startswith("user:"):
-        return _user(name)
+        if options is not None and not isinstance(options, dict):
+            raise ValueError("user: options must be a dict of keyword arguments for the function")
+        return _user(name, options)
     raise ValueError(f"unknown --impl {name!r}: expected qhlab, qhull, manifold3d, cgal or user:MODULE:FUNCTION")

@@ -55,9 +55,18 @@ def check_cell(cell: Cell) -> None:
             raise ValueError(f"--strategy {cell.strategy!r}: expected one of {', '.join(STRATEGIES)}")
         if cell.precision not in PRECISIONS:
             raise ValueError(f"--precision {cell.precision!r}: expected one of {', '.join(PRECISIONS)}")
+        mutant = dict(cell.options).get("mutant")
+        if mutant is not None:
+            try:
+                from qhlab.hull_impl import MUTANTS
+            except ImportError as e:
+                raise ValueError(f"mutant {mutant!r}: the hull has no MUTANTS ({e})") from e
+            if mutant not in MUTANTS:
+                raise ValueError(f"unknown mutant {mutant!r}: expected one of "
+                                 f"{', '.join(MUTANTS) or '(none built in)'}")
     try:
         get_adapter(cell.impl, strategy=cell.strategy, precision=cell.precision,
-                    tolerance=cell.tolerance)
+                    tolerance=cell.tolerance, options=dict(cell.options) or None)
     except ImportError as e:
         raise ValueError(f"--impl {cell.impl!r}: {e}") from e
 
@@ -83,6 +92,11 @@ class CampaignConfig:
     known: list[Path] = field(default_factory=list)  # corpora whose signatures are not new
     report: bool = True
     sys_path: list[str] = field(default_factory=list)
+    # Called (in the parent) when every cell of case index ``i`` has its result, as
+    # ``stop_when(i, {cell.key: worker result})``; True stops drawing new cases (tasks already
+    # queued or running finish, shrinking goes on). ``qhlab mutants`` stops at the first case on
+    # which the mutated cell fails. Not part of the identity: a resume may use another one.
+    stop_when: Callable[[int, dict], bool] | None = None
 
     def validate(self) -> None:
         if not self.cells:
@@ -152,6 +166,7 @@ class _Campaign:
         self.shrinks: dict[str, dict] = {}     # signature -> {job, meta, outstanding}
         self.stats = {"cases": 0, "tasks": 0, "findings": 0, "new": [], "shrunk": 0}
         self.interrupted = False
+        self.stopped_at: int | None = None     # case index at which ``stop_when`` said stop
 
     # -- set-up -----------------------------------------------------------------------------
     def _check_identity(self) -> None:
@@ -192,6 +207,7 @@ class _Campaign:
                 "params": case["params"], "seed": case["case_seed"],
                 "transforms": case["transforms"], "strategy": cell.strategy,
                 "precision": cell.precision, "impl": cell.impl, "tolerance": cell.tolerance,
+                **({"options": dict(cell.options)} if cell.options else {}),
                 "campaign_seed": self.cfg.seed, "case_index": case["case_index"],
                 "n": case["n"], "oracle": sig.split("-", 1)[0], "role": "original"}
         if self.cfg.checker != DEFAULT_CHECKER:
@@ -245,7 +261,9 @@ class _Campaign:
                 path = str(corpus.write_entry(self.corpus_dir, case["points"], meta))
                 self._start_shrink(sig, case["points"], meta)
             rows.append({**f, "signature": sig, "new": new, "corpus_path": path})
-        self.store.add_case(self.run_id, case["case_index"], cd, cell.to_dict(), result, rows)
+        # the impl column holds the label, so cells that differ only by options stay apart
+        self.store.add_case(self.run_id, case["case_index"], cd,
+                            {**cell.to_dict(), "impl": cell.label}, result, rows)
         self.stats["tasks"] += 1
         self.stats["findings"] += len(rows)
 
@@ -287,10 +305,11 @@ class _Campaign:
         cases_open: dict[int, int] = {}   # case_index -> tasks in flight or queued
         next_index = 0
         in_flight: dict[tuple, tuple] = {}
+        case_results: dict[int, dict] = {}  # case_index -> {cell key: result} (for stop_when)
         pool = WorkerPool(cfg.jobs, cfg.timeout, list(cfg.sys_path))
         try:
             while True:
-                drawing = (time.monotonic() < deadline and
+                drawing = (time.monotonic() < deadline and self.stopped_at is None and
                            (cfg.cases is None or next_index < cfg.cases))
                 # fill idle workers: shrink trials first, then case tasks
                 for sig, s in self.shrinks.items():
@@ -312,7 +331,7 @@ class _Campaign:
                                 continue
                             queue.extend((case, c) for c in todo)
                             cases_open[i] = len(todo)
-                        drawing = (time.monotonic() < deadline and
+                        drawing = (time.monotonic() < deadline and self.stopped_at is None and
                                    (cfg.cases is None or next_index < cfg.cases))
                         continue
                     case, cell = queue.pop(0)
@@ -325,10 +344,16 @@ class _Campaign:
                     if tid[0] == "case":
                         case, cell = in_flight.pop(tid)
                         self._handle_case(case, cell, result)
-                        cases_open[case["case_index"]] -= 1
-                        if cases_open[case["case_index"]] == 0:
-                            del cases_open[case["case_index"]]
+                        ci = case["case_index"]
+                        case_results.setdefault(ci, {})[cell.key] = result
+                        cases_open[ci] -= 1
+                        if cases_open[ci] == 0:
+                            del cases_open[ci]
                             self.stats["cases"] += 1
+                            got = case_results.pop(ci)
+                            if cfg.stop_when is not None and self.stopped_at is None \
+                                    and cfg.stop_when(ci, got):
+                                self.stopped_at = ci
                     else:
                         self._handle_trial(tid[1], result)
                 self._progress(elapsed=time.monotonic() - t0, seconds=cfg.seconds,
@@ -341,6 +366,7 @@ class _Campaign:
             self.store.finish_run(self.run_id, seconds)
         summary = build_summary(self.out, self.store, cfg, self.stats["new"])
         summary["interrupted"] = self.interrupted
+        summary["stopped_at_case"] = self.stopped_at
         summary["unfinished_shrinks"] = sorted(self.shrinks)
         atomic.write_json(self.out / "summary.json", summary)
         self.store.close()

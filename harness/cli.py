@@ -141,6 +141,84 @@ def fuzz(
 
 
 @app.command()
+def mutants(
+    seconds_per_mutant: float = typer.Option(60.0, help="Case-drawing budget of each mutant's "
+                                             "campaign (it stops earlier at the first detection)."),
+    jobs: int = typer.Option(2, help="Worker processes."),
+    seed: int = typer.Option(1, help="Campaign seed: every mutant is judged on the same cases."),
+    out: Path = typer.Option(..., help="Run folder (mutants.json, summary.json, corpus/, report.html, "
+                             "runs/<mutant>/); rerunning keeps the mutants already recorded."),
+    mutant: List[str] = typer.Option([], help="Mutant to run (repeat; default: every one the hull has)."),
+    impl: str = typer.Option("qhlab", help="Hull with mutants: qhlab or user:MODULE:FUNCTION "
+                             "(whose MODULE.MUTANTS lists them)."),
+    strategy: str = typer.Option("talk", help="Epsilon strategy (qhlab)."),
+    precision: str = typer.Option("float32", help="float32 or float64 (qhlab)."),
+    tolerance: Optional[float] = typer.Option(None, help="Tolerance for the absolute/margin strategies."),
+    generator: List[str] = typer.Option([], help="Generator family to draw from (repeat; default: all)."),
+    timeout: float = typer.Option(10.0, help="Seconds one hull (plus its oracles) may take before "
+                                  "it is a hang finding."),
+    shrink: bool = typer.Option(True, help="Minimize each detecting case."),
+    shrink_seconds: float = typer.Option(10.0, help="Time bound for shrinking one detecting case."),
+    case_source: str = typer.Option("qhlab.generators.cases:draw_case",
+                                    help="MODULE:FUNCTION(seed, index, families) -> case."),
+    checker: str = typer.Option("qhlab.oracles:check", help="MODULE:FUNCTION judging a hull."),
+    fail_undetected: bool = typer.Option(False, help="Also exit 1 when a mutant goes undetected."),
+    report: bool = typer.Option(True, help="Write OUT/report.html at the end."),
+) -> None:
+    """Detection power: a campaign per planted bug until its first finding; the unmutated hull
+    runs the same cases and must stay clean (else exit 1)."""
+    from qhlab.harness.mutants import MutantsConfig, run_mutants
+
+    _extend_path()
+    _sigterm_as_interrupt()
+    cfg = MutantsConfig(out=out, seconds_per_mutant=seconds_per_mutant, jobs=jobs, seed=seed,
+                        mutants=list(mutant) or None, impl=impl, strategy=strategy,
+                        precision=precision, tolerance=tolerance,
+                        generators=list(generator) or None, timeout=timeout, shrink=shrink,
+                        shrink_seconds=shrink_seconds, case_source=case_source, checker=checker,
+                        report=report, sys_path=[os.getcwd()])
+
+    def line(o) -> None:
+        if o.detected:
+            console.print(f"  {o.mutant:32s} [green]detected[/green] in {o.seconds_to_detect:7.2f} s "
+                          f"({o.cases_run} cases) by {o.oracle}")
+        else:
+            console.print(f"  {o.mutant:32s} [yellow]NOT detected[/yellow] in {o.cases_run} cases")
+        if o.unmutated_findings:
+            console.print(f"  {'':32s} [bold red]the unmutated hull failed {o.unmutated_findings} "
+                          f"time(s): {', '.join(o.unmutated_signatures)}[/bold red]")
+
+    try:
+        result = run_mutants(cfg, on_outcome=line)
+    except ValueError as e:
+        console.print(f"[red]error:[/red] {e}")
+        raise typer.Exit(2)
+    t = Table(title=f"qhlab mutants → {out}")
+    for col in ("mutant", "detected", "seconds to detect", "oracle", "cases", "case"):
+        t.add_column(col)
+    for m, o in result.outcomes.items():
+        t.add_row(m, "yes" if o.detected else "[yellow]NO[/yellow]",
+                  f"{o.seconds_to_detect:.2f}" if o.detected else "–", o.oracle or "–",
+                  str(o.cases_run), o.case or "–")
+    s = result.summary
+    t.caption = (f"{s['detected']}/{s['mutants']} detected · {s['cases']} cases · "
+                 f"{s['seconds']:.1f} s · seed {s['seed']}")
+    console.print(t)
+    if result.report:
+        console.print(f"report: {result.report}")
+    if s.get("interrupted"):
+        console.print(f"[yellow]interrupted; rerun with the same --out {out} to go on[/yellow]")
+    if result.unmutated_findings:
+        console.print(f"[bold red]FAIL: the unmutated hull had {result.unmutated_findings} "
+                      f"finding(s) on the mutants' cases: "
+                      f"{', '.join(s['unmutated']['signatures'])}[/bold red]")
+        raise typer.Exit(1)
+    if fail_undetected and result.undetected:
+        console.print(f"[red]undetected: {', '.join(result.undetected)}[/red]")
+        raise typer.Exit(1)
+
+
+@app.command()
 def replay(
     corpus: List[Path] = typer.Argument(..., help="Corpus folders or entry .json files."),
     impl: Optional[str] = typer.Option(None, help="Replay against this hull instead of each entry's own."),

@@ -46,8 +46,8 @@ def entry_cell(meta: dict, impl: str | None = None, strategy: str | None = None,
                                           (None, "-") else "talk"),
                     precision or (meta.get("precision") if meta.get("precision") not in
                                   (None, "-") else "float64"),
-                    meta.get("tolerance"))
-    return Cell(chosen, "-", "-")
+                    meta.get("tolerance"), meta.get("options") if not impl else ())
+    return Cell(chosen, "-", "-", None, meta.get("options") if not impl else ())
 
 
 def replay(paths: list[str | Path], *, impl: str | None = None, strategy: str | None = None,

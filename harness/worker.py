@@ -52,9 +52,10 @@ def _adapter(cell: Cell):
     if cell not in _adapters:
         if cell.impl == "qhlab":
             _adapters[cell] = get_adapter("qhlab", strategy=cell.strategy, precision=cell.precision,
-                                          tolerance=cell.tolerance)
+                                          tolerance=cell.tolerance,
+                                          options=dict(cell.options) or None)
         else:
-            _adapters[cell] = get_adapter(cell.impl)
+            _adapters[cell] = get_adapter(cell.impl, options=dict(cell.options) or None)
     return _adapters[cell]
 
 

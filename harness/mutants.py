@@ -1,0 +1,392 @@
+"""Detection power: how fast the lab catches each planted bug of a hull (``qhlab mutants``).
+
+A *mutant* is the hull built with ``options={"mutant": NAME}`` (``qhlab.hull_impl.MUTANTS``
+lists the names, each with a doc line; a ``user:MODULE:FUNCTION`` hull may list its own in
+``MODULE.MUTANTS``). For every mutant one campaign runs two cells on the **same** cases: the
+mutated hull and the unmutated one (same impl, strategy, precision). Case ``i`` of seed ``K`` is
+the same in every mutant's campaign, so all mutants are judged on one case sequence.
+
+Detection rule: the campaign stops drawing at the first case on which the mutated cell has a
+finding and the unmutated cell has none; ``seconds_to_detect`` is the wall time from the start of
+that campaign (workers' start-up included) to the moment both results of that case were in.
+A case on which the unmutated hull fails does not count as a detection; it is recorded as an
+unmutated finding (``summary.json["unmutated"]``), and ``qhlab mutants`` exits non-zero.
+Crash and hang mutants are caught like any other hull's crash/hang: through the isolated
+workers (``pool.py``), as ``crash``/``hang`` findings.
+
+Run folder ``OUT``:
+- ``OUT/runs/<mutant>/`` one full campaign folder per mutant (``results.sqlite``, ``corpus/``, ...);
+- ``OUT/corpus/<signature>/`` the detecting case of every detected mutant (its original and, when
+  shrinking kept it failing on the mutant and passing on the unmutated hull, its minimized form);
+- ``OUT/mutants.json`` = ``{mutant: {"detected", "seconds_to_detect", "oracle", "case", "doc",
+  "oracles", "cases_run", "case_index", "generator", "case_points", "run"}}`` (DESIGN §7; ``case``
+  is the path of the minimized corpus entry, else the original; null when not detected);
+- ``OUT/summary.json``, ``OUT/report.html`` (``qhlab.reports.write_report``).
+Rerunning into the same ``OUT`` with the same settings keeps the mutants already recorded in
+``mutants.json`` and reruns the others from scratch.
+"""
+from __future__ import annotations
+
+import importlib
+import json
+import shutil
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from qhlab.harness import atomic, corpus
+from qhlab.harness.campaign import DEFAULT_CASE_SOURCE, CampaignConfig, run_campaign
+from qhlab.harness.cells import Cell, signature
+from qhlab.harness.worker import DEFAULT_CHECKER
+
+#: Harness oracles first: a crash or hang is the most telling name for what a mutant did.
+_ORACLE_PRIORITY = ("crash", "hang", "error")
+
+
+def available_mutants(impl: str = "qhlab") -> dict[str, str]:
+    """``{name: doc}`` of the mutants ``impl`` offers; ValueError when it offers none.
+
+    ``qhlab``: ``qhlab.hull_impl.MUTANTS``; ``user:MODULE:FUNCTION``: ``MODULE.MUTANTS``.
+    """
+    if impl == "qhlab":
+        try:
+            from qhlab.hull_impl import MUTANTS
+        except ImportError as e:
+            raise ValueError(f"the hull has no MUTANTS registry ({e})") from e
+        found = dict(MUTANTS)
+    elif impl.startswith("user:"):
+        module = impl.split(":", 2)[1] if impl.count(":") >= 2 else ""
+        try:
+            found = dict(getattr(importlib.import_module(module), "MUTANTS"))
+        except (ImportError, AttributeError, ValueError, TypeError) as e:
+            raise ValueError(f"--impl {impl!r}: no MUTANTS dict in module {module!r} ({e})") from e
+    else:
+        raise ValueError(f"--impl {impl!r} has no mutants (only qhlab and user:MODULE:FUNCTION hulls do)")
+    if not found:
+        raise ValueError(f"--impl {impl!r}: its MUTANTS registry is empty")
+    return {str(k): str(v) for k, v in found.items()}
+
+
+@dataclass
+class MutantsConfig:
+    """Settings of one ``qhlab mutants`` run (``out`` is created; reused to resume)."""
+
+    out: Path
+    seconds_per_mutant: float = 60.0   # case-drawing budget of each mutant's campaign
+    jobs: int = 2
+    seed: int = 1
+    mutants: list[str] | None = None   # default: all the hull offers, in registry order
+    impl: str = "qhlab"
+    strategy: str = "talk"
+    precision: str = "float32"
+    tolerance: float | None = None
+    generators: list[str] | None = None
+    timeout: float = 10.0              # per task; longer is a hang
+    shrink: bool = True
+    shrink_seconds: float = 10.0       # per detecting case
+    case_source: str = DEFAULT_CASE_SOURCE
+    checker: str = DEFAULT_CHECKER
+    report: bool = True
+    sys_path: list[str] = field(default_factory=list)
+
+    def cells(self, mutant: str) -> tuple[Cell, Cell]:
+        """(mutated, unmutated) cells for ``mutant``."""
+        base = Cell(self.impl, self.strategy, self.precision, self.tolerance)
+        return Cell(self.impl, self.strategy, self.precision, self.tolerance,
+                    {"mutant": mutant}), base
+
+    def identity(self) -> dict:
+        """What must match for a rerun into the same ``out`` to reuse its recorded mutants."""
+        return {"seed": self.seed, "seconds_per_mutant": self.seconds_per_mutant,
+                "impl": self.impl, "strategy": self.strategy, "precision": self.precision,
+                "tolerance": self.tolerance, "generators": self.generators,
+                "case_source": self.case_source, "checker": self.checker}
+
+    def validate(self) -> dict[str, str]:
+        """ValueError for a bad setting; returns ``{mutant: doc}`` of the mutants to run."""
+        if not self.seconds_per_mutant > 0:
+            raise ValueError(f"--seconds-per-mutant must be > 0, got {self.seconds_per_mutant}")
+        if int(self.jobs) < 1:
+            raise ValueError(f"--jobs must be >= 1, got {self.jobs}")
+        if not self.timeout > 0:
+            raise ValueError(f"--timeout must be > 0, got {self.timeout}")
+        known = available_mutants(self.impl)
+        names = list(self.mutants) if self.mutants else list(known)
+        unknown = [m for m in names if m not in known]
+        if unknown:
+            raise ValueError(f"unknown mutant(s) {', '.join(map(repr, unknown))}: expected some of "
+                             f"{', '.join(known)}")
+        if len(set(names)) != len(names):
+            raise ValueError(f"a mutant is named twice: {names}")
+        return {m: known[m] for m in names}
+
+
+@dataclass
+class MutantOutcome:
+    """One mutant's record; ``record()`` is its ``mutants.json`` value."""
+
+    mutant: str
+    doc: str
+    detected: bool
+    seconds_to_detect: float | None
+    oracle: str | None                 # the detecting finding's oracle (crash/hang/error first)
+    case: str | None                   # corpus entry .json of the detecting case
+    oracles: list[str]                 # every oracle that fired on the detecting case
+    cases_run: int                     # case indices run in this mutant's campaign
+    case_index: int | None
+    generator: str | None
+    case_points: int | None            # points in the ``case`` entry
+    message: str | None                # first message of the detecting finding
+    run: str                           # the campaign folder
+    unmutated_findings: int            # findings of the unmutated hull in this campaign
+    unmutated_signatures: list[str]
+    seconds: float                     # the campaign's whole wall time (shrinking included)
+
+    def record(self) -> dict:
+        return asdict(self)
+
+
+@dataclass
+class MutantsResult:
+    out: Path
+    outcomes: dict[str, MutantOutcome]
+    summary: dict
+    report: Path | None = None
+
+    @property
+    def unmutated_findings(self) -> int:
+        return sum(o.unmutated_findings for o in self.outcomes.values())
+
+    @property
+    def undetected(self) -> list[str]:
+        return [m for m, o in self.outcomes.items() if not o.detected]
+
+
+def _primary(findings: list[dict]) -> dict:
+    for name in _ORACLE_PRIORITY:
+        for f in findings:
+            if f["oracle"] == name:
+                return f
+    return findings[0]
+
+
+class _Detector:
+    """The campaign's ``stop_when``: stop at the first case the mutant fails and the base passes."""
+
+    def __init__(self, mutated: Cell, base: Cell) -> None:
+        self.mkey, self.bkey = mutated.key, base.key
+        self.t0 = time.monotonic()
+        self.hit: dict | None = None
+
+    def __call__(self, index: int, results: dict) -> bool:
+        m, b = results.get(self.mkey), results.get(self.bkey)
+        if m is None or b is None or not m["findings"] or b["findings"]:
+            return False
+        self.hit = {"case_index": index, "seconds": time.monotonic() - self.t0,
+                    "findings": m["findings"]}
+        return True
+
+
+def _entries_for(corpus_dir: Path, sig: str, case_index: int) -> list[tuple[Path, dict]]:
+    out = []
+    for js in sorted((corpus_dir / sig).glob("*.json")):
+        try:
+            meta = json.loads(js.read_text())
+        except ValueError:
+            continue
+        if meta.get("case_index") == case_index:
+            out.append((js, meta))
+    return out
+
+
+def _passes(points: np.ndarray, cell: Cell, cfg: MutantsConfig) -> bool:
+    """True when ``cell`` has no finding on ``points`` (one isolated run)."""
+    from qhlab.harness.replay import replay_points
+
+    return not replay_points(points, cell, timeout=cfg.timeout, checker=cfg.checker)["findings"]
+
+
+def _keep_case(cfg: MutantsConfig, run_dir: Path, mutated: Cell, base: Cell, hit: dict,
+               oracle: str) -> tuple[Path | None, int | None]:
+    """Copy the detecting case into ``OUT/corpus``; return (entry to cite, its point count).
+
+    The campaign stored the case (and shrank it) only if its signature was new there; otherwise
+    it is rebuilt from the campaign's ``findings/`` file. The minimized case is cited only when it
+    still tells the two hulls apart (shrinking kept the mutant failing, not the base passing).
+    """
+    from qhlab.harness.campaign import _cell_tag
+
+    stem = f"{hit['case_index']:07d}-{_cell_tag(mutated)}"
+    fjs = run_dir / "findings" / f"{stem}.json"
+    if not fjs.exists():
+        return None, None
+    rec = json.loads(fjs.read_text())
+    gen = rec["case"]["generator"]
+    sig = signature(oracle, mutated, gen)
+    entries = _entries_for(run_dir / "corpus", sig, hit["case_index"])
+    originals = [(js, m) for js, m in entries if m.get("role") != "minimized"]
+    minimized = [(js, m) for js, m in entries if m.get("role") == "minimized"]
+    dest = Path(cfg.out) / "corpus"
+    if originals:
+        points, meta = corpus.load_entry(originals[0][0])
+    else:
+        points = np.load(fjs.with_suffix(".npy"), allow_pickle=False)
+        case = rec["case"]
+        meta = {"signature": sig, "generator": gen, "params": case["params"],
+                "seed": case["case_seed"], "transforms": case["transforms"],
+                "strategy": mutated.strategy, "precision": mutated.precision,
+                "impl": mutated.impl, "tolerance": mutated.tolerance,
+                "options": dict(mutated.options), "campaign_seed": cfg.seed,
+                "case_index": hit["case_index"], "n": case["n"], "oracle": oracle,
+                "role": "original"}
+        if cfg.checker != DEFAULT_CHECKER:
+            meta["checker"] = cfg.checker
+    meta["findings"] = [f for f in hit["findings"] if f["oracle"] == oracle]
+    cited = corpus.write_entry(dest, points, meta)
+    n_cited = len(points)
+    for js, _ in minimized:
+        mp, mm = corpus.load_entry(js)
+        if _passes(mp, base, cfg) and not _passes(mp, mutated, cfg):
+            cited = corpus.write_entry(dest, mp, mm)
+            n_cited = len(mp)
+            break
+    return cited, n_cited
+
+
+def _unmutated(run_dir: Path, base: Cell) -> tuple[int, list[str]]:
+    import sqlite3
+
+    db = run_dir / "results.sqlite"
+    if not db.exists():
+        return 0, []
+    with sqlite3.connect(db) as con:
+        rows = con.execute("SELECT signature FROM findings WHERE impl=? AND strategy=? AND "
+                           "precision=?", (base.label, base.strategy, base.precision)).fetchall()
+    return len(rows), sorted({r[0] for r in rows})
+
+
+def run_one(cfg: MutantsConfig, mutant: str, doc: str) -> tuple[MutantOutcome, dict]:
+    """One mutant's campaign (into ``OUT/runs/<mutant>``, started afresh); its outcome and the
+    campaign's summary."""
+    mutated, base = cfg.cells(mutant)
+    run_dir = Path(cfg.out) / "runs" / mutant
+    if run_dir.exists():  # an interrupted earlier attempt: a detection needs the whole sequence
+        shutil.rmtree(run_dir)
+    det = _Detector(mutated, base)
+    res = run_campaign(CampaignConfig(
+        out=run_dir, seed=cfg.seed, seconds=cfg.seconds_per_mutant, jobs=cfg.jobs,
+        cells=[mutated, base], generators=cfg.generators, timeout=cfg.timeout,
+        shrink=cfg.shrink, shrink_seconds=cfg.shrink_seconds, case_source=cfg.case_source,
+        checker=cfg.checker, kind="mutants", report=False, sys_path=list(cfg.sys_path),
+        stop_when=det))
+    n_base, base_sigs = _unmutated(run_dir, base)
+    hit = det.hit
+    case = n_pts = None
+    oracle = message = gen = None
+    oracles: list[str] = []
+    if hit:
+        first = _primary(hit["findings"])
+        oracle, message = first["oracle"], first["message"]
+        oracles = sorted({f["oracle"] for f in hit["findings"]})
+        case, n_pts = _keep_case(cfg, run_dir, mutated, base, hit, oracle)
+        gen = next((json.loads(p.read_text())["case"]["generator"]
+                    for p in sorted(run_dir.glob(f"findings/{hit['case_index']:07d}-*.json"))), None)
+    outcome = MutantOutcome(
+        mutant=mutant, doc=doc, detected=hit is not None,
+        seconds_to_detect=round(hit["seconds"], 3) if hit else None, oracle=oracle,
+        case=str(case) if case else None, oracles=oracles, cases_run=int(res.cases),
+        case_index=hit["case_index"] if hit else None, generator=gen, case_points=n_pts,
+        message=message, run=str(run_dir), unmutated_findings=n_base,
+        unmutated_signatures=base_sigs, seconds=round(res.seconds, 3))
+    return outcome, res.summary
+
+
+def _load_previous(cfg: MutantsConfig) -> dict[str, dict]:
+    out = Path(cfg.out)
+    ident = out / "mutants-config.json"
+    if ident.exists():
+        old = json.loads(ident.read_text())
+        if old != cfg.identity():
+            diff = {k: (old.get(k), v) for k, v in cfg.identity().items() if old.get(k) != v}
+            raise ValueError(f"{out} holds a mutants run with other settings ({diff}); "
+                             "use another --out")
+    else:
+        atomic.write_json(ident, cfg.identity())
+    mj = out / "mutants.json"
+    if not mj.exists():
+        return {}
+    try:
+        return json.loads(mj.read_text())
+    except ValueError as e:
+        raise ValueError(f"{mj}: malformed ({e})") from e
+
+
+def _summary(cfg: MutantsConfig, outcomes: dict[str, MutantOutcome], interrupted: bool) -> dict:
+    sigs = {p.name for p in (Path(cfg.out) / "corpus").iterdir() if p.is_dir()} \
+        if (Path(cfg.out) / "corpus").is_dir() else set()
+    by_oracle: dict[str, int] = {}
+    for o in outcomes.values():
+        if o.oracle:
+            by_oracle[o.oracle] = by_oracle.get(o.oracle, 0) + 1
+    base_sigs = sorted({s for o in outcomes.values() for s in o.unmutated_signatures})
+    base_n = sum(o.unmutated_findings for o in outcomes.values())
+    seconds = sum(o.seconds for o in outcomes.values())
+    cases = sum(o.cases_run for o in outcomes.values())
+    return {"cases": cases, "findings": sum(o.detected for o in outcomes.values()) + base_n,
+            "signatures": len(sigs), "seconds": seconds, "impl": cfg.impl, "seed": cfg.seed,
+            "kind": "mutants", "strategies": [cfg.strategy], "precisions": [cfg.precision],
+            "generators": cfg.generators, "seconds_per_mutant": cfg.seconds_per_mutant,
+            "mutants": len(outcomes), "detected": sum(o.detected for o in outcomes.values()),
+            "undetected": sorted(m for m, o in outcomes.items() if not o.detected),
+            "unmutated": {"findings": base_n, "signatures": base_sigs,
+                          "clean": base_n == 0},
+            "by_oracle": by_oracle,
+            "by_mutant": {m: {"detected": o.detected, "seconds_to_detect": o.seconds_to_detect,
+                              "cases_run": o.cases_run, "run": o.run}
+                          for m, o in outcomes.items()},
+            "cases_per_second": cases / seconds if seconds else 0.0,
+            "interrupted": interrupted}
+
+
+def _outcome_from(rec: dict) -> MutantOutcome:
+    names = MutantOutcome.__dataclass_fields__
+    return MutantOutcome(**{k: rec.get(k) for k in names})
+
+
+def run_mutants(cfg: MutantsConfig, on_outcome: Callable[[MutantOutcome], None] | None = None
+                ) -> MutantsResult:
+    """Run every mutant's campaign in turn; write ``mutants.json``, ``summary.json`` and the
+    report after each one (so an interrupted run keeps what it measured)."""
+    todo = cfg.validate()
+    out = Path(cfg.out)
+    out.mkdir(parents=True, exist_ok=True)
+    previous = _load_previous(cfg)
+    outcomes: dict[str, MutantOutcome] = {}
+    interrupted = False
+    for m, doc in todo.items():
+        if m in previous and isinstance(previous[m], dict) and "cases_run" in previous[m]:
+            outcomes[m] = _outcome_from(previous[m])
+        else:
+            outcome, summary = run_one(cfg, m, doc)
+            if summary.get("interrupted"):
+                interrupted = True
+                break
+            outcomes[m] = outcome
+        if on_outcome:
+            on_outcome(outcomes[m])
+        atomic.write_json(out / "mutants.json", {k: o.record() for k, o in outcomes.items()})
+    atomic.write_json(out / "mutants.json", {k: o.record() for k, o in outcomes.items()})
+    summary = _summary(cfg, outcomes, interrupted)
+    atomic.write_json(out / "summary.json", summary)
+    report = None
+    if cfg.report:
+        try:
+            from qhlab.reports import write_report
+        except ImportError:
+            write_report = None
+        if write_report is not None:
+            report = write_report(out)
+    return MutantsResult(out, outcomes, summary, report)

@@ -1,0 +1,208 @@
+"""``qhlab mutants``: detection power measured on planted bugs.
+
+The machinery is tested on a fixture hull with its own ``MUTANTS`` (tests/fixtures/mutant_hulls.py)
+and the test stand-in case source/checker, so it runs in seconds; the tests at the end run the
+real hull's mutants and skip while ``qhlab.hull_impl.MUTANTS`` is missing or empty.
+"""
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from qhlab.harness.campaign import CampaignConfig, run_campaign
+from qhlab.harness.cells import Cell, signature
+from qhlab.harness.mutants import MutantsConfig, available_mutants, run_mutants
+
+ROOT = Path(__file__).resolve().parent.parent
+QHLAB = [sys.executable, "-m", "qhlab.harness.cli"]
+FIXTURE = "user:tests.fixtures.mutant_hulls:hull"
+STANDIN = dict(case_source="tests.fixtures.standins:draw_case",
+               checker="tests.fixtures.standins:check")
+CONTRACT_KEYS = {"detected", "seconds_to_detect", "oracle", "case"}
+
+
+def fixture_cfg(out, mutants, **kw):
+    base = dict(out=out, seconds_per_mutant=3.0, jobs=2, seed=1, mutants=mutants, impl=FIXTURE,
+                timeout=1.0, shrink_seconds=3.0, report=False, sys_path=[str(ROOT)], **STANDIN)
+    base.update(kw)
+    return MutantsConfig(**base)
+
+
+# --- cells carry adapter options ---------------------------------------------------------------
+
+def test_cell_options_make_a_distinct_key_label_and_signature():
+    base = Cell("qhlab", "talk", "float32")
+    mut = Cell("qhlab", "talk", "float32", None, {"mutant": "skip_merge"})
+    assert mut.options == (("mutant", "skip_merge"),)
+    assert mut.label == "qhlab+mutant=skip_merge" and base.label == "qhlab"
+    assert mut.key == "qhlab+mutant=skip_merge|talk|float32" != base.key
+    assert signature("convexity", mut, "cube") == "convexity-qhlab+mutant=skip_merge-talk-float32-cube"
+    assert "options" not in base.to_dict()
+    assert Cell.from_dict(mut.to_dict()) == mut and hash(Cell.from_dict(mut.to_dict())) == hash(mut)
+    with pytest.raises(ValueError, match="option 'mutant'"):
+        Cell("qhlab", options={"mutant": [1, 2]})
+
+
+def test_stop_when_ends_drawing_and_both_cells_run_every_case(tmp_path):
+    seen = []
+
+    def stop(i, results):
+        seen.append((i, sorted(results)))
+        return i == 2
+
+    cells = [Cell(FIXTURE, options={"mutant": "drop_far"}), Cell(FIXTURE)]
+    r = run_campaign(CampaignConfig(out=tmp_path / "run", seed=1, seconds=30, cases=50, jobs=1,
+                                    cells=cells, timeout=2.0, shrink=False, report=False,
+                                    sys_path=[str(ROOT)], stop_when=stop, **STANDIN))
+    assert r.summary["stopped_at_case"] == 2
+    assert r.cases == 3 and r.tasks == 6  # jobs=1: nothing was drawn after case 2
+    assert all(keys == sorted(c.key for c in cells) for _, keys in seen)
+    impls = {s.split("-")[1] for s in r.signatures}
+    assert impls == {"user_tests.fixtures.mutant_hulls_hull+mutant=drop_far"}
+
+
+# --- the mutants run ---------------------------------------------------------------------------
+
+def test_mutants_json_contract_detection_and_clean_unmutated_hull(tmp_path):
+    out = tmp_path / "m"
+    res = run_mutants(fixture_cfg(out, ["drop_far", "harmless"], report=True))
+    data = json.loads((out / "mutants.json").read_text())
+    assert set(data) == {"drop_far", "harmless"}
+    for rec in data.values():
+        assert CONTRACT_KEYS <= set(rec)
+        assert rec["doc"] and rec["cases_run"] >= 1
+    d = data["drop_far"]
+    assert d["detected"] is True and d["oracle"] == "containment"
+    assert 0 < d["seconds_to_detect"] < 3.0 + 5
+    entry = json.loads(Path(d["case"]).read_text())
+    assert Path(d["case"]).parent.parent == out / "corpus"
+    assert entry["options"] == {"mutant": "drop_far"} and entry["oracle"] == "containment"
+    assert entry["case_index"] == d["case_index"]
+    pts = np.load(Path(d["case"]).with_suffix(".npy"))
+    assert (pts[:, 0] > 0.5).any() and len(pts) == d["case_points"]
+    h = data["harmless"]
+    assert h["detected"] is False and h["seconds_to_detect"] is None and h["case"] is None
+    assert h["cases_run"] > d["cases_run"]  # ran its whole budget
+    s = json.loads((out / "summary.json").read_text())
+    assert {"cases", "findings", "signatures", "seconds", "impl", "seed"} <= set(s)
+    assert s["unmutated"] == {"findings": 0, "signatures": [], "clean": True}
+    assert s["detected"] == 1 and s["undetected"] == ["harmless"]
+    assert res.unmutated_findings == 0
+    # the unmutated hull ran exactly the cases the mutated one did, in the same campaign
+    import sqlite3
+
+    with sqlite3.connect(out / "runs" / "harmless" / "results.sqlite") as db:
+        per = dict(db.execute("SELECT impl, COUNT(DISTINCT case_index) FROM cases GROUP BY impl"))
+    assert len(per) == 2 and len(set(per.values())) == 1
+    html = (out / "report.html").read_text()
+    assert "mutants-table" in html and "drop_far" in html
+
+
+def test_minimized_case_still_separates_the_two_hulls(tmp_path):
+    from qhlab.harness.replay import replay_points
+
+    out = tmp_path / "m"
+    rec = run_mutants(fixture_cfg(out, ["drop_far"])).outcomes["drop_far"]
+    pts = np.load(Path(rec.case).with_suffix(".npy"))
+    cfg = fixture_cfg(out, ["drop_far"])
+    mutated, base = cfg.cells("drop_far")
+    assert replay_points(pts, mutated, checker=cfg.checker)["findings"]
+    assert not replay_points(pts, base, checker=cfg.checker)["findings"]
+    assert json.loads(Path(rec.case).read_text())["role"] == "minimized"  # shrinking helped
+
+
+def test_rerun_keeps_recorded_mutants_and_refuses_other_settings(tmp_path):
+    out = tmp_path / "m"
+    first = run_mutants(fixture_cfg(out, ["drop_far"])).outcomes["drop_far"]
+    again = run_mutants(fixture_cfg(out, ["drop_far"])).outcomes["drop_far"]
+    assert again == first
+    with pytest.raises(ValueError, match="other settings"):
+        run_mutants(fixture_cfg(out, ["drop_far"], seed=2))
+
+
+def test_bad_settings_are_clear_errors(tmp_path):
+    with pytest.raises(ValueError, match="unknown mutant"):
+        fixture_cfg(tmp_path, ["nope"]).validate()
+    with pytest.raises(ValueError, match="seconds-per-mutant"):
+        fixture_cfg(tmp_path, None, seconds_per_mutant=0).validate()
+    with pytest.raises(ValueError, match="no mutants"):
+        available_mutants("qhull")
+    with pytest.raises(ValueError, match="MUTANTS"):
+        available_mutants("user:tests.fixtures.standins:check")
+
+
+def test_cli_crash_and_hang_mutants_are_findings_not_the_end(tmp_path):
+    out = tmp_path / "m"
+    r = subprocess.run(QHLAB + ["mutants", "--seconds-per-mutant", "6", "--jobs", "2", "--seed", "1",
+                                "--out", str(out), "--impl", FIXTURE, "--mutant", "segfault",
+                                "--mutant", "loop", "--timeout", "1", "--shrink-seconds", "2",
+                                "--case-source", STANDIN["case_source"],
+                                "--checker", STANDIN["checker"], "--no-report"],
+                       cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stdout + r.stderr
+    data = json.loads((out / "mutants.json").read_text())
+    assert data["segfault"]["detected"] and data["segfault"]["oracle"] == "crash"
+    assert data["loop"]["detected"] and data["loop"]["oracle"] == "hang"
+    assert "2/2 detected" in r.stdout
+
+
+def test_cli_exits_nonzero_when_the_unmutated_hull_fails(tmp_path):
+    out = tmp_path / "m"
+    r = subprocess.run(QHLAB + ["mutants", "--seconds-per-mutant", "2", "--jobs", "2",
+                                "--out", str(out), "--impl", "user:tests.fixtures.mutant_hulls:flaky",
+                                "--mutant", "harmless", "--timeout", "1", "--no-shrink",
+                                "--case-source", STANDIN["case_source"],
+                                "--checker", STANDIN["checker"], "--no-report"],
+                       cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert r.returncode == 1, r.stdout + r.stderr
+    assert "FAIL: the unmutated hull" in r.stdout
+    s = json.loads((out / "summary.json").read_text())
+    assert s["unmutated"]["findings"] > 0 and not s["unmutated"]["clean"]
+    assert json.loads((out / "mutants.json").read_text())["harmless"]["detected"] is False
+
+
+# --- the real hull's mutants -------------------------------------------------------------------
+
+def _hull_mutants() -> dict:
+    try:
+        from qhlab.hull_impl import MUTANTS
+    except ImportError:
+        return {}
+    return dict(MUTANTS)
+
+
+HULL_MUTANTS = _hull_mutants()
+needs_hull_mutants = pytest.mark.skipif(
+    not HULL_MUTANTS, reason="qhlab.hull_impl.MUTANTS is not importable (or empty) yet: the hull "
+    "with planted bugs has not landed")
+
+
+def _find(*words):
+    for name, doc in HULL_MUTANTS.items():
+        text = f"{name} {doc}".lower()
+        if any(w in text for w in words):
+            return name
+    pytest.skip(f"no hull mutant whose name/doc mentions {words}")
+
+
+@needs_hull_mutants
+def test_hull_crash_mutant_is_a_crash_finding(tmp_path):
+    name = _find("segfault", "out of bounds", "out-of-bounds", "crash")
+    res = run_mutants(MutantsConfig(out=tmp_path / "m", seconds_per_mutant=30, mutants=[name],
+                                    timeout=5, shrink_seconds=5, report=False))
+    o = res.outcomes[name]
+    assert o.detected and o.oracle == "crash", o
+    assert res.unmutated_findings == 0, res.summary["unmutated"]
+
+
+@needs_hull_mutants
+def test_hull_hang_mutant_is_a_hang_finding(tmp_path):
+    name = _find("forever", "infinite", "hang", "loop")
+    res = run_mutants(MutantsConfig(out=tmp_path / "m", seconds_per_mutant=30, mutants=[name],
+                                    timeout=2, shrink=False, report=False))
+    o = res.outcomes[name]
+    assert o.detected and o.oracle == "hang", o
+    assert res.unmutated_findings == 0, res.summary["unmutated"]
