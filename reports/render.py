@@ -276,13 +276,23 @@ def _comparison(cells: list[Cell], what: str) -> dict:
             "fmt_rate": fmt_rate, "fmt_seconds": fmt_seconds}
 
 
-def _mutants(data: dict) -> list[dict]:
+def _case_label(case, run_dir: Path | None) -> str:
+    """A corpus path relative to the run folder when inside it (short, and valid after a copy)."""
+    if isinstance(case, str) and run_dir is not None:
+        try:
+            return str(Path(case).resolve().relative_to(Path(run_dir).resolve()))
+        except ValueError:
+            return case
+    return fmt_num(case)
+
+
+def _mutants(data: dict, run_dir: Path | None = None) -> list[dict]:
     out = []
     for name, m in sorted(data.items()):
         m = m if isinstance(m, dict) else {}
         out.append({"mutant": name, "detected": bool(m.get("detected")),
                     "seconds": fmt_seconds(m.get("seconds_to_detect")) if m.get("detected") else "–",
-                    "oracle": m.get("oracle") or "–", "case": fmt_num(m.get("case"))})
+                    "oracle": m.get("oracle") or "–", "case": _case_label(m.get("case"), run_dir)})
     return out
 
 
@@ -358,7 +368,7 @@ def build_context(run_dir: str | Path, *, history: str | Path | None = None,
     if mutants is not None:
         if not isinstance(mutants, dict):
             raise ValueError(f"{run_dir / 'mutants.json'}: expected {{mutant: {{...}}}}")
-        ctx["mutants"] = _mutants(mutants)
+        ctx["mutants"] = _mutants(mutants, run_dir)
     return ctx
 
 

@@ -206,3 +206,15 @@ def test_hull_hang_mutant_is_a_hang_finding(tmp_path):
     o = res.outcomes[name]
     assert o.detected and o.oracle == "hang", o
     assert res.unmutated_findings == 0, res.summary["unmutated"]
+
+
+def test_report_shows_the_case_relative_to_the_run_folder(tmp_path):
+    from qhlab.reports import write_report
+
+    out = tmp_path / "m"
+    out.mkdir()
+    (out / "mutants.json").write_text(json.dumps({"x": {
+        "detected": True, "seconds_to_detect": 1.5, "oracle": "convexity",
+        "case": str(out / "corpus" / "sig" / "abc.json")}}))
+    html = write_report(out, history=False).read_text()
+    assert "corpus/sig/abc.json" in html and str(tmp_path) not in html.split("mutants-table")[1]
