@@ -162,6 +162,8 @@ def mutants(
     case_source: str = typer.Option("qhlab.generators.cases:draw_case",
                                     help="MODULE:FUNCTION(seed, index, families) -> case."),
     checker: str = typer.Option("qhlab.oracles:check", help="MODULE:FUNCTION judging a hull."),
+    self_check: bool = typer.Option(True, help="With the default checker, a hull status "
+                                    "'failed' (its own self-check tripped) is a self_check finding."),
     fail_undetected: bool = typer.Option(False, help="Also exit 1 when a mutant goes undetected."),
     report: bool = typer.Option(True, help="Write OUT/report.html at the end."),
 ) -> None:
@@ -176,7 +178,7 @@ def mutants(
                         precision=precision, tolerance=tolerance,
                         generators=list(generator) or None, timeout=timeout, shrink=shrink,
                         shrink_seconds=shrink_seconds, case_source=case_source, checker=checker,
-                        report=report, sys_path=[os.getcwd()])
+                        self_check=self_check, report=report, sys_path=[os.getcwd()])
 
     def line(o) -> None:
         if o.detected:

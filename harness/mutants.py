@@ -14,6 +14,13 @@ unmutated finding (``summary.json["unmutated"]``), and ``qhlab mutants`` exits n
 Crash and hang mutants are caught like any other hull's crash/hang: through the isolated
 workers (``pool.py``), as ``crash``/``hang`` findings.
 
+A hull's status ``"failed"`` (its own self-check tripped; no hull returned) gives no oracle
+finding in ``qhlab.oracles.check``. Here, by default (``self_check=True``), the campaigns judge
+with ``check_self_check``, which adds one ``self_check`` finding for it: a planted bug that makes
+the hull give up where the unmutated hull answers is a visible break (no collision shape), and
+the table says which mutants only the hull's own check caught. The same rule applies to the
+unmutated hull: its ``failed`` on a generated case is an unmutated finding.
+
 Run folder ``OUT``:
 - ``OUT/runs/<mutant>/`` one full campaign folder per mutant (``results.sqlite``, ``corpus/``, ...);
 - ``OUT/corpus/<signature>/`` the detecting case of every detected mutant (its original and, when
@@ -42,8 +49,23 @@ from qhlab.harness.campaign import DEFAULT_CASE_SOURCE, CampaignConfig, run_camp
 from qhlab.harness.cells import Cell, signature
 from qhlab.harness.worker import DEFAULT_CHECKER
 
-#: Harness oracles first: a crash or hang is the most telling name for what a mutant did.
+#: Harness oracles first: a crash or hang is the most telling name for what a mutant did;
+#: ``self_check`` last (any oracle finding on the same case says more).
 _ORACLE_PRIORITY = ("crash", "hang", "error")
+SELF_CHECK_CHECKER = "qhlab.harness.mutants:check_self_check"
+
+
+def check_self_check(points, faces=None, *, status=None, hull=None, **kw) -> list:
+    """``qhlab.oracles.check`` plus one ``self_check`` finding when the hull's status is
+    ``"failed"`` (``check`` judges nothing then). Same arguments and return as ``check``."""
+    from qhlab.oracles import check
+
+    found = list(check(points, faces, status=status, hull=hull, **kw))
+    if (status or getattr(hull, "status", None)) == "failed":
+        found.append({"oracle": "self_check", "severity": "error", "measure": None,
+                      "elements": [],
+                      "message": f"hull status failed: {getattr(hull, 'message', '') or '?'}"})
+    return found
 
 
 def available_mutants(impl: str = "qhlab") -> dict[str, str]:
@@ -89,8 +111,16 @@ class MutantsConfig:
     shrink_seconds: float = 10.0       # per detecting case
     case_source: str = DEFAULT_CASE_SOURCE
     checker: str = DEFAULT_CHECKER
+    self_check: bool = True            # with the default checker: status "failed" is a finding
     report: bool = True
     sys_path: list[str] = field(default_factory=list)
+
+    @property
+    def judge(self) -> str:
+        """The checker the campaigns use."""
+        if self.self_check and self.checker == DEFAULT_CHECKER:
+            return SELF_CHECK_CHECKER
+        return self.checker
 
     def cells(self, mutant: str) -> tuple[Cell, Cell]:
         """(mutated, unmutated) cells for ``mutant``."""
@@ -103,7 +133,7 @@ class MutantsConfig:
         return {"seed": self.seed, "seconds_per_mutant": self.seconds_per_mutant,
                 "impl": self.impl, "strategy": self.strategy, "precision": self.precision,
                 "tolerance": self.tolerance, "generators": self.generators,
-                "case_source": self.case_source, "checker": self.checker}
+                "case_source": self.case_source, "checker": self.judge}
 
     def validate(self) -> dict[str, str]:
         """ValueError for a bad setting; returns ``{mutant: doc}`` of the mutants to run."""
@@ -170,7 +200,7 @@ def _primary(findings: list[dict]) -> dict:
         for f in findings:
             if f["oracle"] == name:
                 return f
-    return findings[0]
+    return next((f for f in findings if f["oracle"] != "self_check"), findings[0])
 
 
 class _Detector:
@@ -206,7 +236,7 @@ def _passes(points: np.ndarray, cell: Cell, cfg: MutantsConfig) -> bool:
     """True when ``cell`` has no finding on ``points`` (one isolated run)."""
     from qhlab.harness.replay import replay_points
 
-    return not replay_points(points, cell, timeout=cfg.timeout, checker=cfg.checker)["findings"]
+    return not replay_points(points, cell, timeout=cfg.timeout, checker=cfg.judge)["findings"]
 
 
 def _keep_case(cfg: MutantsConfig, run_dir: Path, mutated: Cell, base: Cell, hit: dict,
@@ -242,8 +272,8 @@ def _keep_case(cfg: MutantsConfig, run_dir: Path, mutated: Cell, base: Cell, hit
                 "options": dict(mutated.options), "campaign_seed": cfg.seed,
                 "case_index": hit["case_index"], "n": case["n"], "oracle": oracle,
                 "role": "original"}
-        if cfg.checker != DEFAULT_CHECKER:
-            meta["checker"] = cfg.checker
+        if cfg.judge != DEFAULT_CHECKER:
+            meta["checker"] = cfg.judge
     meta["findings"] = [f for f in hit["findings"] if f["oracle"] == oracle]
     cited = corpus.write_entry(dest, points, meta)
     n_cited = len(points)
@@ -280,7 +310,7 @@ def run_one(cfg: MutantsConfig, mutant: str, doc: str) -> tuple[MutantOutcome, d
         out=run_dir, seed=cfg.seed, seconds=cfg.seconds_per_mutant, jobs=cfg.jobs,
         cells=[mutated, base], generators=cfg.generators, timeout=cfg.timeout,
         shrink=cfg.shrink, shrink_seconds=cfg.shrink_seconds, case_source=cfg.case_source,
-        checker=cfg.checker, kind="mutants", report=False, sys_path=list(cfg.sys_path),
+        checker=cfg.judge, kind="mutants", report=False, sys_path=list(cfg.sys_path),
         stop_when=det))
     n_base, base_sigs = _unmutated(run_dir, base)
     hit = det.hit
@@ -366,18 +396,21 @@ def run_mutants(cfg: MutantsConfig, on_outcome: Callable[[MutantOutcome], None] 
     previous = _load_previous(cfg)
     outcomes: dict[str, MutantOutcome] = {}
     interrupted = False
-    for m, doc in todo.items():
-        if m in previous and isinstance(previous[m], dict) and "cases_run" in previous[m]:
-            outcomes[m] = _outcome_from(previous[m])
-        else:
-            outcome, summary = run_one(cfg, m, doc)
-            if summary.get("interrupted"):
-                interrupted = True
-                break
-            outcomes[m] = outcome
-        if on_outcome:
-            on_outcome(outcomes[m])
-        atomic.write_json(out / "mutants.json", {k: o.record() for k, o in outcomes.items()})
+    try:
+        for m, doc in todo.items():
+            if m in previous and isinstance(previous[m], dict) and "cases_run" in previous[m]:
+                outcomes[m] = _outcome_from(previous[m])
+            else:
+                outcome, summary = run_one(cfg, m, doc)
+                if summary.get("interrupted"):
+                    interrupted = True
+                    break
+                outcomes[m] = outcome
+            if on_outcome:
+                on_outcome(outcomes[m])
+            atomic.write_json(out / "mutants.json", {k: o.record() for k, o in outcomes.items()})
+    except KeyboardInterrupt:  # between two campaigns: keep what is measured
+        interrupted = True
     atomic.write_json(out / "mutants.json", {k: o.record() for k, o in outcomes.items()})
     summary = _summary(cfg, outcomes, interrupted)
     atomic.write_json(out / "summary.json", summary)

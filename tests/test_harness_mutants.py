@@ -218,3 +218,25 @@ def test_report_shows_the_case_relative_to_the_run_folder(tmp_path):
         "case": str(out / "corpus" / "sig" / "abc.json")}}))
     html = write_report(out, history=False).read_text()
     assert "corpus/sig/abc.json" in html and str(tmp_path) not in html.split("mutants-table")[1]
+
+
+def test_self_check_checker_turns_a_failed_status_into_a_finding():
+    from types import SimpleNamespace
+
+    from qhlab.harness.mutants import check_self_check
+    from qhlab.oracles import check
+
+    pts = np.random.default_rng(0).uniform(-1, 1, (20, 3))
+    hull = SimpleNamespace(status="failed", message="final check: edge 3 is concave", faces=[],
+                           mesh=None, dimension=-1)
+    assert check(pts, [], epsilon=None, hull=hull, status="failed") == []
+    found = check_self_check(pts, [], epsilon=None, hull=hull, status="failed", dimension=-1)
+    assert [f["oracle"] for f in found] == ["self_check"]
+    assert "edge 3 is concave" in found[0]["message"]
+    from qhlab.harness.adapters import get_adapter
+
+    ok = get_adapter("qhull").build(pts).faces
+    assert check_self_check(pts, ok, epsilon=None, convexity="weak", status="ok") == []
+    cfg = MutantsConfig(out=Path("x"))
+    assert cfg.judge == "qhlab.harness.mutants:check_self_check"
+    assert MutantsConfig(out=Path("x"), self_check=False).judge == "qhlab.oracles:check"
