@@ -6,8 +6,10 @@ lists the names, each with a doc line; a ``user:MODULE:FUNCTION`` hull may list 
 mutated hull and the unmutated one (same impl, strategy, precision). Case ``i`` of seed ``K`` is
 the same in every mutant's campaign, so all mutants are judged on one case sequence.
 
-Detection rule: the campaign stops drawing at the first case on which the mutated cell has a
-finding and the unmutated cell has none; ``seconds_to_detect`` is the wall time from the start of
+Detection rule: the campaign stops drawing at the first case on which the mutated cell has an
+error finding and the unmutated cell has none (severity ``warning`` is a quality note a correct
+hull may have, ``qhlab.oracles.findings``: it neither detects nor counts against the unmutated
+hull); ``seconds_to_detect`` is the wall time from the start of
 that campaign (workers' start-up included) to the moment both results of that case were in.
 A case on which the unmutated hull fails does not count as a detection; it is recorded as an
 unmutated finding (``summary.json["unmutated"]``), and ``qhlab mutants`` exits non-zero.
@@ -195,6 +197,11 @@ class MutantsResult:
         return [m for m, o in self.outcomes.items() if not o.detected]
 
 
+def errors(findings: list[dict]) -> list[dict]:
+    """The findings that are failures (severity ``error``; harness findings always are)."""
+    return [f for f in findings if f.get("severity", "error") == "error"]
+
+
 def _primary(findings: list[dict]) -> dict:
     for name in _ORACLE_PRIORITY:
         for f in findings:
@@ -213,10 +220,10 @@ class _Detector:
 
     def __call__(self, index: int, results: dict) -> bool:
         m, b = results.get(self.mkey), results.get(self.bkey)
-        if m is None or b is None or not m["findings"] or b["findings"]:
+        if m is None or b is None or not errors(m["findings"]) or errors(b["findings"]):
             return False
         self.hit = {"case_index": index, "seconds": time.monotonic() - self.t0,
-                    "findings": m["findings"]}
+                    "findings": errors(m["findings"])}
         return True
 
 
@@ -236,7 +243,8 @@ def _passes(points: np.ndarray, cell: Cell, cfg: MutantsConfig) -> bool:
     """True when ``cell`` has no finding on ``points`` (one isolated run)."""
     from qhlab.harness.replay import replay_points
 
-    return not replay_points(points, cell, timeout=cfg.timeout, checker=cfg.judge)["findings"]
+    return not errors(replay_points(points, cell, timeout=cfg.timeout,
+                                    checker=cfg.judge)["findings"])
 
 
 def _keep_case(cfg: MutantsConfig, run_dir: Path, mutated: Cell, base: Cell, hit: dict,
@@ -294,7 +302,8 @@ def _unmutated(run_dir: Path, base: Cell) -> tuple[int, list[str]]:
         return 0, []
     with sqlite3.connect(db) as con:
         rows = con.execute("SELECT signature FROM findings WHERE impl=? AND strategy=? AND "
-                           "precision=?", (base.label, base.strategy, base.precision)).fetchall()
+                           "precision=? AND severity='error'",
+                           (base.label, base.strategy, base.precision)).fetchall()
     return len(rows), sorted({r[0] for r in rows})
 
 

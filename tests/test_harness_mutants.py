@@ -240,3 +240,16 @@ def test_self_check_checker_turns_a_failed_status_into_a_finding():
     cfg = MutantsConfig(out=Path("x"))
     assert cfg.judge == "qhlab.harness.mutants:check_self_check"
     assert MutantsConfig(out=Path("x"), self_check=False).judge == "qhlab.oracles:check"
+
+
+def test_detector_counts_error_findings_only():
+    from qhlab.harness.mutants import _Detector
+
+    mut, base = fixture_cfg(Path("x"), None).cells("drop_far")
+    warn = {"oracle": "planarity", "severity": "warning", "message": "", "measure": 1.0}
+    err = {"oracle": "convexity", "severity": "error", "message": "", "measure": 1.0}
+    d = _Detector(mut, base)
+    assert not d(0, {mut.key: {"findings": [warn]}, base.key: {"findings": []}})
+    assert not d(1, {mut.key: {"findings": [err]}, base.key: {"findings": [err]}})
+    assert d(2, {mut.key: {"findings": [warn, err]}, base.key: {"findings": [warn]}})
+    assert d.hit["case_index"] == 2 and d.hit["findings"] == [err]
