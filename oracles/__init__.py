@@ -4,7 +4,8 @@
 indices and returns a list of ``Finding``; empty means every oracle passed. One module per oracle
 family states its invariant and tolerance: integrity.py (integrity, polygon), topology.py (euler,
 vertex_degree), convexity.py, planarity.py, orientation.py, containment.py (containment,
-lost_vertex, interior_vertex), degenerate.py (degenerate_status). reference.py holds the exact
+lost_vertex, interior_vertex), degenerate.py (degenerate_status), epsilon.py (epsilon: the
+reported plane thickness matches the hull's own strategy, when the hull names one). reference.py holds the exact
 CGAL hull; quality.py the quality measures used by ``qhlab compare``.
 """
 from __future__ import annotations
@@ -16,6 +17,7 @@ import numpy as np
 from .containment import check_containment, check_interior_vertex, check_lost_vertex
 from .convexity import check_convexity
 from .degenerate import STATUSES, check_degenerate_status
+from .epsilon import check_epsilon
 from .findings import ORACLES, SEVERITIES, Finding
 from .geometry import face_planes
 from .inputs import as_epsilon, as_points, as_polygons
@@ -55,7 +57,8 @@ def check(points, faces=None, *, epsilon, hull=None, convexity: str = "strict", 
     sequences or (F, m) array), CCW seen from outside; defaults to ``hull.faces``.
     epsilon: the plane thickness the hull claims (input units); None = talk formula at float64;
     values below 3·S·DBL_EPSILON are raised to it (float64 judging resolution; ``exact`` → 0).
-    hull: our ``Hull``; adds the half-edge checks of ``hull.mesh`` and supplies status/dimension.
+    hull: our ``Hull``; adds the half-edge checks of ``hull.mesh``, supplies status/dimension, and
+    (when it has ``strategy``/``precision``) the ``epsilon`` oracle on the ε reported.
     convexity: "strict" (concave and coplanar-unmerged edges) or "weak" (concave only; for
     triangulating libraries). k: slack factor for containment, lost/interior vertex, planarity
     errors and degenerate_status (default 2). status: "ok" | "degenerate" | "failed" (default
@@ -125,6 +128,9 @@ def check(points, faces=None, *, epsilon, hull=None, convexity: str = "strict", 
         out += check_interior_vertex(p, polys, eps, k, exact)
     if "degenerate_status" in wanted:
         out += check_degenerate_status(p, status, dimension, eps, k, exact)
+    if "epsilon" in wanted and hull is not None:
+        out += check_epsilon(p, eps_given, getattr(hull, "strategy", None),
+                             getattr(hull, "precision", None))
     if not valid.all():
         # indices of findings on faces refer to the valid subset; map them back to `faces`
         back = np.flatnonzero(valid)

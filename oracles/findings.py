@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 
 ORACLES = (
     "integrity", "polygon", "euler", "vertex_degree", "convexity", "planarity", "orientation",
-    "containment", "lost_vertex", "interior_vertex", "degenerate_status",
+    "containment", "lost_vertex", "interior_vertex", "degenerate_status", "epsilon",
 )
 SEVERITIES = ("error", "warning")
 

@@ -227,6 +227,10 @@ def test_every_oracle_is_exercised_by_some_broken_kind():
     seen |= fired(check(p, vertex_on_edge(faces, a, b, 9), epsilon=None))
     seen |= fired(check(p, pulled_vertex(qhull_triangles(p[:9]), 7, 8), epsilon=None))
     seen |= fired(check(p, [], epsilon=None, status="degenerate", dimension=2))
+    from types import SimpleNamespace
+
+    claims_wrong_eps = SimpleNamespace(status="ok", strategy="talk", precision="float32", mesh=None)
+    seen |= fired(check(p, faces, epsilon=1.0, hull=claims_wrong_eps))
     assert seen == set(ORACLES)
 
 
