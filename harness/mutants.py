@@ -175,7 +175,7 @@ class MutantOutcome:
     run: str                           # the campaign folder
     unmutated_findings: int            # findings of the unmutated hull in this campaign
     unmutated_signatures: list[str]
-    seconds: float                     # the campaign's whole wall time (shrinking included)
+    seconds: float                     # the campaign's wall time (the shrinking after it excluded)
 
     def record(self) -> dict:
         return asdict(self)
@@ -227,71 +227,71 @@ class _Detector:
         return True
 
 
-def _entries_for(corpus_dir: Path, sig: str, case_index: int) -> list[tuple[Path, dict]]:
-    out = []
-    for js in sorted((corpus_dir / sig).glob("*.json")):
-        try:
-            meta = json.loads(js.read_text())
-        except ValueError:
-            continue
-        if meta.get("case_index") == case_index:
-            out.append((js, meta))
-    return out
+def _shrink_separating(points: np.ndarray, mutated: Cell, base: Cell, oracle: str,
+                       cfg: MutantsConfig) -> tuple[np.ndarray, int]:
+    """Shrink ``points`` while the mutated hull still has an error ``oracle`` finding **and** the
+    unmutated hull none (each trial runs both, in isolated workers, so crash/hang cases shrink
+    too); bounded by ``cfg.shrink_seconds``. Returns (smallest such points, trials)."""
+    from qhlab.harness.pool import WorkerPool
+    from qhlab.harness.shrink import ShrinkJob
 
-
-def _passes(points: np.ndarray, cell: Cell, cfg: MutantsConfig) -> bool:
-    """True when ``cell`` has no finding on ``points`` (one isolated run)."""
-    from qhlab.harness.replay import replay_points
-
-    return not errors(replay_points(points, cell, timeout=cfg.timeout,
-                                    checker=cfg.judge)["findings"])
+    job = ShrinkJob(points, time.monotonic() + cfg.shrink_seconds)
+    with WorkerPool(min(2, int(cfg.jobs)), cfg.timeout, list(cfg.sys_path)) as pool:
+        while not job.done:
+            todo = [("m", mutated), ("b", base)]
+            got: dict[str, dict] = {}
+            while len(got) < 2:
+                while todo and pool.idle:
+                    key, cell = todo.pop(0)
+                    pool.submit(key, {"points": job.candidate, "cell": cell.to_dict(),
+                                      "checker": cfg.judge})
+                for key, result in pool.poll(0.2):
+                    got[key] = result
+            fires = any(f["oracle"] == oracle for f in errors(got["m"]["findings"]))
+            job.feed(fires and not errors(got["b"]["findings"]))
+    return job.best, job.trials
 
 
 def _keep_case(cfg: MutantsConfig, run_dir: Path, mutated: Cell, base: Cell, hit: dict,
-               oracle: str) -> tuple[Path | None, int | None]:
-    """Copy the detecting case into ``OUT/corpus``; return (entry to cite, its point count).
+               oracle: str) -> tuple[Path | None, int | None, str | None]:
+    """Store the detecting case in ``OUT/corpus`` (the original, and its minimized form when
+    shrinking removed anything); return (entry to cite, its point count, generator).
 
-    The campaign stored the case (and shrank it) only if its signature was new there; otherwise
-    it is rebuilt from the campaign's ``findings/`` file. The minimized case is cited only when it
-    still tells the two hulls apart (shrinking kept the mutant failing, not the base passing).
+    The points come from the campaign's ``findings/`` file (always written for a task with
+    findings); the minimized case is, by construction, still failing on the mutant with the same
+    oracle and passing on the unmutated hull.
     """
     from qhlab.harness.campaign import _cell_tag
 
     stem = f"{hit['case_index']:07d}-{_cell_tag(mutated)}"
     fjs = run_dir / "findings" / f"{stem}.json"
     if not fjs.exists():
-        return None, None
+        return None, None, None
     rec = json.loads(fjs.read_text())
-    gen = rec["case"]["generator"]
-    sig = signature(oracle, mutated, gen)
-    entries = _entries_for(run_dir / "corpus", sig, hit["case_index"])
-    originals = [(js, m) for js, m in entries if m.get("role") != "minimized"]
-    minimized = [(js, m) for js, m in entries if m.get("role") == "minimized"]
+    points = np.load(fjs.with_suffix(".npy"), allow_pickle=False)
+    case = rec["case"]
+    gen = case["generator"]
+    meta = {"signature": signature(oracle, mutated, gen), "generator": gen,
+            "params": case["params"], "seed": case["case_seed"], "transforms": case["transforms"],
+            "strategy": mutated.strategy, "precision": mutated.precision, "impl": mutated.impl,
+            "tolerance": mutated.tolerance, "options": dict(mutated.options),
+            "campaign_seed": cfg.seed, "case_index": hit["case_index"], "n": case["n"],
+            "oracle": oracle, "role": "original",
+            "findings": [f for f in hit["findings"] if f["oracle"] == oracle]}
+    if cfg.judge != DEFAULT_CHECKER:
+        meta["checker"] = cfg.judge
     dest = Path(cfg.out) / "corpus"
-    if originals:
-        points, meta = corpus.load_entry(originals[0][0])
-    else:
-        points = np.load(fjs.with_suffix(".npy"), allow_pickle=False)
-        case = rec["case"]
-        meta = {"signature": sig, "generator": gen, "params": case["params"],
-                "seed": case["case_seed"], "transforms": case["transforms"],
-                "strategy": mutated.strategy, "precision": mutated.precision,
-                "impl": mutated.impl, "tolerance": mutated.tolerance,
-                "options": dict(mutated.options), "campaign_seed": cfg.seed,
-                "case_index": hit["case_index"], "n": case["n"], "oracle": oracle,
-                "role": "original"}
-        if cfg.judge != DEFAULT_CHECKER:
-            meta["checker"] = cfg.judge
-    meta["findings"] = [f for f in hit["findings"] if f["oracle"] == oracle]
     cited = corpus.write_entry(dest, points, meta)
     n_cited = len(points)
-    for js, _ in minimized:
-        mp, mm = corpus.load_entry(js)
-        if _passes(mp, base, cfg) and not _passes(mp, mutated, cfg):
-            cited = corpus.write_entry(dest, mp, mm)
-            n_cited = len(mp)
-            break
-    return cited, n_cited
+    if cfg.shrink and len(points) > 1:
+        best, trials = _shrink_separating(points, mutated, base, oracle, cfg)
+        if len(best) < len(points) or not np.array_equal(best, points):
+            cited = corpus.write_entry(dest, best, {
+                **meta, "role": "minimized", "minimized_from": corpus.points_sha1(points),
+                "shrink": {"trials": trials, "original_points": int(len(points)),
+                           "points": int(len(best))}})
+            n_cited = len(best)
+    return cited, n_cited, gen
 
 
 def _unmutated(run_dir: Path, base: Cell) -> tuple[int, list[str]]:
@@ -315,10 +315,12 @@ def run_one(cfg: MutantsConfig, mutant: str, doc: str) -> tuple[MutantOutcome, d
     if run_dir.exists():  # an interrupted earlier attempt: a detection needs the whole sequence
         shutil.rmtree(run_dir)
     det = _Detector(mutated, base)
+    # No shrinking inside the campaign: it would take the workers first and delay detection;
+    # the detecting case is shrunk afterwards (``_keep_case``), the time to detect excludes it.
     res = run_campaign(CampaignConfig(
         out=run_dir, seed=cfg.seed, seconds=cfg.seconds_per_mutant, jobs=cfg.jobs,
         cells=[mutated, base], generators=cfg.generators, timeout=cfg.timeout,
-        shrink=cfg.shrink, shrink_seconds=cfg.shrink_seconds, case_source=cfg.case_source,
+        shrink=False, case_source=cfg.case_source,
         checker=cfg.judge, kind="mutants", report=False, sys_path=list(cfg.sys_path),
         stop_when=det))
     n_base, base_sigs = _unmutated(run_dir, base)
@@ -330,9 +332,7 @@ def run_one(cfg: MutantsConfig, mutant: str, doc: str) -> tuple[MutantOutcome, d
         first = _primary(hit["findings"])
         oracle, message = first["oracle"], first["message"]
         oracles = sorted({f["oracle"] for f in hit["findings"]})
-        case, n_pts = _keep_case(cfg, run_dir, mutated, base, hit, oracle)
-        gen = next((json.loads(p.read_text())["case"]["generator"]
-                    for p in sorted(run_dir.glob(f"findings/{hit['case_index']:07d}-*.json"))), None)
+        case, n_pts, gen = _keep_case(cfg, run_dir, mutated, base, hit, oracle)
     outcome = MutantOutcome(
         mutant=mutant, doc=doc, detected=hit is not None,
         seconds_to_detect=round(hit["seconds"], 3) if hit else None, oracle=oracle,
