@@ -9,8 +9,8 @@ the same in every mutant's campaign, so all mutants are judged on one case seque
 Detection rule: the campaign stops drawing at the first case on which the mutated cell has an
 error finding and the unmutated cell has none (severity ``warning`` is a quality note a correct
 hull may have, ``qhlab.oracles.findings``: it neither detects nor counts against the unmutated
-hull); ``seconds_to_detect`` is the wall time from the start of
-that campaign (workers' start-up included) to the moment both results of that case were in.
+hull). ``seconds_to_detect`` counts from the campaign's start (its ``runs`` row; workers'
+start-up included) to the moment both results of the detecting case were in.
 A case on which the unmutated hull fails does not count as a detection; it is recorded as an
 unmutated finding (``summary.json["unmutated"]``), and ``qhlab mutants`` exits non-zero.
 Crash and hang mutants are caught like any other hull's crash/hang: through the isolated
@@ -215,15 +215,13 @@ class _Detector:
 
     def __init__(self, mutated: Cell, base: Cell) -> None:
         self.mkey, self.bkey = mutated.key, base.key
-        self.t0 = time.monotonic()
         self.hit: dict | None = None
 
     def __call__(self, index: int, results: dict) -> bool:
         m, b = results.get(self.mkey), results.get(self.bkey)
         if m is None or b is None or not errors(m["findings"]) or errors(b["findings"]):
             return False
-        self.hit = {"case_index": index, "seconds": time.monotonic() - self.t0,
-                    "findings": errors(m["findings"])}
+        self.hit = {"case_index": index, "at": time.time(), "findings": errors(m["findings"])}
         return True
 
 
@@ -294,6 +292,13 @@ def _keep_case(cfg: MutantsConfig, run_dir: Path, mutated: Cell, base: Cell, hit
     return cited, n_cited, gen
 
 
+def _started(run_dir: Path, run_id: str) -> float:
+    import sqlite3
+
+    with sqlite3.connect(run_dir / "results.sqlite") as con:
+        return float(con.execute("SELECT started FROM runs WHERE run_id=?", (run_id,)).fetchone()[0])
+
+
 def _unmutated(run_dir: Path, base: Cell) -> tuple[int, list[str]]:
     import sqlite3
 
@@ -325,6 +330,8 @@ def run_one(cfg: MutantsConfig, mutant: str, doc: str) -> tuple[MutantOutcome, d
         stop_when=det))
     n_base, base_sigs = _unmutated(run_dir, base)
     hit = det.hit
+    if hit:  # from the campaign's own start (the runs row), so set-up in this process is not in it
+        hit["seconds"] = max(0.0, hit["at"] - _started(run_dir, res.run_id))
     case = n_pts = None
     oracle = message = gen = None
     oracles: list[str] = []
