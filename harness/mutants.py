@@ -388,6 +388,7 @@ def _summary(cfg: MutantsConfig, outcomes: dict[str, MutantOutcome], interrupted
             "mutants": len(outcomes), "detected": sum(o.detected for o in outcomes.values()),
             "undetected": sorted(m for m, o in outcomes.items() if not o.detected),
             "unmutated": {"findings": base_n, "signatures": base_sigs,
+                          "by_oracle": _count_oracles(base_sigs, outcomes),
                           "clean": base_n == 0},
             "by_oracle": by_oracle,
             "by_mutant": {m: {"detected": o.detected, "seconds_to_detect": o.seconds_to_detect,
@@ -395,6 +396,24 @@ def _summary(cfg: MutantsConfig, outcomes: dict[str, MutantOutcome], interrupted
                           for m, o in outcomes.items()},
             "cases_per_second": cases / seconds if seconds else 0.0,
             "interrupted": interrupted}
+
+
+def _count_oracles(sigs: list[str], outcomes: dict[str, MutantOutcome]) -> dict[str, int]:
+    """Unmutated findings per oracle over every mutant's campaign (from their results.sqlite)."""
+    import sqlite3
+
+    out: dict[str, int] = {}
+    for o in outcomes.values():
+        db = Path(o.run) / "results.sqlite"
+        if not o.unmutated_findings or not db.exists():
+            continue
+        with sqlite3.connect(db) as con:
+            q = ",".join("?" * len(o.unmutated_signatures))
+            for oracle, n in con.execute(f"SELECT oracle, COUNT(*) FROM findings WHERE severity="
+                                         f"'error' AND signature IN ({q}) GROUP BY oracle",
+                                         o.unmutated_signatures):
+                out[oracle] = out.get(oracle, 0) + n
+    return out
 
 
 def _outcome_from(rec: dict) -> MutantOutcome:

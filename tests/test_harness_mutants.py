@@ -88,7 +88,7 @@ def test_mutants_json_contract_detection_and_clean_unmutated_hull(tmp_path):
     assert h["cases_run"] > d["cases_run"]  # ran its whole budget
     s = json.loads((out / "summary.json").read_text())
     assert {"cases", "findings", "signatures", "seconds", "impl", "seed"} <= set(s)
-    assert s["unmutated"] == {"findings": 0, "signatures": [], "clean": True}
+    assert s["unmutated"] == {"findings": 0, "signatures": [], "by_oracle": {}, "clean": True}
     assert s["detected"] == 1 and s["undetected"] == ["harmless"]
     assert res.unmutated_findings == 0
     # the unmutated hull ran exactly the cases the mutated one did, in the same campaign
@@ -161,6 +161,7 @@ def test_cli_exits_nonzero_when_the_unmutated_hull_fails(tmp_path):
     assert "FAIL: the unmutated hull" in r.stdout
     s = json.loads((out / "summary.json").read_text())
     assert s["unmutated"]["findings"] > 0 and not s["unmutated"]["clean"]
+    assert s["unmutated"]["by_oracle"] == {"containment": s["unmutated"]["findings"]}
     assert json.loads((out / "mutants.json").read_text())["harmless"]["detected"] is False
 
 
