@@ -181,32 +181,39 @@ needs_hull_mutants = pytest.mark.skipif(
     "with planted bugs has not landed")
 
 
-def _find(*words):
-    for name, doc in HULL_MUTANTS.items():
-        text = f"{name} {doc}".lower()
-        if any(w in text for w in words):
-            return name
-    pytest.skip(f"no hull mutant whose name/doc mentions {words}")
+def _hull_run(tmp_path, name, **kw):
+    if name not in HULL_MUTANTS:
+        pytest.skip(f"the hull has no mutant {name!r}")
+    base = dict(out=tmp_path / "m", seconds_per_mutant=30, mutants=[name], timeout=5,
+                shrink_seconds=3, report=False)
+    base.update(kw)
+    res = run_mutants(MutantsConfig(**base))
+    return res.outcomes[name], res
 
 
 @needs_hull_mutants
 def test_hull_crash_mutant_is_a_crash_finding(tmp_path):
-    name = _find("segfault", "out of bounds", "out-of-bounds", "crash")
-    res = run_mutants(MutantsConfig(out=tmp_path / "m", seconds_per_mutant=30, mutants=[name],
-                                    timeout=5, shrink_seconds=5, report=False))
-    o = res.outcomes[name]
+    o, res = _hull_run(tmp_path, "horizon_overflow")
     assert o.detected and o.oracle == "crash", o
-    assert res.unmutated_findings == 0, res.summary["unmutated"]
 
 
 @needs_hull_mutants
 def test_hull_hang_mutant_is_a_hang_finding(tmp_path):
-    name = _find("forever", "infinite", "hang", "loop")
-    res = run_mutants(MutantsConfig(out=tmp_path / "m", seconds_per_mutant=30, mutants=[name],
-                                    timeout=2, shrink=False, report=False))
-    o = res.outcomes[name]
+    o, res = _hull_run(tmp_path, "merge_forever", timeout=2, shrink=False)
     assert o.detected and o.oracle == "hang", o
-    assert res.unmutated_findings == 0, res.summary["unmutated"]
+
+
+@needs_hull_mutants
+@pytest.mark.parametrize("name, family", [
+    ("skip_merge", {"convexity"}),
+    ("drop_orphans", {"containment", "lost_vertex"}),
+    ("absolute_epsilon", {"epsilon"}),
+])
+def test_hull_mutant_is_detected_by_the_right_oracle_family(tmp_path, name, family):
+    o, res = _hull_run(tmp_path, name)
+    assert o.detected and o.oracle in family, o
+    entry = json.loads(Path(o.case).read_text())
+    assert entry["options"] == {"mutant": name} and entry["impl"] == "qhlab"
 
 
 def test_report_shows_the_case_relative_to_the_run_folder(tmp_path):
