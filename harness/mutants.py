@@ -6,13 +6,14 @@ lists the names, each with a doc line; a ``user:MODULE:FUNCTION`` hull may list 
 mutated hull and the unmutated one (same impl, strategy, precision). Case ``i`` of seed ``K`` is
 the same in every mutant's campaign, so all mutants are judged on one case sequence.
 
-Detection rule: the campaign stops drawing at the first case on which the mutated cell has an
-error finding and the unmutated cell has none (severity ``warning`` is a quality note a correct
-hull may have, ``qhlab.oracles.findings``: it neither detects nor counts against the unmutated
-hull). ``seconds_to_detect`` counts from the campaign's start (its ``runs`` row; workers'
+Detection rule: the campaign stops drawing at the first case on which the mutated cell fails an
+oracle that the unmutated cell passes on the same case (error findings only: severity
+``warning`` is a quality note a correct hull may have, ``qhlab.oracles.findings``). So a mutant
+that hangs where the unmutated hull leaves one point 3ε outside is detected (by ``hang``), but
+one that fails the same oracle as the unmutated hull on that case is not. ``seconds_to_detect`` counts from the campaign's start (its ``runs`` row; workers'
 start-up included) to the moment both results of the detecting case were in.
-A case on which the unmutated hull fails does not count as a detection; it is recorded as an
-unmutated finding (``summary.json["unmutated"]``), and ``qhlab mutants`` exits non-zero.
+Every error finding of the unmutated hull is recorded (``summary.json["unmutated"]``), and
+``qhlab mutants`` exits non-zero when there is any.
 Crash and hang mutants are caught like any other hull's crash/hang: through the isolated
 workers (``pool.py``), as ``crash``/``hang`` findings.
 
@@ -202,6 +203,12 @@ def errors(findings: list[dict]) -> list[dict]:
     return [f for f in findings if f.get("severity", "error") == "error"]
 
 
+def separating(mutated: list[dict], base: list[dict]) -> list[dict]:
+    """The mutated hull's error findings whose oracle the unmutated hull's errors do not name."""
+    seen = {f["oracle"] for f in errors(base)}
+    return [f for f in errors(mutated) if f["oracle"] not in seen]
+
+
 def _primary(findings: list[dict]) -> dict:
     for name in _ORACLE_PRIORITY:
         for f in findings:
@@ -219,16 +226,19 @@ class _Detector:
 
     def __call__(self, index: int, results: dict) -> bool:
         m, b = results.get(self.mkey), results.get(self.bkey)
-        if m is None or b is None or not errors(m["findings"]) or errors(b["findings"]):
+        if m is None or b is None:
             return False
-        self.hit = {"case_index": index, "at": time.time(), "findings": errors(m["findings"])}
+        new = separating(m["findings"], b["findings"])
+        if not new:
+            return False
+        self.hit = {"case_index": index, "at": time.time(), "findings": new}
         return True
 
 
 def _shrink_separating(points: np.ndarray, mutated: Cell, base: Cell, oracle: str,
                        cfg: MutantsConfig) -> tuple[np.ndarray, int]:
-    """Shrink ``points`` while the mutated hull still has an error ``oracle`` finding **and** the
-    unmutated hull none (each trial runs both, in isolated workers, so crash/hang cases shrink
+    """Shrink ``points`` while the mutated hull still fails ``oracle`` **and** the unmutated hull
+    does not (each trial runs both, in isolated workers, so crash/hang cases shrink
     too); bounded by ``cfg.shrink_seconds``. Returns (smallest such points, trials)."""
     from qhlab.harness.pool import WorkerPool
     from qhlab.harness.shrink import ShrinkJob
@@ -245,8 +255,8 @@ def _shrink_separating(points: np.ndarray, mutated: Cell, base: Cell, oracle: st
                                       "checker": cfg.judge})
                 for key, result in pool.poll(0.2):
                     got[key] = result
-            fires = any(f["oracle"] == oracle for f in errors(got["m"]["findings"]))
-            job.feed(fires and not errors(got["b"]["findings"]))
+            new = separating(got["m"]["findings"], got["b"]["findings"])
+            job.feed(any(f["oracle"] == oracle for f in new))
     return job.best, job.trials
 
 

@@ -250,7 +250,7 @@ def test_self_check_checker_turns_a_failed_status_into_a_finding():
     assert MutantsConfig(out=Path("x"), self_check=False).judge == "qhlab.oracles:check"
 
 
-def test_detector_counts_error_findings_only():
+def test_detector_needs_an_error_oracle_the_unmutated_hull_passes():
     from qhlab.harness.mutants import _Detector
 
     mut, base = fixture_cfg(Path("x"), None).cells("drop_far")
@@ -261,3 +261,8 @@ def test_detector_counts_error_findings_only():
     assert not d(1, {mut.key: {"findings": [err]}, base.key: {"findings": [err]}})
     assert d(2, {mut.key: {"findings": [warn, err]}, base.key: {"findings": [warn]}})
     assert d.hit["case_index"] == 2 and d.hit["findings"] == [err]
+    # a new kind of failure counts even where the unmutated hull fails another oracle
+    hang = {"oracle": "hang", "severity": "error", "message": "", "measure": 10.0}
+    d = _Detector(mut, base)
+    assert d(3, {mut.key: {"findings": [hang, err]}, base.key: {"findings": [err]}})
+    assert d.hit["findings"] == [hang]
