@@ -10,9 +10,12 @@ finding and a rerun with the same ``out`` resumes:
 3. each finding whose signature is new gets its original corpus entry (atomic) and a shrink job;
 4. the case row and finding rows are committed to ``results.sqlite`` — from then on the task is
    done and a rerun skips it.
-Shrink trials run in the same workers (a crash case shrinks too) with priority over new cases;
-each shrink job is bounded by ``shrink_seconds``; when it ends the minimized entry is written
-beside the original (``minimized_from``).
+Shrink trials run in the same workers (a crash case shrinks too) with priority over new cases,
+but while cases are still drawn they leave one worker to them (when there are two or more). Each
+shrink job is bounded by ``shrink_seconds`` from its first trial, and all shrinking ends at most
+``shrink_seconds`` after drawing stops (jobs cut short keep their best so far; jobs never started
+are listed in ``summary.json`` ``unfinished_shrinks`` and resume on a rerun). When a job ends, the
+minimized entry is written beside the original (``minimized_from``).
 
 Cases are seed-addressed: case ``i`` of seed ``K`` comes from ``case_source(K, i, generators)``,
 a pure function, so any machine can run any slice of a campaign.
@@ -33,7 +36,7 @@ import numpy as np
 
 from qhlab.harness import atomic, corpus
 from qhlab.harness.cells import HARNESS_ORACLES, Cell, signature
-from qhlab.harness.pool import WorkerPool
+from qhlab.harness.executors import make_pool
 from qhlab.harness.shrink import ShrinkJob
 from qhlab.harness.store import Store
 from qhlab.harness.worker import DEFAULT_CHECKER, load_function
@@ -92,6 +95,8 @@ class CampaignConfig:
     known: list[Path] = field(default_factory=list)  # corpora whose signatures are not new
     report: bool = True
     sys_path: list[str] = field(default_factory=list)
+    executor: str = "local"            # local | dask (see executors.py)
+    scheduler: str | None = None       # dask scheduler address; None: a LocalCluster
     # Called (in the parent) when every cell of case index ``i`` has its result, as
     # ``stop_when(i, {cell.key: worker result})``; True stops drawing new cases (tasks already
     # queued or running finish, shrinking goes on). ``qhlab mutants`` stops at the first case on
@@ -112,6 +117,12 @@ class CampaignConfig:
             raise ValueError(f"--jobs must be >= 1, got {self.jobs}")
         if not self.timeout > 0:
             raise ValueError(f"--timeout must be > 0, got {self.timeout}")
+        from qhlab.harness.executors import EXECUTORS
+
+        if self.executor not in EXECUTORS:
+            raise ValueError(f"--executor {self.executor!r}: expected one of {', '.join(EXECUTORS)}")
+        if self.scheduler and self.executor != "dask":
+            raise ValueError("--scheduler needs --executor dask")
         for c in self.cells:
             check_cell(c)
         for spec in (self.case_source, self.checker):
@@ -141,10 +152,25 @@ class CampaignResult:
 def _case_dict(case: object, index: int) -> dict:
     g = lambda k, d=None: getattr(case, k, d) if not isinstance(case, dict) else case.get(k, d)
     points = np.asarray(g("points"), dtype=np.float64)
+    # ``n`` is the row count (what timings per point need); ``n_requested`` is the generator's
+    # size argument (what ``make_points`` needs), which structured families may not hit exactly.
     return {"case_index": index, "generator": str(g("generator", "unknown")),
-            "n": int(g("n", len(points)) or len(points)), "params": g("params", {}) or {},
+            "n": int(len(points)), "n_requested": int(g("n", len(points)) or len(points)),
+            "params": g("params", {}) or {},
             "transforms": list(g("transforms", []) or []), "case_seed": g("case_seed"),
             "points": points}
+
+
+def reproduces(result: dict, oracle: str) -> bool:
+    """Does a worker result show an error-severity finding of ``oracle``?"""
+    return any(f["oracle"] == oracle and f["severity"] == "error" for f in result["findings"])
+
+
+def _of_oracle(result: dict, oracle: str) -> dict:
+    """The part of a result a corpus entry keeps: that oracle's error findings and the faces."""
+    return {"findings": [f for f in result["findings"]
+                         if f["oracle"] == oracle and f["severity"] == "error"],
+            "faces": result.get("faces")}
 
 
 def _cell_tag(cell: Cell) -> str:
@@ -167,6 +193,7 @@ class _Campaign:
         self.stats = {"cases": 0, "tasks": 0, "findings": 0, "new": [], "shrunk": 0}
         self.interrupted = False
         self.stopped_at: int | None = None     # case index at which ``stop_when`` said stop
+        self.unstarted: list[str] = []
 
     # -- set-up -----------------------------------------------------------------------------
     def _check_identity(self) -> None:
@@ -202,14 +229,15 @@ class _Campaign:
         return {"points": points, "cell": cell.to_dict(), "checker": self.cfg.checker,
                 "quality": self.cfg.quality}
 
-    def _entry_meta(self, sig: str, case: dict, cell: Cell, findings: list[dict]) -> dict:
-        meta = {"signature": sig, "findings": findings, "generator": case["generator"],
+    def _entry_meta(self, sig: str, case: dict, cell: Cell, failing: dict) -> dict:
+        meta = {"signature": sig, "findings": failing["findings"], "faces": failing.get("faces"),
+                "generator": case["generator"],
                 "params": case["params"], "seed": case["case_seed"],
                 "transforms": case["transforms"], "strategy": cell.strategy,
                 "precision": cell.precision, "impl": cell.impl, "tolerance": cell.tolerance,
                 **({"options": dict(cell.options)} if cell.options else {}),
                 "campaign_seed": self.cfg.seed, "case_index": case["case_index"],
-                "n": case["n"], "oracle": sig.split("-", 1)[0], "role": "original"}
+                "n": case["n_requested"], "oracle": sig.split("-", 1)[0], "role": "original"}
         if self.cfg.checker != DEFAULT_CHECKER:
             meta["checker"] = self.cfg.checker
         return meta
@@ -217,7 +245,7 @@ class _Campaign:
     def _start_shrink(self, sig: str, points: np.ndarray, meta: dict) -> None:
         if not self.cfg.shrink or sig in self.shrinks or len(points) == 0:
             return
-        job = ShrinkJob(points, time.monotonic() + self.cfg.shrink_seconds)
+        job = ShrinkJob(points, float("inf"))  # bounded from its first trial (see run)
         if job.done:
             return
         self.shrinks[sig] = {"job": job, "meta": meta, "outstanding": False,
@@ -227,7 +255,9 @@ class _Campaign:
         s = self.shrinks.pop(sig)
         job, meta = s["job"], s["meta"]
         if len(job.best) < len(job.original) or not np.array_equal(job.best, job.original):
+            best = s.get("best") or {}
             m = {**meta, "role": "minimized", "minimized_from": corpus.points_sha1(job.original),
+                 "findings": best.get("findings", meta["findings"]), "faces": best.get("faces"),
                  "shrink": {"trials": job.trials, "original_points": int(len(job.original)),
                             "points": int(len(job.best))}}
             corpus.write_entry(self.corpus_dir, job.best, m)
@@ -250,14 +280,14 @@ class _Campaign:
         rows = []
         for f in findings:
             sig = signature(f["oracle"], cell, case["generator"])
-            new = sig not in self.known
+            failure = f["severity"] == "error"  # warnings are recorded, never a signature
+            new = failure and sig not in self.known
             path = None
             if new:
                 self.known.add(sig)
                 self.stats["new"].append(sig)
             if new and len(case["points"]):  # (a case-source error has no points to keep)
-                same = [g for g in findings if g["oracle"] == f["oracle"]]
-                meta = self._entry_meta(sig, case, cell, same)
+                meta = self._entry_meta(sig, case, cell, _of_oracle(result, f["oracle"]))
                 path = str(corpus.write_entry(self.corpus_dir, case["points"], meta))
                 self._start_shrink(sig, case["points"], meta)
             rows.append({**f, "signature": sig, "new": new, "corpus_path": path})
@@ -265,13 +295,14 @@ class _Campaign:
         self.store.add_case(self.run_id, case["case_index"], cd,
                             {**cell.to_dict(), "impl": cell.label}, result, rows)
         self.stats["tasks"] += 1
-        self.stats["findings"] += len(rows)
+        self.stats["findings"] += sum(r["severity"] == "error" for r in rows)
 
     def _source_error(self, index: int, cells: list[Cell], e: Exception) -> None:
         """The case source raised: one ``error`` finding per cell, generator ``case_source``."""
         from qhlab.harness.worker import _error
 
-        case = {"case_index": index, "generator": "case_source", "n": 0, "params": {},
+        case = {"case_index": index, "generator": "case_source", "n": 0, "n_requested": 0,
+                "params": {},
                 "transforms": [], "case_seed": None, "points": np.zeros((0, 3))}
         for cell in cells:
             result = _error(f"{self.cfg.case_source}({self.cfg.seed}, {index}) raised "
@@ -282,8 +313,10 @@ class _Campaign:
     def _handle_trial(self, sig: str, result: dict) -> None:
         s = self.shrinks[sig]
         s["outstanding"] = False
-        oracle = s["meta"]["oracle"]
-        s["job"].feed(any(f["oracle"] == oracle for f in result["findings"]))
+        reproduced = reproduces(result, s["meta"]["oracle"])
+        if reproduced:
+            s["best"] = _of_oracle(result, s["meta"]["oracle"])
+        s["job"].feed(reproduced)
         if s["job"].done:
             self._finish_shrink(sig)
 
@@ -306,18 +339,29 @@ class _Campaign:
         next_index = 0
         in_flight: dict[tuple, tuple] = {}
         case_results: dict[int, dict] = {}  # case_index -> {cell key: result} (for stop_when)
-        pool = WorkerPool(cfg.jobs, cfg.timeout, list(cfg.sys_path))
+        trials_out = 0
+        drawing_ended: float | None = None
+        pool = make_pool(cfg.executor, cfg.jobs, cfg.timeout, list(cfg.sys_path), cfg.scheduler)
         try:
             while True:
                 drawing = (time.monotonic() < deadline and self.stopped_at is None and
                            (cfg.cases is None or next_index < cfg.cases))
-                # fill idle workers: shrink trials first, then case tasks
+                # fill idle workers: shrink trials first (while cases are still being drawn,
+                # they leave one worker to the cases), then case tasks
+                now = time.monotonic()
+                if not drawing and drawing_ended is None:
+                    drawing_ended = now
+                slots = pool.idle + pool.busy
+                cap = slots - 1 if drawing and slots > 1 else slots
                 for sig, s in self.shrinks.items():
-                    if pool.idle == 0:
+                    if pool.idle == 0 or trials_out >= cap:
                         break
                     if not s["outstanding"]:
+                        if s["job"].deadline == float("inf"):  # its time bound starts now
+                            s["job"].deadline = now + cfg.shrink_seconds
                         pool.submit(("trial", sig), self._payload(s["job"].candidate, s["cell"]))
                         s["outstanding"] = True
+                        trials_out += 1
                 while pool.idle and (queue or drawing):
                     if not queue:
                         i = next_index
@@ -338,8 +382,15 @@ class _Campaign:
                     tid = ("case", case["case_index"], cell.key)
                     in_flight[tid] = (case, cell)
                     pool.submit(tid, self._payload(case["points"], cell))
-                if pool.busy == 0 and not queue and not drawing and not self.shrinks:
-                    break
+                if not in_flight and not queue and not drawing:
+                    if not self.shrinks:
+                        break
+                    if time.monotonic() >= drawing_ended + cfg.shrink_seconds:
+                        for sig in list(self.shrinks):  # out of time: keep the best so far
+                            if self.shrinks[sig]["job"].trials == 0:
+                                self.unstarted.append(sig)
+                            self._finish_shrink(sig)
+                        break
                 for tid, result in pool.poll(0.2):
                     if tid[0] == "case":
                         case, cell = in_flight.pop(tid)
@@ -355,7 +406,9 @@ class _Campaign:
                                     and cfg.stop_when(ci, got):
                                 self.stopped_at = ci
                     else:
-                        self._handle_trial(tid[1], result)
+                        trials_out -= 1
+                        if tid[1] in self.shrinks:
+                            self._handle_trial(tid[1], result)
                 self._progress(elapsed=time.monotonic() - t0, seconds=cfg.seconds,
                                next_index=next_index, respawns=pool.respawns)
         except KeyboardInterrupt:  # Ctrl-C / SIGTERM: keep what is done, summarise, resumable
@@ -368,6 +421,7 @@ class _Campaign:
         summary["interrupted"] = self.interrupted
         summary["stopped_at_case"] = self.stopped_at
         summary["unfinished_shrinks"] = sorted(self.shrinks)
+        summary["unfinished_shrinks"] = sorted({*self.shrinks, *self.unstarted})
         atomic.write_json(self.out / "summary.json", summary)
         self.store.close()
         report = _write_report(self.out) if cfg.report else None
@@ -381,21 +435,27 @@ def build_summary(out: Path, store: Store, cfg: CampaignConfig, new: list[str]) 
     q = store.query
     cases = q("SELECT COUNT(DISTINCT case_index) FROM cases")[0][0]
     tasks = q("SELECT COUNT(*) FROM cases")[0][0]
-    findings = q("SELECT COUNT(*) FROM findings")[0][0]
+    findings = q("SELECT COUNT(*) FROM findings WHERE severity='error'")[0][0]
+    warnings = q("SELECT COUNT(*) FROM findings WHERE severity!='error'")[0][0]
     seconds = q("SELECT COALESCE(SUM(seconds), 0) FROM runs")[0][0]
     by_sig = {}
-    for sig, oracle, n in q("SELECT signature, oracle, COUNT(*) FROM findings GROUP BY signature"):
+    for sig, oracle, n in q("SELECT signature, oracle, COUNT(*) FROM findings"
+                            " WHERE severity='error' GROUP BY signature"):
         entries = sorted(str(p) for p in (out / "corpus" / sig).glob("*.json"))
         by_sig[sig] = {"count": n, "oracle": oracle, "new": sig in new, "corpus": entries}
-    by_oracle = dict(q("SELECT oracle, COUNT(*) FROM findings GROUP BY oracle"))
+    by_oracle = dict(q("SELECT oracle, COUNT(*) FROM findings WHERE severity='error' GROUP BY oracle"))
+    warn_oracle = dict(q("SELECT oracle, COUNT(*) FROM findings WHERE severity!='error'"
+                         " GROUP BY oracle"))
+    failed = q("SELECT COUNT(DISTINCT case_index) FROM cases WHERE n_findings > 0")[0][0]
     by_gen = {g: {"tasks": n, "findings": 0, "seconds": s}
               for g, n, s in q("SELECT generator, COUNT(*), SUM(seconds) FROM cases GROUP BY generator")}
-    for g, n in q("SELECT generator, COUNT(*) FROM findings GROUP BY generator"):
+    for g, n in q("SELECT generator, COUNT(*) FROM findings WHERE severity='error' GROUP BY generator"):
         by_gen.setdefault(g, {"tasks": 0, "seconds": 0.0})["findings"] = n
     impls = list(dict.fromkeys(c.impl for c in cfg.cells))
     return {"cases": cases, "findings": findings, "signatures": len(by_sig), "seconds": seconds,
             "impl": impls[0] if len(impls) == 1 else impls, "seed": cfg.seed, "kind": cfg.kind,
-            "tasks": tasks, "cells": [c.to_dict() for c in cfg.cells],
+            "tasks": tasks, "failed_cases": failed, "warnings": warnings,
+            "warnings_by_oracle": warn_oracle, "cells": [c.to_dict() for c in cfg.cells],
             "strategies": list(dict.fromkeys(c.strategy for c in cfg.cells)),
             "precisions": list(dict.fromkeys(c.precision for c in cfg.cells)),
             "generators": cfg.generators, "new_signatures": list(new),

@@ -116,6 +116,11 @@ def fuzz(
     case_source: str = typer.Option("qhlab.generators.cases:draw_case",
                                     help="MODULE:FUNCTION(seed, index, families) -> case."),
     checker: str = typer.Option("qhlab.oracles:check", help="MODULE:FUNCTION judging a hull."),
+    executor: str = typer.Option("local", help="Where hulls run: local (worker processes here) "
+                                 "or dask (a distributed cluster; see --scheduler)."),
+    scheduler: Optional[str] = typer.Option(None, help="Dask scheduler address (tcp://host:8786); "
+                                            "without one, --executor dask starts a LocalCluster "
+                                            "of --jobs workers."),
     report: bool = typer.Option(True, help="Write OUT/report.html at the end."),
 ) -> None:
     """Run a fuzz campaign: draw cases, build hulls in isolated workers, judge, shrink, store."""
@@ -128,7 +133,7 @@ def fuzz(
                              generators=list(generator) or None, timeout=timeout, shrink=shrink,
                              shrink_seconds=shrink_seconds, case_source=case_source,
                              checker=checker, known=list(known), report=report,
-                             sys_path=[os.getcwd()])
+                             sys_path=[os.getcwd()], executor=executor, scheduler=scheduler)
         result = _run_with_progress(cfg, "fuzz")
     except ValueError as e:
         console.print(f"[red]error:[/red] {e}")
@@ -221,6 +226,64 @@ def mutants(
 
 
 @app.command()
+def compare(
+    seconds: float = typer.Option(60.0, help="Budget in seconds for drawing new cases."),
+    jobs: int = typer.Option(2, help="Worker processes."),
+    seed: int = typer.Option(1, help="Campaign seed (case i of seed K is the same anywhere)."),
+    out: Path = typer.Option(..., help="Run folder (compare.json, results.sqlite, report.html); "
+                             "rerunning with the same folder resumes it."),
+    strategy: List[str] = typer.Option([], help="Epsilon strategy to compare (repeat; default all)."),
+    precision: List[str] = typer.Option(["float32"], help="float32 and/or float64 (repeat)."),
+    tolerance: Optional[float] = typer.Option(None, help="Tolerance for absolute/margin."),
+    generator: List[str] = typer.Option([], help="Generator family (repeat; default all)."),
+    cases: Optional[int] = typer.Option(None, help="Stop after this many cases."),
+    timeout: float = typer.Option(20.0, help="Seconds per hull (with oracles and quality) before "
+                                  "it is a hang finding."),
+    shrink: bool = typer.Option(True, help="Minimize every new signature."),
+    shrink_seconds: float = typer.Option(10.0, help="Time bound for shrinking one signature."),
+    executor: str = typer.Option("local", help="Where hulls run: local (worker processes here) "
+                                 "or dask (a distributed cluster; see --scheduler)."),
+    scheduler: Optional[str] = typer.Option(None, help="Dask scheduler address (tcp://host:8786); "
+                                            "without one, --executor dask starts a LocalCluster "
+                                            "of --jobs workers."),
+    report: bool = typer.Option(True, help="Write OUT/report.html at the end."),
+) -> None:
+    """Run every case under every strategy × precision: failure rates (Wilson CI), quality, speed."""
+    from qhlab.harness.campaign import CampaignConfig
+    from qhlab.harness.compare import compare_cells, run_compare
+
+    _extend_path()
+    try:
+        cells = compare_cells(list(strategy) or _strategies()[0], list(precision), tolerance)
+        cfg = CampaignConfig(out=out, seed=seed, seconds=seconds, cases=cases, jobs=jobs,
+                             cells=cells, generators=list(generator) or None, timeout=timeout,
+                             shrink=shrink, shrink_seconds=shrink_seconds, report=report,
+                             sys_path=[os.getcwd()], executor=executor, scheduler=scheduler)
+        result, data = _run_with_progress(cfg, "compare", run=lambda c, on_progress: run_compare(c, on_progress))
+    except ValueError as e:
+        console.print(f"[red]error:[/red] {e}")
+        raise typer.Exit(2)
+    t = Table(title=f"qhlab compare → {out} ({data['cases']} cases per cell)")
+    for col in ("cell", "failed", "rate [95% CI]", "top oracles", "crash", "hang", "ms/case",
+                "µs/point", "containment ε (max)", "volume err (mean)"):
+        t.add_column(col)
+    for label, c in data["strategies"].items():
+        r = c["rates"]["any"]
+        top = sorted(((k, v) for k, v in c["failures"].items()), key=lambda kv: -kv[1])[:3]
+        q = c["quality"]
+        t.add_row(label, str(c["failed_cases"]),
+                  f"{r['rate']:.1%} [{r['lo']:.1%}, {r['hi']:.1%}]" if r else "-",
+                  ", ".join(f"{k} {v}" for k, v in top), str(c["crashes"]), str(c["hangs"]),
+                  f"{1e3 * c['seconds_per_case']:.2f}" if c["seconds_per_case"] else "-",
+                  f"{1e6 * c['seconds_per_point']:.3f}" if c["seconds_per_point"] else "-",
+                  f"{q['containment_eps']['max']:.3g}" if "containment_eps" in q else "-",
+                  f"{q['volume_rel_err']['mean']:.3g}" if "volume_rel_err" in q else "-")
+    console.print(t)
+    if result.report:
+        console.print(f"report: {result.report}")
+
+
+@app.command()
 def replay(
     corpus: List[Path] = typer.Argument(..., help="Corpus folders or entry .json files."),
     impl: Optional[str] = typer.Option(None, help="Replay against this hull instead of each entry's own."),
@@ -252,7 +315,7 @@ def replay(
     failing = sum(o.still_failing for o in outcomes)
     console.print(f"{failing} still failing, {len(outcomes) - failing} fixed")
     for o in outcomes:
-        for f in o.findings[:3]:
+        for f in o.errors[:3]:
             console.print(f"  {o.path.name}: {f['oracle']}: {f['message']}", markup=False)
     raise typer.Exit(1 if failing else 0)
 
@@ -287,7 +350,8 @@ def minimize(
         cell = entry_cell(meta, impl, strategy, precision)
         checker = meta.get("checker")
         first = replay_points(points, cell, timeout=timeout, checker=checker or "qhlab.oracles:check")
-        oracles = [f["oracle"] for f in first["findings"]]
+        errors = [f for f in first["findings"] if f["severity"] == "error"]
+        oracles = [f["oracle"] for f in errors]
         target = oracle or (meta.get("oracle") if meta.get("oracle") in oracles else None) or \
             (oracles[0] if oracles else None)
         if target is None or target not in oracles:
@@ -302,8 +366,8 @@ def minimize(
     sig = signature(target, cell, gen)
     dest = out or (case.parent.parent if case.suffix == ".json" else Path("corpus"))
     orig_meta = {**meta, "signature": sig, "impl": cell.impl, "strategy": cell.strategy,
-                 "precision": cell.precision, "oracle": target, "findings":
-                 [f for f in first["findings"] if f["oracle"] == target], "role": "original"}
+                 "precision": cell.precision, "oracle": target, "faces": first.get("faces"),
+                 "findings": [f for f in errors if f["oracle"] == target], "role": "original"}
     corpus_mod.write_entry(dest, points, orig_meta)
     js = corpus_mod.write_entry(dest, best, {**orig_meta, "role": "minimized",
                                              "minimized_from": corpus_mod.points_sha1(points),
@@ -381,6 +445,21 @@ def list_(what: str = typer.Argument(..., help="generators, strategies, impls or
         console.print(", ".join([*names, "crash", "hang", "error"]))
     else:
         console.print(f"[red]error:[/red] unknown list {what!r}: generators, strategies, impls, oracles")
+        raise typer.Exit(2)
+
+
+@app.command()
+def keep(entries: List[Path] = typer.Argument(..., help="Corpus entries or folders (e.g. "
+                                             "runs/latest/corpus/<signature>)."),
+         corpus: Path = typer.Option(Path("corpus"), help="Corpus to copy them into.")) -> None:
+    """Keep findings as regression cases: copy entries (and their originals) into a corpus."""
+    from qhlab.harness.corpus import keep as keep_entries
+
+    try:
+        for p in keep_entries(list(entries), corpus):
+            console.print(str(p))
+    except ValueError as e:
+        console.print(f"[red]error:[/red] {e}")
         raise typer.Exit(2)
 
 

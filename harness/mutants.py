@@ -283,9 +283,11 @@ def _keep_case(cfg: MutantsConfig, run_dir: Path, mutated: Cell, base: Cell, hit
             "params": case["params"], "seed": case["case_seed"], "transforms": case["transforms"],
             "strategy": mutated.strategy, "precision": mutated.precision, "impl": mutated.impl,
             "tolerance": mutated.tolerance, "options": dict(mutated.options),
-            "campaign_seed": cfg.seed, "case_index": hit["case_index"], "n": case["n"],
-            "oracle": oracle, "role": "original",
+            "campaign_seed": cfg.seed, "case_index": hit["case_index"],
+            "n": case.get("n_requested", case["n"]), "oracle": oracle, "role": "original",
             "findings": [f for f in hit["findings"] if f["oracle"] == oracle]}
+    if rec["result"].get("faces") is not None:  # the failing hull, for the report's drawing
+        meta["faces"] = rec["result"]["faces"]
     if cfg.judge != DEFAULT_CHECKER:
         meta["checker"] = cfg.judge
     dest = Path(cfg.out) / "corpus"
@@ -294,8 +296,9 @@ def _keep_case(cfg: MutantsConfig, run_dir: Path, mutated: Cell, base: Cell, hit
     if cfg.shrink and len(points) > 1:
         best, trials = _shrink_separating(points, mutated, base, oracle, cfg)
         if len(best) < len(points) or not np.array_equal(best, points):
+            small = {k: v for k, v in meta.items() if k != "faces"}  # faces index the original
             cited = corpus.write_entry(dest, best, {
-                **meta, "role": "minimized", "minimized_from": corpus.points_sha1(points),
+                **small, "role": "minimized", "minimized_from": corpus.points_sha1(points),
                 "shrink": {"trials": trials, "original_points": int(len(points)),
                            "points": int(len(best))}})
             n_cited = len(best)

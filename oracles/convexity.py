@@ -5,9 +5,17 @@ c = mean of the corners: s_fg = n_f·c_g − d_f and s_gf = n_g·c_f − d_g, s 
 The edge is convex iff s < −ε (both centres below the other face's plane by more than ε);
 concave if s > ε; coplanar if −ε ≤ s ≤ ε.
 
-- ``strict``: concave and coplanar edges are both errors (a coplanar pair is an unmerged face,
-  which the talk's invariant forbids). measure = (s + ε)/ε, how far past the −ε threshold.
-- ``weak`` (for libraries that triangulate): only concave edges are errors, measure = (s − ε)/ε.
+- concave (s > ε): error in both modes. measure = (s − ε)/ε, how far past the +ε threshold.
+- ``strict`` also flags coplanar edges (an unmerged face, which the talk's invariant forbids):
+  error when s ≥ −ε/k (the centres are clearly inside each other's fat plane), warning when
+  −ε ≤ s < −ε/k. The band is judging slack: the hull computed s with its own planes (often in
+  float32, whose rounding is a sizeable fraction of ε), the oracle recomputes Newell planes in
+  float64, so an edge the hull found just convex may measure just coplanar here.
+  measure = (s + ε)/ε, how far past the −ε threshold.
+  When the claimed ε is below the float64 judging floor (``inputs.as_epsilon``; e.g. the ``exact``
+  strategy's 0), "coplanar" only means "convex by less than float64 can resolve", so those edges
+  are warnings, never errors.
+- ``weak`` (for libraries that triangulate): only concave edges.
 Edges not shared by exactly two faces are left to ``integrity``.
 """
 from __future__ import annotations
@@ -25,23 +33,16 @@ def edge_face_pairs(polys: Polygons, n_points: int) -> tuple[np.ndarray, np.ndar
     """Faces on both sides of each manifold edge: (f, g, slot of the f-side half-edge)."""
     a, b = polys.flat, polys.flat[polys.nxt]
     fo = polys.face_of
-    key = a * n_points + b
-    rkey = b * n_points + a
-    order = np.argsort(key, kind="stable")
-    ks = key[order]
-    pos = np.clip(np.searchsorted(ks, rkey), 0, len(ks) - 1)
-    has = ks[pos] == rkey
-    uniq, counts = np.unique(key, return_counts=True)
-    single = counts[np.searchsorted(uniq, key)] == 1
-    rsingle = np.zeros_like(single)
-    rsingle[has] = counts[np.searchsorted(uniq, rkey[has])] == 1
-    take = has & single & rsingle & (a < b)
+    twin, single = polys.pairs(n_points)
+    take = (twin >= 0) & single & (a < b)
+    take[take] &= single[twin[take]]
     slots = np.flatnonzero(take)
-    return fo[slots], fo[order[pos[slots]]], slots
+    return fo[slots], fo[twin[slots]], slots
 
 
 def check_convexity(polys: Polygons, fp: FacePlanes, n_points: int, eps: float,
-                    mode: str = "strict") -> list[Finding]:
+                    mode: str = "strict", k: float = 2.0, resolved: bool = True) -> list[Finding]:
+    """``resolved``: False when ε was raised to the float64 floor (see module docstring)."""
     if mode not in MODES:
         raise ValueError(f"convexity: expected 'strict' or 'weak', got {mode!r}")
     if polys.n_faces < 2:
@@ -57,16 +58,18 @@ def check_convexity(polys: Polygons, fp: FacePlanes, n_points: int, eps: float,
     if concave.any():
         faces = np.unique(np.concatenate([f[concave], g[concave]]))
         worst = float(s[concave].max())
-        m = (worst + eps) / eps if mode == "strict" else (worst - eps) / eps
         out.append(Finding("convexity", "error",
                            f"{int(concave.sum())} concave edge(s), worst centre {worst / eps:.3g}ε "
-                           f"above the neighbour plane; faces {preview(faces)}", m, faces))
+                           f"above the neighbour plane; faces {preview(faces)}", (worst - eps) / eps, faces))
     if mode == "strict":
         flat = (s >= -eps) & ~concave
-        if flat.any():
-            faces = np.unique(np.concatenate([f[flat], g[flat]]))
-            worst = float(s[flat].max())
-            out.append(Finding("convexity", "error",
-                               f"{int(flat.sum())} coplanar (unmerged) edge(s): centre within ε of "
-                               f"the neighbour plane; faces {preview(faces)}", (worst + eps) / eps, faces))
+        clear = flat & (s >= -eps / k)
+        clear_sev = "error" if resolved else "warning"
+        for mask, sev, what in ((clear, clear_sev, f"within ε/{k:g} of"), (flat & ~clear, "warning", "within ε of")):
+            if mask.any():
+                faces = np.unique(np.concatenate([f[mask], g[mask]]))
+                worst = float(s[mask].max())
+                out.append(Finding("convexity", sev,
+                                   f"{int(mask.sum())} coplanar (unmerged) edge(s): centre {what} the "
+                                   f"neighbour plane; faces {preview(faces)}", (worst + eps) / eps, faces))
     return out

@@ -1,8 +1,11 @@
 """Vectorised polygon geometry shared by the oracles (float64, numpy).
 
-Face planes use Newell's method about the face centroid (the talk's "Face Merging: Newell Plane";
-moving the polygon to the origin first keeps the normal accurate): n = Σ (v_i − c) × (v_{i+1} − c),
-unit-normalised, d = n·c. For a planar CCW polygon |n_raw|/2 is its area. Distances n·p − d are
+Face planes: a face whose corners are exactly coplanar (every triangle, every polygon of an exact
+or exactly merged hull) gets its exact plane rounded once (``_cgal.exact_face_planes``), because a
+float fit of a sliver is ill-conditioned and exact hulls of rounded inputs are full of slivers.
+Other faces (bent polygons of fat hulls) use Newell's method about the face centroid (the talk's
+"Face Merging: Newell Plane"; moving the polygon to the origin first keeps the normal accurate):
+n = Σ (v_i − c) × (v_{i+1} − c), unit-normalised, d = n·c. |n_raw|/2 is the (vector) area. Distances n·p − d are
 evaluated in float64; their rounding error is a few ulps of max|coord| (plus the normal's own error
 times the distance along the face), which the ε floor of ``inputs.as_epsilon`` stays above.
 """
@@ -12,18 +15,20 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .inputs import Polygons
+from .inputs import Polygons, distinct
 
 # Above this many (query × plane) pairs the dense evaluation switches to nearest-vertex candidates.
-DENSE_LIMIT = 4_000_000
-KNN = 12
+DENSE_LIMIT = 1_000_000
+KNN = 8
 CHUNK = 1 << 15
 
 
 try:  # the same loop in C++ (no (Q, F) temporaries); numpy below when the extension is absent
     from ._cgal import max_plane_distance as _kernel
+    from ._cgal import max_plane_distance_near as _near
+    from ._cgal import exact_face_planes as _exact_planes
 except ImportError:  # pragma: no cover
-    _kernel = None
+    _kernel = _near = _exact_planes = None
 
 
 @dataclass
@@ -54,6 +59,20 @@ def face_planes(points: np.ndarray, polys: Polygons) -> FacePlanes:
     with np.errstate(invalid="ignore", divide="ignore"):
         normal = np.where(length[:, None] > 0, raw / length[:, None], 0.0)
     d = np.einsum("ij,ij->i", normal, centroid)
+    if _exact_planes is not None:
+        ex_planes, ex = _exact_planes(points, polys.flat, polys.offsets)
+        ex = ex.astype(bool)
+        if ex.any():
+            en = ex_planes[ex, :3]
+            ed = ex_planes[ex, 3]
+            # keep the polygon's own orientation where its Newell vector is well conditioned
+            # (a non-convex planar polygon could give the triple the other orientation)
+            extent = np.maximum.reduceat(np.einsum("ij,ij->i", rel, rel), starts)[ex]
+            flip = (np.einsum("ij,ij->i", en, raw[ex]) < 0) & (length[ex] > 1e-6 * extent)
+            en[flip] *= -1
+            ed[flip] *= -1
+            normal[ex] = en
+            d[ex] = ed
     return FacePlanes(normal, d, centroid, 0.5 * length)
 
 
@@ -63,31 +82,48 @@ def corner_distances(points: np.ndarray, polys: Polygons, fp: FacePlanes) -> np.
     return np.einsum("ij,ij->i", points[polys.flat], fp.normal[fo]) - fp.d[fo]
 
 
-def _incidence(polys: Polygons, n_points: int) -> tuple[np.ndarray, np.ndarray]:
-    """Vertex → faces, padded: (vertex ids (V,), faces (V, Dmax) with -1 padding)."""
+def _incidence(polys: Polygons) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Vertex → faces in CSR form: (vertex ids (V,), offsets (V+1,), faces)."""
     fo = polys.face_of
-    order = np.argsort(polys.flat, kind="stable")
-    verts, start, counts = np.unique(polys.flat[order], return_index=True, return_counts=True)
-    dmax = int(counts.max())
-    pad = np.full((len(verts), dmax), -1, dtype=np.int64)
-    col = np.arange(len(order)) - np.repeat(start, counts)
-    pad[np.repeat(np.arange(len(verts)), counts), col] = fo[order]
-    return verts, pad
+    order = np.argsort(polys.flat)
+    verts, counts = distinct(polys.flat, return_counts=True)
+    off = np.zeros(len(verts) + 1, np.int64)
+    np.cumsum(counts, out=off[1:])
+    return verts, off, fo[order].astype(np.int64)
+
+
+def _ring_candidates(polys: Polygons, verts: np.ndarray, rows: np.ndarray, k: int) -> np.ndarray:
+    """For queries that are polytope vertices (row ``rows`` of ``verts``): the vertex and up to
+    k − 1 of its edge neighbours, padded with the vertex itself — i.e. its 2-ring of faces."""
+    a, b = polys.flat, polys.flat[polys.nxt]
+    order = np.argsort(a)
+    n = int(max(a.max(), verts.max())) + 1
+    row_of = np.full(n, -1, np.int64)
+    row_of[verts] = np.arange(len(verts))
+    b_rows = row_of[b[order]]
+    counts = np.bincount(a, minlength=n)[verts]
+    adj_off = np.r_[0, np.cumsum(counts)[:-1]]
+    adj_end = adj_off + counts
+    idx = adj_off[rows][:, None] + np.arange(k - 1)
+    valid = idx < adj_end[rows][:, None]
+    nb = np.where(valid, b_rows[np.minimum(idx, len(a) - 1)], rows[:, None])
+    return np.column_stack([rows, nb])
 
 
 def max_plane_distance(query: np.ndarray, planes: np.ndarray, *, points: np.ndarray | None = None,
-                       polys: Polygons | None = None) -> np.ndarray:
+                       polys: Polygons | None = None, query_ids: np.ndarray | None = None) -> np.ndarray:
     """max_f (n_f·q − d_f) for each query point: > 0 outside the polytope of the planes, and for
     points inside a convex polytope it is minus the distance to its boundary.
 
-    Dense (all planes) while query × planes ≤ DENSE_LIMIT. Beyond that, and when the polygons are
-    given, each query is tested against the faces incident to its KNN nearest polytope vertices
-    (scipy cKDTree). That can only *under*-estimate the maximum, so it never invents a violation;
-    for a convex polytope the face attaining the maximum for a point near the surface is incident
-    to one of its nearest vertices except in contrived cases.
+    Dense (all planes, C++ loop) while query × planes ≤ DENSE_LIMIT. Beyond that, when the
+    polygons are given, each query is tested only against candidate faces: for a query that is
+    itself a polytope vertex (``query_ids``) the faces of its 2-ring, otherwise the faces incident
+    to its KNN nearest polytope vertices (scipy cKDTree). A subset can only *under*-estimate the
+    maximum, so this never invents a violation; for a convex polytope the face attaining the
+    maximum for a point near the surface is among the candidates except in contrived cases.
     """
     q = np.asarray(query, dtype=np.float64).reshape(-1, 3)
-    P = np.asarray(planes, dtype=np.float64).reshape(-1, 4)
+    P = np.ascontiguousarray(np.asarray(planes, dtype=np.float64).reshape(-1, 4))
     if len(P) == 0:
         return np.full(len(q), -np.inf)
     n, d = P[:, :3], P[:, 3]
@@ -99,21 +135,27 @@ def max_plane_distance(query: np.ndarray, planes: np.ndarray, *, points: np.ndar
         for s in range(0, len(q), step):
             out[s:s + step] = (q[s:s + step] @ n.T - d).max(axis=1)
         return out
-    from scipy.spatial import cKDTree
-
-    verts, inc = _incidence(polys, len(points))
-    tree = cKDTree(points[verts])
+    verts, off, inc = _incidence(polys)
     k = min(KNN, len(verts))
-    _, nb = tree.query(q, k=k)
-    nb = np.asarray(nb).reshape(len(q), k)
+    nb = np.empty((len(q), k), dtype=np.int64)
+    is_v = np.zeros(len(q), bool)
+    if query_ids is not None:
+        query_ids = np.asarray(query_ids, np.int64)
+        rows = np.clip(np.searchsorted(verts, query_ids), 0, len(verts) - 1)
+        is_v = verts[rows] == query_ids
+        if is_v.any():
+            nb[is_v] = _ring_candidates(polys, verts, rows[is_v], k)
+    if (~is_v).any():
+        from scipy.spatial import cKDTree
+
+        _, near = cKDTree(points[verts]).query(q[~is_v], k=k)
+        nb[~is_v] = np.asarray(near, dtype=np.int64).reshape(-1, k)
+    if _near is not None:
+        return _near(q, P, nb, off, inc)
     out = np.full(len(q), -np.inf)
-    for j in range(k):
-        cand = inc[nb[:, j]]                        # (Q, Dmax) face ids, -1 padded
-        valid = cand >= 0
-        c = np.where(valid, cand, 0)
-        dist = np.einsum("qj,qdj->qd", q, n[c]) - d[c]
-        dist[~valid] = -np.inf
-        np.maximum(out, dist.max(axis=1), out=out)
+    for i in range(len(q)):  # pragma: no cover - numpy fallback without the extension
+        fs = np.concatenate([inc[off[v]:off[v + 1]] for v in nb[i]])
+        out[i] = (n[fs] @ q[i] - d[fs]).max()
     return out
 
 

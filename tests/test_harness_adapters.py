@@ -5,6 +5,7 @@ import importlib
 import itertools
 import sys
 import types
+from dataclasses import dataclass
 
 import numpy as np
 import pytest
@@ -164,12 +165,39 @@ def test_map_to_inputs_exact_then_nearest():
 
 def test_orient_triangles_flips_inward_ones():
     p = CUBE
-    t = np.array([[0, 1, 3], [0, 3, 1]])
+    t = np.array([[0, 1, 3], [0, 2, 3]])          # the x = 0 face, split in two
     n = np.array([[-1.0, 0, 0], [-1.0, 0, 0]])
     out = orient_triangles(p, t, n)
     for tri in out:
         a, b, c = p[tri]
         assert np.cross(b - a, c - a) @ n[0] > 0
+
+
+def test_orient_triangles_repairs_noisy_normals_by_topology():
+    from scipy.spatial import ConvexHull
+
+    from qhlab.harness.adapters import is_consistently_wound
+
+    p = _ball(n=60)
+    h = ConvexHull(p)
+    normals = h.equations[:, :3].copy()
+    normals[[3, 7, 11]] *= -1.0                    # three normals lie (as joggled ones can)
+    out = orient_triangles(p, h.simplices, normals)
+    assert is_consistently_wound(out)
+    _check_hull(p, list(out))                      # and all wound outward
+
+
+def test_qhull_joggle_is_consistently_wound_on_a_rotated_grid():
+    from scipy.spatial.transform import Rotation
+
+    from qhlab.harness.adapters import is_consistently_wound
+
+    g = np.arange(4.0)
+    grid = np.array(np.meshgrid(g, g, g)).reshape(3, -1).T
+    grid = grid @ Rotation.from_euler("xyz", [0.3, 0.5, 0.7]).as_matrix().T
+    for seed in range(5):
+        r = get_adapter("qhull:QJ").build(np.random.default_rng(seed).permutation(grid))
+        assert is_consistently_wound(np.array(r.faces))
 
 
 def test_affine_dimension():
@@ -188,30 +216,56 @@ def test_bad_points_are_value_errors():
             a.build(np.array([[0, 0, np.nan]] * 4))
 
 
-def _fake_reference(monkeypatch, fn):
+def _fake_reference(monkeypatch, **fns):
+    import qhlab.oracles
+
     mod = types.ModuleType("qhlab.oracles.reference")
-    mod.reference_faces = fn
+    for k, v in fns.items():
+        setattr(mod, k, v)
     monkeypatch.setitem(sys.modules, "qhlab.oracles.reference", mod)
+    monkeypatch.setattr(qhlab.oracles, "reference", mod, raising=False)
 
 
-def test_cgal_adapter_maps_reference_results(monkeypatch):
+def _qhull_polys(points):
     from scipy.spatial import ConvexHull
 
+    h = ConvexHull(points)
+    return list(orient_triangles(points, h.simplices, h.equations[:, :3]))
+
+
+def test_cgal_adapter_maps_reference_faces(monkeypatch):
     def fake(points):
         if np.ptp(points[:, 2]) == 0:
-            raise ValueError("degenerate input: dimension 2")
-        h = ConvexHull(points)
-        return orient_triangles(points, h.simplices, h.equations[:, :3])
+            return []                                   # the reference's answer for flat input
+        return _qhull_polys(points)
 
-    _fake_reference(monkeypatch, fake)
+    _fake_reference(monkeypatch, reference_faces=fake)
     a = get_adapter("cgal")
-    assert not a.triangulated and a.convexity == "strict" and a.tolerance == 0.0
+    # Polygons, but exact: near-coplanar faces are legitimately separate, so weak convexity.
+    assert not a.triangulated and a.convexity == "weak" and a.tolerance == 0.0
     r = a.build(_cube_cloud())
-    assert r.status == "ok" and r.epsilon == 0.0 and len(r.faces) == 12
+    assert r.status == "ok" and np.isnan(r.epsilon) and len(r.faces) == 12
     flat = np.c_[np.random.default_rng(0).uniform(size=(9, 2)), np.zeros(9)]
     r = a.build(flat)
     assert r.status == "degenerate" and r.dimension == 2
     assert a.build(CUBE[:2]).status == "degenerate"
+
+
+def test_cgal_adapter_uses_the_exact_dimension(monkeypatch):
+    @dataclass
+    class Exact:
+        dimension: int
+        faces: list
+
+    def exact_hull(points):
+        d = affine_dimension(points)
+        return Exact(1 if d == 1 else d, _qhull_polys(points) if d == 3 else [])
+
+    _fake_reference(monkeypatch, exact_hull=exact_hull, reference_faces=None)
+    a = get_adapter("cgal")
+    assert a.build(np.outer(np.arange(5.0), [1, 2, 3])).dimension == 1
+    r = a.build(_cube_cloud())
+    assert r.status == "ok" and len(r.faces) == 12 and all(f.dtype == np.int32 for f in r.faces)
 
 
 def _real_reference():
@@ -257,3 +311,38 @@ def test_user_adapter_calls_the_function(tmp_path, monkeypatch):
     r = a.build(_cube_cloud())
     assert r.status == "ok" and len(r.faces) == 12 and a.convexity == "weak"
     assert all(f.dtype == np.int32 for f in r.faces)
+
+
+def test_peers_state_their_own_tolerance():
+    from qhlab.harness.adapters import qhull_distround
+
+    p = _cube_cloud() * 1000.0
+    dr = qhull_distround(p)
+    # DISTround for M = 2000, S = 6000: eps·(3·min(√3·2000, 6000)·1.01 + 2000)
+    assert dr == pytest.approx(np.finfo(float).eps * (3 * np.sqrt(3) * 2000 * 1.01 + 2000))
+    assert get_adapter("qhull").build(p).epsilon == pytest.approx(2 * dr)
+    assert get_adapter("qhull:C-1e-3").build(p).epsilon == pytest.approx(1e-3)
+    assert get_adapter("qhull:QJ").build(p).epsilon == pytest.approx(np.sqrt(3) * 30000 * dr)
+    assert get_adapter("qhull:QJ1e-6").build(p).epsilon == pytest.approx(np.sqrt(3) * 1e-6)
+    assert get_adapter("manifold3d").build(p).epsilon == pytest.approx(1e-7 * 2000)
+
+
+def test_joggled_coplanar_vertices_stay_within_the_stated_joggle():
+    # QJ makes coplanar grid points (face centres, edge midpoints) hull vertices; each must lie
+    # within the stated epsilon of the true cube boundary; the centre (1,1,1) never may.
+    g = np.arange(3.0)
+    grid = np.array(np.meshgrid(g, g, g)).reshape(3, -1).T
+    r = get_adapter("qhull:QJ").build(grid)
+    used = np.array(sorted({v for f in r.faces for v in f.tolist()}))
+    assert len(used) > 8                        # joggle keeps non-extreme points: documented
+    dist_to_boundary = np.minimum(grid[used], 2 - grid[used]).min(axis=1)
+    assert dist_to_boundary.max() <= r.epsilon
+
+
+def test_which_libraries_classify_degenerate_input():
+    assert get_adapter("qhull").detects_degenerate
+    assert get_adapter("cgal").detects_degenerate
+    assert not get_adapter("manifold3d").detects_degenerate
+    flat = np.c_[np.random.default_rng(5).uniform(size=(20, 2)), np.zeros(20)]
+    r = get_adapter("manifold3d").build(flat)      # a zero-volume closed mesh, called ok
+    assert r.status == "ok" and r.faces

@@ -135,6 +135,13 @@ def test_case_source_error_is_a_finding_and_campaign_goes_on(tmp_path):
     assert idx == 3 and oracle == "error" and "planted generator bug" in msg
 
 
+def recorded_cases(out) -> int:
+    try:
+        return rows(out, "SELECT COUNT(*) FROM cases")[0][0]
+    except sqlite3.OperationalError:  # the campaign has not created its tables yet
+        return 0
+
+
 def test_sigterm_stops_cleanly_with_summary_and_resumes(tmp_path):
     out = tmp_path / "run"
     args = [*QHLAB, "fuzz", "--seconds", "120", "--cases", "200", "--jobs", "1", "--seed", "2",
@@ -142,10 +149,39 @@ def test_sigterm_stops_cleanly_with_summary_and_resumes(tmp_path):
             "--out", str(out), *STANDIN]
     proc = subprocess.Popen(args, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     t0 = time.monotonic()
-    while not (out / "results.sqlite").exists() or rows(out, "SELECT COUNT(*) FROM cases")[0][0] < 3:
+    while recorded_cases(out) < 3:
         assert time.monotonic() - t0 < 60 and proc.poll() is None
         time.sleep(0.05)
     proc.terminate()
     stdout, _ = proc.communicate(timeout=30)
     s = json.loads((out / "summary.json").read_text())
     assert s["interrupted"] and 3 <= s["cases"] < 200 and "resume" in stdout
+
+
+def test_warnings_are_recorded_but_never_signatures(tmp_path):
+    out = tmp_path / "run"
+    r = run_campaign(cfg(out, "good", cases=5, checker="tests.fixtures.standins:check_with_warning"))
+    s = r.summary
+    assert s["findings"] == 0 and s["signatures"] == 0 and s["warnings"] == 5
+    assert not (out / "corpus").exists() or not list((out / "corpus").rglob("*.json"))
+    assert rows(out, "SELECT MAX(n_findings) FROM cases") == [(0,)]
+
+
+def test_corpus_entry_keeps_failing_faces_and_minimized_messages(tmp_path):
+    out = tmp_path / "run"
+    run_campaign(cfg(out, "drops_far_point", cases=1, case_source="tests.fixtures.standins:big_case"))
+    metas = {m["role"]: m for m in (json.loads(p.read_text()) for p in (out / "corpus").rglob("*.json"))}
+    for m in metas.values():
+        assert m["faces"] and all(max(f) < m["n_points"] for f in m["faces"])
+    assert metas["minimized"]["findings"] != metas["original"]["findings"]  # its own message
+
+
+def test_shrinking_is_bounded_after_drawing_stops(tmp_path):
+    # every case hangs: each shrink trial costs the whole timeout; all shrinking must end
+    # within shrink_seconds of the last case, leaving unstarted signatures resumable
+    out = tmp_path / "run"
+    t0 = time.monotonic()
+    r = run_campaign(cfg(out, "segfault_or_hang", cases=12, timeout=0.5, shrink_seconds=1.5))
+    took = time.monotonic() - t0
+    assert r.summary["hangs"] > 0 and r.summary["crashes"] > 0
+    assert took < 12 * 0.5 + 1.5 + 4  # cases (worst case all hang) + one shrink bound + slack

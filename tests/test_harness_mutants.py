@@ -205,13 +205,18 @@ def test_hull_hang_mutant_is_a_hang_finding(tmp_path):
 
 @needs_hull_mutants
 @pytest.mark.parametrize("name, family", [
-    ("skip_merge", {"convexity"}),
+    # which case is detected first depends on the order two workers finish in; the hull's own
+    # final check (self_check) catches unmerged non-convex edges and a scale-blind ε that is too
+    # small, the oracles catch them when the hull says ok
+    ("skip_merge", {"convexity", "self_check"}),
     ("drop_orphans", {"containment", "lost_vertex"}),
-    ("absolute_epsilon", {"epsilon"}),
+    ("absolute_epsilon", {"epsilon", "self_check"}),
+    ("skip_validate", {"convexity", "planarity", "containment", "lost_vertex", "integrity",
+                       "euler", "vertex_degree", "orientation", "interior_vertex"}),
 ])
 def test_hull_mutant_is_detected_by_the_right_oracle_family(tmp_path, name, family):
     o, res = _hull_run(tmp_path, name)
-    assert o.detected and o.oracle in family, o
+    assert o.detected and o.oracle in family, (o.oracle, o.message)
     entry = json.loads(Path(o.case).read_text())
     assert entry["options"] == {"mutant": name} and entry["impl"] == "qhlab"
 

@@ -54,10 +54,11 @@ def test_triangulated_hull_quiet_in_weak_mode_and_flagged_coplanar_in_strict(sha
         assert strict == []
 
 
+@pytest.mark.parametrize("precision", ["float32", "float64"])
 @pytest.mark.parametrize("shape", sorted(SHAPES))
-def test_quiet_on_our_quickhull(shape):
+def test_quiet_on_our_quickhull(shape, precision):
     p = SHAPES[shape]()
-    h = ours_polygons(p)
+    h = ours_polygons(p, precision)
     findings = check(p, h.faces, epsilon=h.epsilon, hull=h)
     assert [f for f in findings if f.severity == "error"] == []
 
@@ -173,6 +174,13 @@ def test_bad_polygons():
     findings = check(p, [np.array([0, 1, 1, 3])] + faces[1:], epsilon=None)
     assert "polygon" in fired(findings)
     assert fired(check(p, [], epsilon=None)) == {"polygon"}
+    # a duplicate of corner 0 used next to corner 0: a zero-length edge
+    q = np.vstack([p, p[:1]])
+    i = next(i for i, f in enumerate(faces) if 0 in f)
+    f0 = faces[i]
+    bent = [np.insert(f0, int(np.flatnonzero(f0 == 0)[0]) + 1, 8) if j == i else f for j, f in enumerate(faces)]
+    pf = [f for f in check(q, bent, epsilon=None) if f.oracle == "polygon"]
+    assert pf and pf[0].elements == [i] and "same point" in pf[0].message
 
 
 def test_half_edge_mesh_corruption_fires_integrity():
@@ -251,3 +259,78 @@ def test_k_is_the_slack_for_containment():
     faces_inner = [np.where(f == 0, 8, f) for f in faces]   # hull uses the unpushed copy
     assert check(q, faces_inner, k=2.0, **base)
     assert check(q, faces_inner, k=4.0, **base) == []
+
+
+def test_strict_convexity_band_between_error_and_warning():
+    """A square split along its diagonal into triangles A = (0,1,2) and B = (0,2,3), corner 1
+    moved by h out of B's plane z = 0, closed by a pyramid below. Both centre distances are h/3
+    (to first order), so s = h/3: h < 0 convex, h > 0 concave."""
+    def verdict(h, eps=1e-3):
+        p = np.array([[0, 0, 0], [1, 0, h], [1, 1, 0], [0, 1, 0], [0.5, 0.5, -1]], float)
+        faces = [[0, 1, 2], [0, 2, 3], [1, 0, 4], [2, 1, 4], [3, 2, 4], [0, 3, 4]]
+        assert check(p, faces, epsilon=eps, oracles=["integrity", "orientation"]) == []
+        return {f.severity for f in check(p, faces, epsilon=eps, oracles=["convexity"])}
+
+    eps = 1e-3
+    assert verdict(0.0) == {"error"}                # exactly coplanar: an unmerged face
+    assert verdict(-3 * 0.25 * eps) == {"error"}    # s = -0.25ε: clearly within the fat plane
+    assert verdict(-3 * 0.75 * eps) == {"warning"}  # s = -0.75ε: in the judging band
+    assert verdict(-3 * 2 * eps) == set()           # s = -2ε: convex
+    assert verdict(3 * 2 * eps) == {"error"}        # s = +2ε: concave
+
+
+def rotated_grid(n=10, a=0.3, b=0.5):
+    g = np.array(np.meshgrid(*[np.arange(float(n))] * 3)).reshape(3, -1).T
+    rz = np.array([[np.cos(a), -np.sin(a), 0], [np.sin(a), np.cos(a), 0], [0, 0, 1]])
+    rx = np.array([[1, 0, 0], [0, np.cos(b), -np.sin(b)], [0, np.sin(b), np.cos(b)]])
+    return g @ (rx @ rz).T
+
+
+def test_exact_hull_of_a_rotated_grid_is_a_correct_hull_in_weak_mode():
+    """Its facets include slivers ~1e-15 wide; judged with their exact planes they are fine.
+    (Strict mode may flag near-coplanar exact facets: a correct exact hull is no fat hull.)"""
+    from qhlab.oracles import exact_hull
+
+    p = rotated_grid()
+    faces = exact_hull(p).faces
+    errors = [f for f in check(p, faces, epsilon=None, convexity="weak") if f.severity == "error"]
+    assert errors == []
+    tris = qhull_triangles(p)
+    assert [f for f in check(p, tris, epsilon=None, convexity="weak") if f.severity == "error"] == []
+
+
+@pytest.mark.parametrize("machine_eps", [np.finfo(np.float32).eps, np.finfo(np.float64).eps])
+def test_fat_hull_of_a_rotated_grid_is_quiet_though_the_exact_hull_is_finer(machine_eps):
+    """DESIGN §5: the exact hull of a rotated grid has many more vertices than the 8 corners of
+    a correct fat hull; two-sided containment with slack k·ε must accept the fat one."""
+    from qhlab.oracles import exact_hull
+
+    g = np.array(np.meshgrid(*[np.arange(10.0)] * 3)).reshape(3, -1).T
+    p = rotated_grid()
+    corners = [int(np.flatnonzero((g == c).all(1))[0]) for c in
+               [[x, y, z] for x in (0, 9) for y in (0, 9) for z in (0, 9)]]
+    quads = [np.array(corners)[f] for f in qhull_polygons(g[corners])]
+    assert len(quads) == 6 and len(exact_hull(p).vertex_ids) > 8
+    eps = 3 * np.abs(p).max(axis=0).sum() * machine_eps
+    assert [f for f in check(p, quads, epsilon=eps) if f.severity == "error"] == []
+    # and dropping one corner of the fat hull is still caught
+    rest = [c for c in corners if c != corners[0]]
+    broken = [np.array(rest)[f] for f in qhull_polygons(p[rest])]
+    assert "lost_vertex" in fired(check(p, broken, epsilon=eps))
+
+
+def test_coplanar_below_the_judging_floor_is_only_a_warning():
+    """ε = 0 (the exact strategy): an exact hull's nearly coplanar facets cannot be told from
+    coplanar at float64 resolution, so strict convexity warns instead of failing."""
+    from qhlab.oracles import exact_hull
+
+    p = rotated_grid()
+    faces = exact_hull(p).faces
+    at_zero = check(p, faces, epsilon=0.0)
+    assert at_zero and {f.severity for f in at_zero} == {"warning"}
+    assert {f.oracle for f in at_zero} == {"convexity"}
+    at_talk = check(p, faces, epsilon=None)     # a claimed fat ε: unmerged facets are errors
+    assert "convexity" in fired(at_talk)
+    # concavity stays an error at ε = 0
+    q = np.vstack([cube(0), [[0.0, 0.0, 0.2]]])
+    assert "convexity" in fired(check(q, concave_tent(q, qhull_polygons(q), 8), epsilon=0.0))

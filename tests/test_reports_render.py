@@ -96,9 +96,12 @@ def test_strategy_table_matches_compare_json(compare_run):
         assert row["rate"] == f"{100 * cell['failed_cases'] / cell['cases']:.1f}%"
         lo, hi = wilson_interval(cell["failed_cases"], cell["cases"])
         assert row["Wilson 95 %"] == f"[{100 * lo:.1f}, {100 * hi:.1f}]%"
-        for oracle in ("containment", "convexity", "euler"):
-            assert int(row[oracle].split()[0]) == cell["failures"].get(oracle, 0)
         assert row["time / case"] == fmt_seconds(cell["seconds_per_case"])
+    head, orows = _by_first_column(_tables(html)["compare-oracles"])
+    assert set(orows) == {o for c in compare.values() for o in c["failures"]}
+    for oracle, row in orows.items():
+        for name, cell in compare.items():
+            assert int(row[name].split()[0]) == cell["failures"].get(oracle, 0)
 
 
 def test_quality_table_matches_compare_json(compare_run):
@@ -155,13 +158,15 @@ def test_markdown_summary_matches_compare_json(compare_run):
 
 
 def test_leaderboard_run_renders_impl_table(tmp_path):
-    impls = ("qhlab", "qhull", "manifold3d", "cgal")
+    impls = ("qhull", "qhlab", "manifold3d", "cgal")
     d = make_fixture_run(tmp_path / "lb", impls=impls, kind="leaderboard", with_mutants=False)
+    board = json.loads((d / "leaderboard.json").read_text())
+    (d / "leaderboard.json").write_text(json.dumps(board, sort_keys=True))   # JSON order ≠ run order
     html = write_report(d, history=False).read_text()
     tables = _tables(html)
     _, rows = _by_first_column(tables["leaderboard-table"])
     board = json.loads((d / "leaderboard.json").read_text())["impls"]
-    assert set(rows) == set(impls)
+    assert list(rows) == list(impls)            # in the run's order, qhlab matched to qhlab/talk/…
     for name in impls:
         assert int(rows[name]["cases"]) == board[name]["cases"]
     assert "mutants-table" not in tables and "compare-table" not in tables
@@ -202,3 +207,39 @@ def test_bad_run_folders_are_value_errors(tmp_path):
     (tmp_path / "bad" / "compare.json").write_text("{not json")
     with pytest.raises(ValueError, match="not valid JSON"):
         write_report(tmp_path / "bad", history=False)
+
+
+def test_at_a_glance_names_the_cells_that_fail_least_and_run_fastest(compare_run):
+    d, html = compare_run
+    compare = json.loads((d / "compare.json").read_text())["strategies"]
+    best = min(compare, key=lambda k: (compare[k]["failed_cases"] / compare[k]["cases"], k))
+    fastest = min(compare, key=lambda k: compare[k]["seconds_per_case"])
+    verdict = re.search(r'<ul class="verdict" id="compare-verdict">(.*?)</ul>', html, re.S).group(1)
+    assert f"fewest failures: {best} (" in verdict
+    assert f"fastest: {fastest} (" in verdict
+
+
+def test_warning_findings_get_no_signature_section(tmp_path):
+    import sqlite3
+
+    d = make_fixture_run(tmp_path / "w", strategies=("talk",), cases_per_cell=8, seed=1,
+                         with_mutants=False)
+    con = sqlite3.connect(d / "results.sqlite")
+    con.execute("INSERT INTO findings(run_id, case_id, case_index, oracle, severity, message,"
+                " signature, new) VALUES ('w', 1, 0, 'planarity', 'warning', 'bent', "
+                "'planarity-qhlab-talk-float32-cube', 0)")
+    con.commit()
+    con.close()
+    html = write_report(d, history=False).read_text()
+    assert 'id="sig-planarity-qhlab-talk-float32-cube"' not in html
+
+
+def test_axis_scale_follows_the_data():
+    import numpy as np
+
+    from qhlab.reports.figures import _auto_scale
+
+    assert _auto_scale(np.array([1.0, 2.0, 5.0]))[0] == "linear"
+    assert _auto_scale(np.array([1e-9, 1.0, 5e9]))[0] == "log"
+    assert _auto_scale(np.array([-0.6, 1e-16, -0.2]))[0] == "abslog"
+    assert _auto_scale(np.array([0.0, 0.0]))[0] == "linear"
