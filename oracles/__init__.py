@@ -19,7 +19,7 @@ from .convexity import check_convexity
 from .degenerate import STATUSES, check_degenerate_status
 from .epsilon import check_epsilon
 from .findings import ORACLES, SEVERITIES, Finding
-from .geometry import face_planes
+from .geometry import face_planes, refit_bent_faces
 from .inputs import as_epsilon, as_points, as_polygons
 from .integrity import check_mesh, check_polygons, check_soup
 from .orientation import check_orientation
@@ -113,7 +113,7 @@ def check(points, faces=None, *, epsilon, hull=None, convexity: str = "strict", 
         out += check_euler(polys)
     if "vertex_degree" in wanted:
         out += check_vertex_degree(polys)
-    fp = face_planes(p, polys)
+    fp = refit_bent_faces(p, polys, face_planes(p, polys), eps)
     if "orientation" in wanted:
         out += check_orientation(p, polys, fp, eps)
     if "convexity" in wanted:
