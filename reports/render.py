@@ -212,6 +212,9 @@ def _signatures(run_dir: Path, draw: bool) -> list[dict]:
                     s["message"] = finds[0].get("message", "")
                 for k in ("impl", "strategy", "precision", "generator"):
                     s[k] = s[k] or meta.get(k, "")
+            if not s["count"]:  # no results.sqlite rows (e.g. a mutants run): count its cases
+                s["count"] = sum(e["meta"].get("role") != "minimized" for e in s["entries"]) \
+                    or len(s["entries"])
     out = list(sigs.values())
     for i, s in enumerate(out):
         s["figure"] = None

@@ -99,6 +99,8 @@ def test_mutants_json_contract_detection_and_clean_unmutated_hull(tmp_path):
     assert len(per) == 2 and len(set(per.values())) == 1
     html = (out / "report.html").read_text()
     assert "mutants-table" in html and "drop_far" in html
+    md = (out / "summary.md").read_text()
+    assert "1 × containment" in md  # the detecting case, counted from the corpus
 
 
 def test_minimized_case_still_separates_the_two_hulls(tmp_path):
