@@ -406,7 +406,7 @@ def show(path: Path = typer.Argument(..., help="A run folder or a corpus entry .
 
 
 @app.command("list")
-def list_(what: str = typer.Argument(..., help="generators, strategies, impls or oracles.")) -> None:
+def list_(what: str = typer.Argument(..., help="generators, strategies, impls, oracles or mutants.")) -> None:
     """List generator families, epsilon strategies (and precisions), hulls, or oracle names."""
     if what == "generators":
         try:
@@ -443,8 +443,19 @@ def list_(what: str = typer.Argument(..., help="generators, strategies, impls or
         except ImportError:
             names = []
         console.print(", ".join([*names, "crash", "hang", "error"]))
+    elif what == "mutants":
+        from qhlab.harness.mutants import available_mutants
+
+        try:
+            found = available_mutants("qhlab")
+        except ValueError as e:
+            console.print(f"[red]error:[/red] {e}")
+            raise typer.Exit(1)
+        for name, doc in found.items():
+            console.print(f"{name:22s} {doc}", markup=False)
     else:
-        console.print(f"[red]error:[/red] unknown list {what!r}: generators, strategies, impls, oracles")
+        console.print(f"[red]error:[/red] unknown list {what!r}: generators, strategies, impls, "
+                      "oracles, mutants")
         raise typer.Exit(2)
 
 

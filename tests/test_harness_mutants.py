@@ -273,3 +273,11 @@ def test_detector_needs_an_error_oracle_the_unmutated_hull_passes():
     d = _Detector(mut, base)
     assert d(3, {mut.key: {"findings": [hang, err]}, base.key: {"findings": [err]}})
     assert d.hit["findings"] == [hang]
+
+
+@needs_hull_mutants
+def test_cli_lists_the_hull_mutants():
+    r = subprocess.run(QHLAB + ["list", "mutants"], cwd=ROOT, capture_output=True, text=True,
+                       timeout=60)
+    assert r.returncode == 0, r.stderr
+    assert all(name in r.stdout for name in HULL_MUTANTS)
