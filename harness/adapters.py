@@ -391,7 +391,7 @@ def _cgal() -> Adapter:
 
 # --- user ---------------------------------------------------------------------------------------
 
-def _user(spec: str) -> Adapter:
+def _user(spec: str, options: dict | None = None) -> Adapter:
     try:
         _, module, func = spec.split(":", 2)
     except ValueError:
@@ -405,8 +405,11 @@ def _user(spec: str) -> Adapter:
     if not callable(fn):
         raise ValueError(f"--impl {spec!r}: {module}.{func} is not callable")
 
+    kwargs = dict(options or {})
+
     def build(points: np.ndarray) -> HullResult:
-        faces = [np.asarray(f, dtype=np.int32).ravel() for f in fn(_as_points(points))]
+        faces = [np.asarray(f, dtype=np.int32).ravel()
+                 for f in fn(_as_points(points), **kwargs)]
         return HullResult("ok", faces, float("nan"))
 
     # A user function may return triangles or polygons: judge it in the weaker (triangulated) mode.
@@ -419,7 +422,8 @@ def get_adapter(name: str, *, strategy: str = "talk", precision: str = "float32"
     """Return the adapter called ``name`` (see DESIGN §6 and ``list_impls``).
 
     ``options``: for ``qhlab``, extra ``quickhull`` keyword arguments (dict); for ``qhull``, Qhull
-    option text (a string, or ``{"qhull_options": "..."}``), also writable as ``qhull:OPTIONS``.
+    option text (a string, or ``{"qhull_options": "..."}``), also writable as ``qhull:OPTIONS``;
+    for ``user:MODULE:FUNCTION``, keyword arguments passed to the function on every call.
     ``strategy``/``precision``/``tolerance`` apply to ``qhlab`` only. A peer's ``HullResult.epsilon``
     is its own documented tolerance for that input (NaN when it has none): judge it with
     ``max(talk at float64, epsilon)`` so it is not flagged inside what it promised.
@@ -440,5 +444,7 @@ def get_adapter(name: str, *, strategy: str = "talk", precision: str = "float32"
     if name == "cgal":
         return _cgal()
     if name.startswith("user:"):
-        return _user(name)
+        if options is not None and not isinstance(options, dict):
+            raise ValueError("user: options must be a dict of keyword arguments for the function")
+        return _user(name, options)
     raise ValueError(f"unknown --impl {name!r}: expected qhlab, qhull, manifold3d, cgal or user:MODULE:FUNCTION")
