@@ -6,7 +6,7 @@ and no library is flagged for what it never promised:
 | name | faces | vertices are inputs | own ε (``HullResult.epsilon``) | says "degenerate" |
 |---|---|---|---|---|
 | ``qhlab`` | convex polygons | yes | its strategy's plane thickness | yes (its own check) |
-| ``qhull`` / ``qhull:OPTS`` | triangles (Qt) | yes | 2·DISTround; ``C-x``: x; ``QJ``: joggle | on QH6154 / QH6214 |
+| ``qhull`` / ``qhull:OPTS`` | its facets (polygons rebuilt from the Qt triangles) | yes | its outer−inner plane width, ≥ 2·DISTround (``C-x``: ≥ x; ``QJ``: joggle) | on QH6154 / QH6214 |
 | ``manifold3d`` | triangles | mapped back (nearest; recorded) | 1e-7·max|coord| | never |
 | ``cgal`` | exact polygons | yes | none (NaN) | yes (exact dimension) |
 | ``user:M:F`` | either | assumed | none (NaN) | never |
@@ -81,7 +81,7 @@ class Adapter:
 
 IMPLS: dict[str, str] = {
     "qhlab": "this lab's Quickhull (C++), fat planes per --strategy/--precision; convex polygons",
-    "qhull": "scipy.spatial.ConvexHull (Qhull 2020.2), triangulated (Qt); qhull:OPTIONS passes e.g. QJ or C-1e-6",
+    "qhull": "scipy.spatial.ConvexHull (Qhull), its facets rebuilt from the Qt triangles; qhull:OPTIONS passes e.g. QJ or C-1e-6",
     "manifold3d": "manifold3d Manifold.hull_points → to_mesh64, triangles mapped back to input indices",
     "cgal": "exact CGAL convex_hull_3 reference (exact predicates), merged coplanar polygons",
     "user:MODULE:FUNCTION": "your callable: (N,3) float64 array → polygons or triangles of input indices",
@@ -258,6 +258,100 @@ def qhull_epsilon(points: np.ndarray, options: str) -> float:
     return e if e > 0 else NO_TOLERANCE
 
 
+def merge_coplanar_triangles(tris: np.ndarray, equations: np.ndarray) -> list[np.ndarray]:
+    """Qhull's own facets back from its ``Qt`` triangles: polygons of input indices.
+
+    scipy always triangulates (``Qt``), and every triangle of one merged Qhull facet carries that
+    facet's hyperplane (identical ``equations`` rows). Qt's triangles are an output artefact: Qhull
+    documents that they may have zero area, and a zero-area triangle has no plane of its own, so an
+    oracle measuring "concavity" against it reports noise (seen as 1e12–1e13 ε on coincident and
+    duplicated points). Each group of triangles sharing an equation row is joined into the polygon
+    bounded by its edges used once (wound like the triangles, which ``orient_triangles`` made
+    consistent). A group whose boundary is not one simple cycle (a pinched vertex) keeps its
+    triangles, so the result is always a closed, consistently wound mesh when the input was.
+    """
+    tris = np.asarray(tris, np.int64).reshape(-1, 3)
+    if len(tris) == 0:
+        return []
+    _, group = np.unique(np.asarray(equations, np.float64), axis=0, return_inverse=True)
+    group = np.asarray(group).ravel()
+    out: list[np.ndarray] = []
+    for g in np.unique(group):
+        members = tris[group == g]
+        if len(members) == 1:
+            out.append(members[0].astype(np.int32))
+            continue
+        directed = {(int(t[i]), int(t[(i + 1) % 3])) for t in members for i in range(3)}
+        boundary = [(u, v) for u, v in directed if (v, u) not in directed]
+        nxt: dict[int, int] = {}
+        simple = True
+        for u, v in boundary:
+            if u in nxt:
+                simple = False
+                break
+            nxt[u] = v
+        loop: list[int] = []
+        if simple and boundary:
+            start = boundary[0][0]
+            v = start
+            while len(loop) <= len(boundary):
+                loop.append(v)
+                v = nxt.get(v, -1)
+                if v == start or v < 0:
+                    break
+            simple = v == start and len(loop) == len(boundary)
+        if simple and len(loop) >= 3:
+            out.append(np.asarray(loop, np.int32))
+        else:
+            out.extend(t.astype(np.int32) for t in members)
+    return out
+
+
+QH_WIDE_MAXOUTSIDE2 = 1000.0  # qh_WIDEmaxoutside2 = 10·qh_WIDEmaxoutside, libqhull_r/user_r.h
+
+
+def qhull_planes_width(points: np.ndarray, simplices: np.ndarray, equations: np.ndarray
+                       ) -> tuple[float, float]:
+    """Qhull's outer and inner plane offsets, recomputed from its own output.
+
+    ``outer`` ≥ 0: the largest distance of an input point above any output facet's hyperplane
+    (Qhull's qh.max_outside: every point lies below every facet's outer plane, qh_check_points);
+    ``inner`` ≤ 0: the lowest a facet's own vertex lies below its hyperplane (qh.min_vertex). With
+    ``Qt`` the triangles of one merged facet share its hyperplane (``equations`` rows), so a vertex
+    of the merged facet is measured against it through the triangle that uses it. Qhull states
+    that the exact hull lies between the inner and the outer planes (qh-impre.htm, "Imprecision in
+    Qhull"); ``outer − inner`` is the width of that band. Evaluated in float64, in blocks of facets
+    (O(N·F) work, N·F ≤ 1e9 for campaign-sized input).
+    """
+    n, off = equations[:, :3], equations[:, 3]
+    outer = 0.0
+    step = max(1, int(4_000_000 // max(1, len(points))))
+    for s in range(0, len(n), step):
+        outer = max(outer, float((points @ n[s:s + step].T + off[s:s + step]).max(initial=0.0)))
+    own = np.einsum("fkj,fj->fk", points[simplices], n) + off[:, None]
+    inner = min(0.0, float(own.min(initial=0.0)))
+    return outer, inner
+
+
+def qhull_judging_epsilon(points: np.ndarray, options: str, outer: float, inner: float) -> float:
+    """The ε a Qhull result is judged at: what Qhull itself claims for this output.
+
+    Rule: max(``qhull_epsilon`` (2·DISTround, or the option's radius), outer − inner), where
+    outer/inner are the output's own plane offsets (``qhull_planes_width``). The outer−inner
+    part is capped at qh_WIDEmaxoutside2 × 2·DISTround: beyond that Qhull would itself have
+    stopped with a precision error (QH6298 "wide facet", qh_check_maxout), so a wider result is
+    outside anything Qhull promises and is judged at the cap. A joggled run (``QJ``) is judged at
+    its joggle bound as before (its equations belong to the joggled points).
+    """
+    base = qhull_epsilon(points, options)
+    if any(t.startswith("QJ") for t in options.split()):
+        return base
+    dr = qhull_distround(points)
+    width = min(outer - inner, QH_WIDE_MAXOUTSIDE2 * 2 * dr)
+    e = max(base if np.isfinite(base) else 0.0, width)
+    return float(e) if e > 0 else NO_TOLERANCE
+
+
 def _qhull(options: str | None) -> Adapter:
     from scipy.spatial import ConvexHull, QhullError
 
@@ -272,17 +366,28 @@ def _qhull(options: str | None) -> Adapter:
             msg = str(e).strip()
             code = msg.split()[0] if msg else ""
             if code in _QHULL_DEGENERATE:
-                return HullResult("degenerate", [], qhull_epsilon(p, opts), affine_dimension(p),
+                # Qhull says "flat": at most 2-D. The float estimate may see a thin third
+                # direction; the degenerate_status oracle judges that claim against the exact hull.
+                return HullResult("degenerate", [], qhull_epsilon(p, opts),
+                                  min(affine_dimension(p), 2),
                                   msg.splitlines()[0], None, {"qhull_error": code})
             raise
         tris = orient_triangles(p, h.simplices, h.equations[:, :3])
-        faces = [t for t in tris]
-        return HullResult("ok", faces, qhull_epsilon(p, opts), 3, "", h,
+        faces = merge_coplanar_triangles(tris, h.equations)
+        outer, inner = qhull_planes_width(p, h.simplices, h.equations)
+        dr = qhull_distround(p)
+        return HullResult("ok", faces, qhull_judging_epsilon(p, opts, outer, inner), 3, "", h,
                           {"n_vertices": int(len(h.vertices)), "n_faces": len(faces),
-                           "volume": float(h.volume), "options": opts})
+                           "volume": float(h.volume), "options": opts,
+                           "max_outside": outer, "min_vertex": inner, "distround": dr,
+                           "width_distround": (outer - inner) / dr if dr > 0 else None})
 
-    return Adapter(name, True, True, build, tolerance=_qhull_tolerance(opts),
-                   description=IMPLS["qhull"])
+    # Faces are Qhull's facets (polygons, ``merge_coplanar_triangles``). Judged in weak convexity:
+    # Qhull merges facets only within its premerge centrum (≈ DISTround), narrower than the
+    # outer−inner width it is judged at, so facets inside that width may legitimately stay apart.
+    # A joggled run keeps triangles (QJ output is simplicial).
+    return Adapter(name, False, True, build, tolerance=_qhull_tolerance(opts),
+                   description=IMPLS["qhull"], merges_near_coplanar=False)
 
 
 # --- manifold3d ---------------------------------------------------------------------------------
@@ -361,6 +466,11 @@ def _cgal() -> Adapter:
         # Imported lazily: the reference extension is optional and slow to build.
         from qhlab.oracles import reference
 
+        # The reference caches hulls per input and the oracles judging an earlier cell of the same
+        # case may have filled it: drop this input's entry so the build time is CGAL's, not a hit.
+        if hasattr(reference, "_cache") and hasattr(reference, "_key"):
+            with reference._lock:
+                reference._cache.pop(reference._key(p), None)
         if hasattr(reference, "exact_hull"):
             # The exact path: dimension decided with exact predicates (CGAL's own collinear branch
             # keeps wrong endpoints, DESIGN §5, so the reference decides dimension < 3 itself).

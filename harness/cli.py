@@ -204,6 +204,68 @@ def compare(
 
 
 @app.command()
+def leaderboard(
+    seconds: float = typer.Option(60.0, help="Budget in seconds for drawing new cases."),
+    impl: List[str] = typer.Option([], help="Hull to rank (repeat): qhlab, qhlab:STRATEGY[:PRECISION], "
+                                   "qhull, qhull:OPTIONS, manifold3d, cgal, user:MODULE:FUNCTION. "
+                                   "Default: qhlab qhull manifold3d cgal."),
+    jobs: int = typer.Option(2, help="Worker processes."),
+    seed: int = typer.Option(1, help="Campaign seed (case i of seed K is the same anywhere)."),
+    cases: Optional[int] = typer.Option(None, help="Stop after this many cases."),
+    out: Path = typer.Option(..., help="Run folder (leaderboard.json, results.sqlite, report.html); "
+                             "rerunning with the same folder resumes it."),
+    strategy: str = typer.Option("talk", help="Epsilon strategy for a bare --impl qhlab."),
+    precision: str = typer.Option("float64", help="Precision for a bare --impl qhlab (peers are float64)."),
+    tolerance: Optional[float] = typer.Option(None, help="Tolerance for absolute/margin (qhlab)."),
+    generator: List[str] = typer.Option([], help="Generator family (repeat; default all)."),
+    timeout: float = typer.Option(10.0, help="Seconds per hull (with oracles) before it is a hang."),
+    shrink: bool = typer.Option(True, help="Minimize every new signature."),
+    shrink_seconds: float = typer.Option(10.0, help="Time bound for shrinking one signature."),
+    quality: bool = typer.Option(False, help="Also record quality measures (exact-hull distances, "
+                                 "volume error); slower."),
+    executor: str = typer.Option("local", help="Where hulls run: local or dask."),
+    scheduler: Optional[str] = typer.Option(None, help="Dask scheduler address (tcp://host:8786)."),
+    report: bool = typer.Option(True, help="Write OUT/report.html at the end."),
+) -> None:
+    """Run identical cases on several hull libraries, judged by the same oracles: a table of who
+    fails what (failure rate per oracle, crashes, hangs, errors, speed)."""
+    from qhlab.harness.campaign import CampaignConfig
+    from qhlab.harness.leaderboard import leaderboard_cells, run_leaderboard
+
+    _extend_path()
+    try:
+        names = leaderboard_cells(list(impl), strategy, precision, tolerance)
+        cfg = CampaignConfig(out=out, seed=seed, seconds=seconds, cases=cases, jobs=jobs,
+                             cells=list(names.values()), generators=list(generator) or None,
+                             timeout=timeout, shrink=shrink, shrink_seconds=shrink_seconds,
+                             quality=quality, report=report, sys_path=[os.getcwd()],
+                             executor=executor, scheduler=scheduler)
+        result, data = _run_with_progress(
+            cfg, "leaderboard", run=lambda c, on_progress: run_leaderboard(c, names, on_progress))
+    except ValueError as e:
+        console.print(f"[red]error:[/red] {e}")
+        raise typer.Exit(2)
+    t = Table(title=f"qhlab leaderboard → {out} ({data['cases']} identical cases per hull)"
+              if data["identical_inputs"] else f"qhlab leaderboard → {out} (case sets differ!)")
+    for col in ("impl", "failed", "rate [95% CI]", "top oracles", "crash", "hang", "error",
+                "ms/case", "µs/point", f"× {data['speed_reference']}"):
+        t.add_column(col)
+    for name, c in data["impls"].items():
+        r = c["rates"]["any"]
+        top = sorted(c["failures"].items(), key=lambda kv: -kv[1])[:3]
+        t.add_row(name, str(c["failed_cases"]),
+                  f"{r['rate']:.1%} [{r['lo']:.1%}, {r['hi']:.1%}]" if r else "-",
+                  ", ".join(f"{k} {v}" for k, v in top), str(c["crashes"]), str(c["hangs"]),
+                  str(c["errors"]),
+                  f"{1e3 * c['seconds_per_case']:.2f}" if c["seconds_per_case"] else "-",
+                  f"{1e6 * c['seconds_per_point']:.3f}" if c["seconds_per_point"] else "-",
+                  f"{c['speed_ratio']:.2f}" if c["speed_ratio"] else "-")
+    console.print(t)
+    if result.report:
+        console.print(f"report: {result.report}")
+
+
+@app.command()
 def replay(
     corpus: List[Path] = typer.Argument(..., help="Corpus folders or entry .json files."),
     impl: Optional[str] = typer.Option(None, help="Replay against this hull instead of each entry's own."),

@@ -80,9 +80,13 @@ def test_peer_cube_is_the_eight_corners(name):
     assert r.status == "ok"
     ids = _check_hull(p, r.faces, tol=1e-9 if name != "qhull:QJ" else 1e-6)
     assert _vertex_points(p, ids) == {tuple(c) for c in CUBE}
-    assert a.triangulated and a.convexity == "weak" and a.vertices_are_inputs
-    assert all(len(f) == 3 for f in r.faces)
-    assert len(r.faces) == 12
+    assert a.convexity == "weak" and a.vertices_are_inputs
+    if name in ("qhull", "qhull:C-1e-6"):
+        # Qhull's own facets, rebuilt from its Qt triangles: the cube's six squares.
+        assert not a.triangulated and sorted(len(f) for f in r.faces) == [4] * 6
+    else:
+        assert a.triangulated or name == "qhull:QJ"
+        assert all(len(f) == 3 for f in r.faces) and len(r.faces) == 12
 
 
 @pytest.mark.parametrize("name", ["qhull", "manifold3d"])
@@ -346,3 +350,103 @@ def test_which_libraries_classify_degenerate_input():
     flat = np.c_[np.random.default_rng(5).uniform(size=(20, 2)), np.zeros(20)]
     r = get_adapter("manifold3d").build(flat)      # a zero-volume closed mesh, called ok
     assert r.status == "ok" and r.faces
+
+
+# A coincident pair (points 0 and 3, 3e-14 apart): Qhull's Qt output has a zero-area triangle whose
+# own plane is noise; judged as triangles it "failed" convexity by > 1e6 ε. Shrunk from a
+# coincident_pairs campaign case.
+COINCIDENT_PAIR = np.array([
+    [-0.6540547536599336, -0.625576814025466, 0.4252834689575778],
+    [-0.45106044957705477, 0.6862628375287756, 0.5706030044210776],
+    [-0.8196834907850032, 0.5033370878943921, 0.27344240871617204],
+    [-0.6540547536599053, -0.6255768140254399, 0.42528346895760066],
+    [-0.7811096092527506, 0.40954287441366644, 0.4713198620364566]])
+
+
+def _oracles():
+    try:
+        from qhlab.oracles import check
+    except ImportError:
+        pytest.skip("qhlab.oracles is not built in this tree")
+    return check
+
+
+def test_qhull_zero_area_triangles_are_merged_into_qhulls_facet():
+    from scipy.spatial import ConvexHull
+
+    check = _oracles()
+    p = COINCIDENT_PAIR
+    h = ConvexHull(p)
+    tris = orient_triangles(p, h.simplices, h.equations[:, :3])
+    a = get_adapter("qhull")
+    r = a.build(p)
+    as_triangles = check(p, list(tris), epsilon=r.epsilon, convexity="weak")
+    assert any(f.oracle == "convexity" and f.measure > 1e6 for f in as_triangles)
+    assert sorted(len(f) for f in r.faces) == [3, 3, 3, 3, 4]
+    assert [f for f in check(p, r.faces, epsilon=r.epsilon, convexity=a.convexity)
+            if f.severity == "error"] == []
+
+
+def test_merge_coplanar_triangles_rebuilds_polygons_and_keeps_pinched_groups():
+    from qhlab.harness.adapters import merge_coplanar_triangles
+
+    # A square split in two (one shared equation) and a lone triangle.
+    tris = np.array([[0, 1, 2], [0, 2, 3], [4, 5, 6]])
+    eq = np.array([[0, 0, 1.0, -1], [0, 0, 1.0, -1], [1.0, 0, 0, -2]])
+    out = merge_coplanar_triangles(tris, eq)
+    assert sorted(map(len, out)) == [3, 4]
+    quad = next(f for f in out if len(f) == 4).tolist()
+    k = quad.index(0)
+    assert quad[k:] + quad[:k] == [0, 1, 2, 3]                     # winding kept
+    # Two triangles meeting only at vertex 0 (pinched boundary): kept as triangles.
+    bow = np.array([[0, 1, 2], [0, 3, 4]])
+    out = merge_coplanar_triangles(bow, np.array([[0, 0, 1.0, 0]] * 2))
+    assert sorted(tuple(f) for f in out) == [(0, 1, 2), (0, 3, 4)]
+    assert merge_coplanar_triangles(np.zeros((0, 3), int), np.zeros((0, 4))) == []
+
+
+def test_qhull_is_judged_at_its_own_outer_minus_inner_width():
+    from scipy.spatial import ConvexHull
+
+    from qhlab.harness.adapters import (QH_WIDE_MAXOUTSIDE2, qhull_distround,
+                                        qhull_judging_epsilon, qhull_planes_width)
+
+    rng = np.random.default_rng(7)
+    # A jittered cube surface far from the origin: Qhull merges, so its planes have width.
+    p = rng.uniform(-1, 1, size=(400, 3))
+    p[np.arange(400), rng.integers(0, 3, 400)] = rng.choice([-1.0, 1.0], 400)
+    p = p * 1e6 + rng.uniform(-1, 1, size=p.shape) * 1e-9
+    h = ConvexHull(p)
+    outer, inner = qhull_planes_width(p, h.simplices, h.equations)
+    d = h.equations[:, :3] @ p.T + h.equations[:, 3:]
+    assert outer == pytest.approx(max(0.0, d.max())) and outer >= 0 >= inner
+    r = get_adapter("qhull").build(p)
+    dr = qhull_distround(p)
+    assert r.epsilon == pytest.approx(max(2 * dr, outer - inner))
+    assert r.stats["max_outside"] == outer and r.stats["min_vertex"] == inner
+    # Beyond qh_WIDEmaxoutside2 Qhull would have raised itself: the width is capped there.
+    assert qhull_judging_epsilon(p, "", 1e9 * dr, 0.0) == pytest.approx(QH_WIDE_MAXOUTSIDE2 * 2 * dr)
+    assert qhull_judging_epsilon(p, "C-1e-3", 0.0, 0.0) == pytest.approx(1e-3)
+
+
+def test_qhull_flat_verdict_is_at_most_two_dimensional():
+    # 1e-10 thick, 1e6 from the origin: 3-D by the float estimate, flat within Qhull's DISTround
+    # (≈ 1.4e-9). The adapter must still report a degenerate dimension (0..2) — it once said 3,
+    # which the checker rejects — and leave the verdict to degenerate_status.
+    rng = np.random.default_rng(11)
+    thin = np.c_[rng.uniform(size=(40, 2)), rng.uniform(size=40) * 1e-10] + 1e6
+    assert affine_dimension(thin) == 3
+    r = get_adapter("qhull").build(thin)
+    assert r.status == "degenerate" and r.dimension == 2 and "QH6154" in r.message
+
+
+def test_qhull_coincident_points_raise_an_internal_error():
+    # Qhull's own defect, kept visible: all-coincident input is an internal error (QH6421), not its
+    # documented "initial simplex is flat" (QH6154). The harness turns the raise into an error finding.
+    from qhlab.harness.worker import run_task
+
+    with pytest.raises(Exception, match="QH6421"):
+        get_adapter("qhull").build(np.zeros((4, 3)))
+    res = run_task({"points": np.zeros((4, 3)), "cell": {"impl": "qhull", "strategy": "-",
+                                                          "precision": "-"}})
+    assert res["status"] == "error" and "QH6421" in res["findings"][0]["message"]
