@@ -103,13 +103,9 @@ FAMILIES = {
 FLOAT32_MAY_FAIL = {"slab", "lens"}
 
 
-CASES = [
-    pytest.param(fam, prec, marks=pytest.mark.xfail(
-        reason="known: float32 on a 1e-3 lens merges rim faces into slightly non-convex polygons "
-               "and leaves points ~2-3 eps outside", strict=False))
-    if (fam, prec) == ("lens", "float32") else (fam, prec)
-    for fam in sorted(FAMILIES) for prec in ["float32", "float64"]
-]
+# (lens, float32) used to merge rim faces into bent polygons and leave points 2-3 eps outside;
+# coplanar merges now keep the merged face within the fat plane (merge.h merge_is_flat)
+CASES = [(fam, prec) for fam in sorted(FAMILIES) for prec in ["float32", "float64"]]
 
 
 @pytest.mark.parametrize("family, precision", CASES)

@@ -52,9 +52,8 @@ def test_jittered_lattice_clouds(p, precision, seed, jitter):
         assert h.message and h.faces == [] and h.mesh is None
 
 
-@pytest.mark.xfail(strict=True, reason="known weakness found by the jittered property test: a needle "
-                   "(one far point, a cluster a few eps wide at the origin) leaves a point ~2.2 eps "
-                   "outside a sliver face whose plane the cluster cannot pin down")
+# Found by the jittered property test: a needle (one far point, a cluster a few eps wide at the
+# origin) used to leave a point ~2.2 eps outside a sliver face after a coplanar merge bent it.
 @pytest.mark.parametrize("precision, jitter", [("float32", 1e-6)])
 def test_needle_counterexample(precision, jitter):
     p = np.zeros((21, 3))

@@ -146,6 +146,23 @@ void merge_adjacent(State<T>& S, int32_t f, int32_t hadj) {
   if (S.error) return;
   for (int32_t k = 0; k < ns; ++k) S.free_edge(S.shared[k]);
   ++S.count.merges;
+  // A triangle repair can leave a neighbouring vertex of f with two faces in turn (it had f, the
+  // deleted triangle and one more): repair until no vertex of f has two faces, as every repair
+  // removes a vertex this ends. (Lloyd's QuickHull3D repeats connectHalfEdges the same way.)
+  if (S.mutant != kSkipRepair) {
+    for (int32_t guard = 0; guard <= S.ecap && !S.error; ++guard) {
+      const int32_t e0 = S.f_edge[f];
+      int32_t e = e0, found = -1, steps = 0;
+      do {
+        if (S.opposite_face(e) == S.opposite_face(S.e_next[e])) { found = e; break; }
+        e = S.e_next[e];
+      } while (e != e0 && ++steps <= S.ecap);
+      if (found < 0) break;
+      if (S.face_size(f) <= 3) { S.set_error("repair would leave a face with fewer than 3 edges"); return; }
+      connect_edges(S, found, S.e_next[found]);
+    }
+    if (S.error) return;
+  }
   if (S.face_size(f) < 3) { S.set_error("merge left a face with fewer than 3 edges"); return; }
 
   Vec3<T> fn = S.f_n[f];
@@ -184,6 +201,46 @@ bool exact_nonconvex(State<T>& S, int32_t e) {
   return exact_face_side(S, f, g) >= 0 || exact_face_side(S, g, f) >= 0;
 }
 
+// Would merging f and g keep every vertex of both inside the fat plane of the merged face?
+// The merged face's Newell normal is the sum of the two faces' Newell vectors (shared edges
+// cancel: the vector area is additive), i.e. the area-weighted normal; its centroid is the mean
+// of the distinct vertices. A "coplanar" edge is judged by face centroids, which sit at a third
+// of a fan triangle's height: an eye 2-6 eps above the old face passes that test, the fan merges
+// back into one face, the repair deletes the eye, and the point ends several eps outside the
+// hull. Qhull avoids this by keeping such a point as a vertex of a thick facet (its maxoutside
+// grows, geom2_r.c qh_check_maxout); we keep the faces apart instead. Concave edges are always
+// merged (a concave edge is never a valid hull), so this only ever refuses coplanar merges.
+template <class T>
+bool merge_is_flat(State<T>& S, int32_t f, int32_t g) {
+  Vec3<double> nn = convert<double>(S.f_n[f]) * double(S.f_area[f]) + convert<double>(S.f_n[g]) * double(S.f_area[g]);
+  const double len = length(nn);
+  if (!(len > 0)) return true;  // zero-area sliver: nothing to tilt
+  nn = nn * (1.0 / len);
+  const int32_t st = ++S.stamp;
+  Vec3<double> c{0, 0, 0};
+  int32_t k = 0;
+  for (int32_t h : {f, g}) {
+    const int32_t e0 = S.f_edge[h];
+    int32_t e = e0, guard = 0;
+    do {
+      const int32_t v = S.e_head[e];
+      if (S.v_mark[v] != st) { S.v_mark[v] = st; c = c + convert<double>(S.p[v]); ++k; }
+      e = S.e_next[e];
+    } while (e != e0 && ++guard <= S.ecap);
+  }
+  c = c * (1.0 / double(k));
+  const double tol = double(S.eps);
+  for (int32_t h : {f, g}) {
+    const int32_t e0 = S.f_edge[h];
+    int32_t e = e0, guard = 0;
+    do {
+      if (std::fabs(dot(nn, convert<double>(S.p[S.e_head[e]]) - c)) > tol) return false;
+      e = S.e_next[e];
+    } while (e != e0 && ++guard <= S.ecap);
+  }
+  return true;
+}
+
 // Checks the edges of f and merges across the first non-convex one; true if it merged.
 // (Lloyd's doAdjacentMerge.)
 template <class T>
@@ -207,6 +264,8 @@ bool merge_one(State<T>& S, int32_t f, MergeTest test) {
       } else {
         merge = (S.f_area[f] > S.f_area[g] || S.mutant == kOneWayConvexity) ? d1 > -S.eps : d2 > -S.eps;
       }
+      // coplanar (not concave) edges merge only when the merged face stays within the fat plane
+      if (merge && S.mutant == 0 && !(d1 > S.eps || d2 > S.eps) && !merge_is_flat(S, f, g)) merge = false;
     }
     if (merge) {
       merge_adjacent(S, f, e);
