@@ -184,6 +184,42 @@ struct State {
     f_cnt[f] = 0; f_far[f] = -1; f_fardist[f] = T(0);
     ++f_ver[f];
   }
+  // Removes point i from face f's segment and re-elects f's farthest conflict point (an eye that
+  // is not added because it coincides with a hull vertex). `is_out(f, i, d)` is the caller's
+  // outside test (fat plane or exact).
+  template <class Out>
+  void drop_point(int32_t f, int32_t i, Out is_out) {
+    Rec* r = seg + f_seg[f];
+    for (int32_t k = 0; k < f_cnt[f]; ++k)
+      if (r[k].i == i) { r[k] = r[f_cnt[f] - 1]; --f_cnt[f]; break; }
+    f_far[f] = -1;
+    f_fardist[f] = T(0);
+    for (int32_t k = 0; k < f_cnt[f]; ++k) {
+      T d;
+      if (is_out(f, r[k].i, d) && (f_far[f] < 0 || d > f_fardist[f])) { f_far[f] = r[k].i; f_fardist[f] = d; }
+    }
+    ++f_ver[f];
+    if (f_far[f] >= 0) heap_push(f);
+  }
+  // Appends point i to face f's segment as its (new) farthest conflict point; false when the
+  // segment buffers are full. Used by the final containment pass to re-insert a point.
+  bool force_conflict(int32_t f, int32_t i, T d) {
+    if (segbump + f_cnt[f] + 1 > segcap) compact_segments();
+    if (segbump + f_cnt[f] + 1 > segcap) return false;
+    Rec* dst = seg + segbump;
+    const Rec* src = seg + f_seg[f];
+    for (int32_t k = 0; k < f_cnt[f]; ++k) dst[k] = src[k];
+    f_seg[f] = int32_t(segbump);
+    dst[f_cnt[f]].q = p[i];
+    dst[f_cnt[f]].i = i;
+    ++f_cnt[f];
+    segbump += f_cnt[f];
+    f_far[f] = i;
+    f_fardist[f] = d;
+    ++f_ver[f];
+    heap_push(f);
+    return true;
+  }
   // ---- eye heap
   void heap_push(int32_t f) {
     if (nheap == heapcap) heap_rebuild();

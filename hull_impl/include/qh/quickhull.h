@@ -158,26 +158,15 @@ class Quickhull {
     // main loop. Each eye leaves the conflict lists, except a vertex deleted by a topological
     // repair, which is repartitioned; the cap turns a (never observed) livelock into "failed".
     const int64_t max_iter = 4 * int64_t(n) + 16;
-    for (int64_t it = 0;; ++it) {
-      if (it >= max_iter) { R.message = "iteration limit reached (repairs keep re-adding points)"; return; }
-      int32_t f0 = -1, eye = -1;
-      T bd = 0;
-      while (S.nheap > 0 && !S.heap_valid(S.heap[0])) S.heap_pop();
-      if (S.nheap > 0) { f0 = S.heap[0].f; eye = S.f_far[f0]; bd = S.f_fardist[f0]; }
-      (void)bd;
-      if (f0 < 0) break;
-      const int64_t m0 = S.count.merges, r0 = S.count.repairs_edge + S.count.repairs_triangle;
-      ++S.count.iterations;
-      if (!add_point(eye, f0, msg)) {
-        R.message = "iteration " + std::to_string(it) + ": " + msg;
-        if (opt.trace) record(R, it, eye, m0, r0, false, R.message);
-        return;
-      }
-      if (opt.trace) {
-        bool ok = validate(S, msg);
-        record(R, it, eye, m0, r0, ok, ok ? "" : msg);
-        if (!ok) { R.message = "iteration " + std::to_string(it) + ": " + msg; return; }
-      }
+    int64_t it = 0;
+    for (int round = 0;; ++round) {
+      if (!main_loop(opt, R, it, max_iter, msg)) return;
+      // Final containment pass in double against the planes the hull reports: a point more than
+      // eps outside goes back as a conflict point and the loop resumes (a few rounds at most);
+      // more than 2 eps outside after that, the build fails rather than return it as ok.
+      const int32_t bad = containment_pass(round < 3, msg);
+      if (bad == 0) break;
+      if (bad < 0) { R.message = "final containment: " + msg; return; }
     }
     ValidateReport rep;
     if (!validate(S, msg, &rep, true) && S.mutant != kSkipValidate) { R.message = "final check: " + msg; return; }
@@ -189,6 +178,111 @@ class Quickhull {
     emit(R, ex);
     R.status = Status::Ok;
     R.dimension = 3;
+  }
+
+  bool main_loop(const Options& opt, Result& R, int64_t& it, int64_t max_iter, std::string& msg) {
+    for (;; ++it) {
+      if (it >= max_iter) { R.message = "iteration limit reached (repairs keep re-adding points)"; return false; }
+      int32_t f0 = -1, eye = -1;
+      T bd = 0;
+      while (S.nheap > 0 && !S.heap_valid(S.heap[0])) S.heap_pop();
+      if (S.nheap > 0) { f0 = S.heap[0].f; eye = S.f_far[f0]; bd = S.f_fardist[f0]; }
+      (void)bd;
+      if (f0 < 0) break;
+      const int64_t m0 = S.count.merges, r0 = S.count.repairs_edge + S.count.repairs_triangle;
+      ++S.count.iterations;
+      if (coincides_with_vertex(eye, f0)) {
+        // an eye within eps of a hull vertex adds only a zero-length edge: it is already on the
+        // hull (within eps), so it leaves the conflict lists without becoming a vertex
+        S.drop_point(f0, eye, [this](int32_t f, int32_t i, T& d) { return outside(S, f, i, d); });
+        continue;
+      }
+      if (!add_point(eye, f0, msg)) {
+        R.message = "iteration " + std::to_string(it) + ": " + msg;
+        if (opt.trace) record(R, it, eye, m0, r0, false, R.message);
+        return false;
+      }
+      if (opt.trace) {
+        bool ok = validate(S, msg);
+        record(R, it, eye, m0, r0, ok, ok ? "" : msg);
+        if (!ok) { R.message = "iteration " + std::to_string(it) + ": " + msg; return false; }
+      }
+    }
+    return true;
+  }
+
+  // True when the eye lies within eps (Euclidean) of a vertex of a face it can see: f0 and its
+  // neighbours (a coincident vertex is a corner of some face the eye is in front of, and the
+  // faces around f0's corners are the ones within reach of a point eps from one of them).
+  bool coincides_with_vertex(int32_t eye, int32_t f0) {
+    const Vec3<T> q = S.p[eye];
+    const double e2 = double(S.eps) * double(S.eps);
+    auto near = [&](int32_t v) {
+      const Vec3<double> d = convert<double>(S.p[v]) - convert<double>(q);
+      return v == eye || length2(d) <= e2;
+    };
+    const int32_t e0 = S.f_edge[f0];
+    int32_t e = e0, guard = 0;
+    do {
+      if (near(S.e_head[e])) return true;
+      // the ring of faces around this corner
+      int32_t x = e, g2 = 0;
+      do {
+        const int32_t g = S.e_face[x];
+        const int32_t ge0 = S.f_edge[g];
+        int32_t y = ge0, g3 = 0;
+        do { if (near(S.e_head[y])) return true; y = S.e_next[y]; } while (y != ge0 && ++g3 <= S.ecap);
+        x = S.e_twin[S.e_next[x]];
+      } while (x != e && ++g2 <= S.ecap);
+      e = S.e_next[e];
+    } while (e != e0 && ++guard <= S.ecap);
+    return false;
+  }
+
+  // Checks input points against the output planes (double, n . x <= d + eps). Every point for
+  // small inputs (n x faces <= 2^25 plane tests); for large ones the points a repair deleted as
+  // vertices (the only points the loop can lose by more than rounding). Returns 0 when all are
+  // inside, the number re-inserted when `reinsert` and some were more than eps outside, -1 with
+  // `msg` when a point is more than 2 eps outside and may not be re-inserted (or cannot be).
+  int32_t containment_pass(bool reinsert, std::string& msg) {
+    if (S.mutant != 0) return 0;  // planted bugs must stay observable by the oracles
+    std::vector<int32_t> faces;
+    std::vector<double> pl;
+    for (int32_t f = 0; f < S.ffree.bump; ++f) {
+      if (!S.f_alive[f]) continue;
+      double o[4];
+      output_plane(S, f, o);
+      faces.push_back(f);
+      pl.insert(pl.end(), o, o + 4);
+    }
+    const int32_t st = ++S.stamp;
+    for (int32_t e = 0; e < S.efree.bump; ++e)
+      if (S.e_alive[e]) S.v_mark[S.e_head[e]] = st;
+    const bool all = int64_t(S.n) * int64_t(faces.size()) <= (int64_t(1) << 25);
+    const double eps = double(S.eps);
+    int32_t added = 0;
+    for (int32_t i = 0; i < S.n; ++i) {
+      if (S.v_mark[i] == st || (!all && !S.v_readded[i])) continue;
+      const Vec3<double> q = convert<double>(S.p[i]);
+      double best = -INFINITY;
+      int32_t bf = -1;
+      for (size_t k = 0; k < faces.size(); ++k) {
+        const double d = pl[4 * k] * q.x + pl[4 * k + 1] * q.y + pl[4 * k + 2] * q.z - pl[4 * k + 3];
+        if (d > best) { best = d; bf = int32_t(k); }
+      }
+      if (!(best > eps)) continue;
+      if (!reinsert) {
+        if (best > 2 * eps) {
+          msg = "point " + std::to_string(i) + " lies " + std::to_string(best / eps) + " eps outside face " + std::to_string(faces[bf]);
+          return -1;
+        }
+        continue;
+      }
+      if (!S.force_conflict(faces[bf], i, T(best))) { msg = "conflict buffer full"; return -1; }
+      S.v_mark[i] = st;  // once per pass
+      ++added;
+    }
+    return added;
   }
 
   // Extreme points along 13 directions, their hull (a nested build of <= 26 points), and its
