@@ -166,7 +166,7 @@ class Quickhull {
       // more than 2 eps outside after that, the build fails rather than return it as ok.
       const int32_t bad = containment_pass(round < 3, msg);
       if (bad == 0) break;
-      if (bad < 0) { R.message = "final containment: " + msg; return; }
+      if (bad < 0) { R.message = "final check: containment: " + msg; return; }
     }
     ValidateReport rep;
     if (!validate(S, msg, &rep, true) && S.mutant != kSkipValidate) { R.message = "final check: " + msg; return; }
