@@ -146,6 +146,86 @@ def fuzz(
 
 
 @app.command()
+def mutants(
+    seconds_per_mutant: float = typer.Option(60.0, help="Case-drawing budget of each mutant's "
+                                             "campaign (it stops earlier at the first detection)."),
+    jobs: int = typer.Option(2, help="Worker processes."),
+    seed: int = typer.Option(1, help="Campaign seed: every mutant is judged on the same cases."),
+    out: Path = typer.Option(..., help="Run folder (mutants.json, summary.json, corpus/, report.html, "
+                             "runs/<mutant>/); rerunning keeps the mutants already recorded."),
+    mutant: List[str] = typer.Option([], help="Mutant to run (repeat; default: every one the hull has)."),
+    impl: str = typer.Option("qhlab", help="Hull with mutants: qhlab or user:MODULE:FUNCTION "
+                             "(whose MODULE.MUTANTS lists them)."),
+    strategy: str = typer.Option("talk", help="Epsilon strategy (qhlab)."),
+    precision: str = typer.Option("float32", help="float32 or float64 (qhlab)."),
+    tolerance: Optional[float] = typer.Option(None, help="Tolerance for the absolute/margin strategies."),
+    generator: List[str] = typer.Option([], help="Generator family to draw from (repeat; default: all)."),
+    timeout: float = typer.Option(10.0, help="Seconds one hull (plus its oracles) may take before "
+                                  "it is a hang finding."),
+    shrink: bool = typer.Option(True, help="Minimize each detecting case."),
+    shrink_seconds: float = typer.Option(10.0, help="Time bound for shrinking one detecting case."),
+    case_source: str = typer.Option("qhlab.generators.cases:draw_case",
+                                    help="MODULE:FUNCTION(seed, index, families) -> case."),
+    checker: str = typer.Option("qhlab.oracles:check", help="MODULE:FUNCTION judging a hull."),
+    self_check: bool = typer.Option(True, help="With the default checker, a hull status "
+                                    "'failed' (its own self-check tripped) is a self_check finding."),
+    fail_undetected: bool = typer.Option(False, help="Also exit 1 when a mutant goes undetected."),
+    report: bool = typer.Option(True, help="Write OUT/report.html at the end."),
+) -> None:
+    """Detection power: a campaign per planted bug until its first finding; the unmutated hull
+    runs the same cases and must stay clean (else exit 1)."""
+    from qhlab.harness.mutants import MutantsConfig, run_mutants
+
+    _extend_path()
+    _sigterm_as_interrupt()
+    cfg = MutantsConfig(out=out, seconds_per_mutant=seconds_per_mutant, jobs=jobs, seed=seed,
+                        mutants=list(mutant) or None, impl=impl, strategy=strategy,
+                        precision=precision, tolerance=tolerance,
+                        generators=list(generator) or None, timeout=timeout, shrink=shrink,
+                        shrink_seconds=shrink_seconds, case_source=case_source, checker=checker,
+                        self_check=self_check, report=report, sys_path=[os.getcwd()])
+
+    def line(o) -> None:
+        if o.detected:
+            console.print(f"  {o.mutant:32s} [green]detected[/green] in {o.seconds_to_detect:7.2f} s "
+                          f"({o.cases_run} cases) by {o.oracle}")
+        else:
+            console.print(f"  {o.mutant:32s} [yellow]NOT detected[/yellow] in {o.cases_run} cases")
+        if o.unmutated_findings:
+            console.print(f"  {'':32s} [bold red]the unmutated hull failed {o.unmutated_findings} "
+                          f"time(s): {', '.join(o.unmutated_signatures)}[/bold red]")
+
+    try:
+        result = run_mutants(cfg, on_outcome=line)
+    except ValueError as e:
+        console.print(f"[red]error:[/red] {e}")
+        raise typer.Exit(2)
+    t = Table(title=f"qhlab mutants → {out}")
+    for col in ("mutant", "detected", "seconds to detect", "oracle", "cases", "case"):
+        t.add_column(col)
+    for m, o in result.outcomes.items():
+        t.add_row(m, "yes" if o.detected else "[yellow]NO[/yellow]",
+                  f"{o.seconds_to_detect:.2f}" if o.detected else "–", o.oracle or "–",
+                  str(o.cases_run), o.case or "–")
+    s = result.summary
+    t.caption = (f"{s['detected']}/{s['mutants']} detected · {s['cases']} cases · "
+                 f"{s['seconds']:.1f} s · seed {s['seed']}")
+    console.print(t)
+    if result.report:
+        console.print(f"report: {result.report}")
+    if s.get("interrupted"):
+        console.print(f"[yellow]interrupted; rerun with the same --out {out} to go on[/yellow]")
+    if result.unmutated_findings:
+        console.print(f"[bold red]FAIL: the unmutated hull had {result.unmutated_findings} "
+                      f"finding(s) on the mutants' cases: "
+                      f"{', '.join(s['unmutated']['signatures'])}[/bold red]")
+        raise typer.Exit(1)
+    if fail_undetected and result.undetected:
+        console.print(f"[red]undetected: {', '.join(result.undetected)}[/red]")
+        raise typer.Exit(1)
+
+
+@app.command()
 def compare(
     seconds: float = typer.Option(60.0, help="Budget in seconds for drawing new cases."),
     jobs: int = typer.Option(2, help="Worker processes."),
@@ -198,6 +278,68 @@ def compare(
                   f"{1e6 * c['seconds_per_point']:.3f}" if c["seconds_per_point"] else "-",
                   f"{q['containment_eps']['max']:.3g}" if "containment_eps" in q else "-",
                   f"{q['volume_rel_err']['mean']:.3g}" if "volume_rel_err" in q else "-")
+    console.print(t)
+    if result.report:
+        console.print(f"report: {result.report}")
+
+
+@app.command()
+def leaderboard(
+    seconds: float = typer.Option(60.0, help="Budget in seconds for drawing new cases."),
+    impl: List[str] = typer.Option([], help="Hull to rank (repeat): qhlab, qhlab:STRATEGY[:PRECISION], "
+                                   "qhull, qhull:OPTIONS, manifold3d, cgal, user:MODULE:FUNCTION. "
+                                   "Default: qhlab qhull manifold3d cgal."),
+    jobs: int = typer.Option(2, help="Worker processes."),
+    seed: int = typer.Option(1, help="Campaign seed (case i of seed K is the same anywhere)."),
+    cases: Optional[int] = typer.Option(None, help="Stop after this many cases."),
+    out: Path = typer.Option(..., help="Run folder (leaderboard.json, results.sqlite, report.html); "
+                             "rerunning with the same folder resumes it."),
+    strategy: str = typer.Option("talk", help="Epsilon strategy for a bare --impl qhlab."),
+    precision: str = typer.Option("float64", help="Precision for a bare --impl qhlab (peers are float64)."),
+    tolerance: Optional[float] = typer.Option(None, help="Tolerance for absolute/margin (qhlab)."),
+    generator: List[str] = typer.Option([], help="Generator family (repeat; default all)."),
+    timeout: float = typer.Option(10.0, help="Seconds per hull (with oracles) before it is a hang."),
+    shrink: bool = typer.Option(True, help="Minimize every new signature."),
+    shrink_seconds: float = typer.Option(10.0, help="Time bound for shrinking one signature."),
+    quality: bool = typer.Option(False, help="Also record quality measures (exact-hull distances, "
+                                 "volume error); slower."),
+    executor: str = typer.Option("local", help="Where hulls run: local or dask."),
+    scheduler: Optional[str] = typer.Option(None, help="Dask scheduler address (tcp://host:8786)."),
+    report: bool = typer.Option(True, help="Write OUT/report.html at the end."),
+) -> None:
+    """Run identical cases on several hull libraries, judged by the same oracles: a table of who
+    fails what (failure rate per oracle, crashes, hangs, errors, speed)."""
+    from qhlab.harness.campaign import CampaignConfig
+    from qhlab.harness.leaderboard import leaderboard_cells, run_leaderboard
+
+    _extend_path()
+    try:
+        names = leaderboard_cells(list(impl), strategy, precision, tolerance)
+        cfg = CampaignConfig(out=out, seed=seed, seconds=seconds, cases=cases, jobs=jobs,
+                             cells=list(names.values()), generators=list(generator) or None,
+                             timeout=timeout, shrink=shrink, shrink_seconds=shrink_seconds,
+                             quality=quality, report=report, sys_path=[os.getcwd()],
+                             executor=executor, scheduler=scheduler)
+        result, data = _run_with_progress(
+            cfg, "leaderboard", run=lambda c, on_progress: run_leaderboard(c, names, on_progress))
+    except ValueError as e:
+        console.print(f"[red]error:[/red] {e}")
+        raise typer.Exit(2)
+    t = Table(title=f"qhlab leaderboard → {out} ({data['cases']} identical cases per hull)"
+              if data["identical_inputs"] else f"qhlab leaderboard → {out} (case sets differ!)")
+    for col in ("impl", "failed", "rate [95% CI]", "top oracles", "crash", "hang", "error",
+                "ms/case", "µs/point", f"× {data['speed_reference']}"):
+        t.add_column(col)
+    for name, c in data["impls"].items():
+        r = c["rates"]["any"]
+        top = sorted(c["failures"].items(), key=lambda kv: -kv[1])[:3]
+        t.add_row(name, str(c["failed_cases"]),
+                  f"{r['rate']:.1%} [{r['lo']:.1%}, {r['hi']:.1%}]" if r else "-",
+                  ", ".join(f"{k} {v}" for k, v in top), str(c["crashes"]), str(c["hangs"]),
+                  str(c["errors"]),
+                  f"{1e3 * c['seconds_per_case']:.2f}" if c["seconds_per_case"] else "-",
+                  f"{1e6 * c['seconds_per_point']:.3f}" if c["seconds_per_point"] else "-",
+                  f"{c['speed_ratio']:.2f}" if c["speed_ratio"] else "-")
     console.print(t)
     if result.report:
         console.print(f"report: {result.report}")
@@ -338,7 +480,7 @@ def report(run_dir: Path = typer.Argument(..., help="A run folder written by fuz
 
 
 @app.command("list")
-def list_(what: str = typer.Argument(..., help="generators, strategies, impls or oracles.")) -> None:
+def list_(what: str = typer.Argument(..., help="generators, strategies, impls, oracles or mutants.")) -> None:
     """List generator families, epsilon strategies (and precisions), hulls, or oracle names."""
     if what == "generators":
         try:
@@ -375,8 +517,19 @@ def list_(what: str = typer.Argument(..., help="generators, strategies, impls or
         except ImportError:
             names = []
         console.print(", ".join([*names, "crash", "hang", "error"]))
+    elif what == "mutants":
+        from qhlab.harness.mutants import available_mutants
+
+        try:
+            found = available_mutants("qhlab")
+        except ValueError as e:
+            console.print(f"[red]error:[/red] {e}")
+            raise typer.Exit(1)
+        for name, doc in found.items():
+            console.print(f"{name:22s} {doc}", markup=False)
     else:
-        console.print(f"[red]error:[/red] unknown list {what!r}: generators, strategies, impls, oracles")
+        console.print(f"[red]error:[/red] unknown list {what!r}: generators, strategies, impls, "
+                      "oracles, mutants")
         raise typer.Exit(2)
 
 

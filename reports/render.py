@@ -212,6 +212,9 @@ def _signatures(run_dir: Path, draw: bool) -> list[dict]:
                     s["message"] = finds[0].get("message", "")
                 for k in ("impl", "strategy", "precision", "generator"):
                     s[k] = s[k] or meta.get(k, "")
+            if not s["count"]:  # no results.sqlite rows (e.g. a mutants run): count its cases
+                s["count"] = sum(e["meta"].get("role") != "minimized" for e in s["entries"]) \
+                    or len(s["entries"])
     out = list(sigs.values())
     for i, s in enumerate(out):
         s["figure"] = None
@@ -343,13 +346,23 @@ def _verdict(cells: list[Cell], what: str) -> list[str]:
     return out
 
 
-def _mutants(data: dict) -> list[dict]:
+def _case_label(case, run_dir: Path | None) -> str:
+    """A corpus path relative to the run folder when inside it (short, and valid after a copy)."""
+    if isinstance(case, str) and run_dir is not None:
+        try:
+            return str(Path(case).resolve().relative_to(Path(run_dir).resolve()))
+        except ValueError:
+            return case
+    return fmt_num(case)
+
+
+def _mutants(data: dict, run_dir: Path | None = None) -> list[dict]:
     out = []
     for name, m in sorted(data.items()):
         m = m if isinstance(m, dict) else {}
         out.append({"mutant": name, "detected": bool(m.get("detected")),
                     "seconds": fmt_seconds(m.get("seconds_to_detect")) if m.get("detected") else "–",
-                    "oracle": m.get("oracle") or "–", "case": fmt_num(m.get("case"))})
+                    "oracle": m.get("oracle") or "–", "case": _case_label(m.get("case"), run_dir)})
     return out
 
 
@@ -436,7 +449,7 @@ def build_context(run_dir: str | Path, *, history: str | Path | None = None,
     if mutants is not None:
         if not isinstance(mutants, dict):
             raise ValueError(f"{run_dir / 'mutants.json'}: expected {{mutant: {{...}}}}")
-        ctx["mutants"] = _mutants(mutants)
+        ctx["mutants"] = _mutants(mutants, run_dir)
     return ctx
 
 
