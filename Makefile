@@ -4,7 +4,9 @@ PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
 PIP := $(VENV)/bin/pip
-SECONDS_BUDGET ?= 60
+# make fuzz is about a minute in all: 40 s of cases, shrinking ends <= 10 s later, then the report
+SECONDS_BUDGET ?= 40
+SHRINK_SECONDS ?= 10
 JOBS ?= 2
 SEED ?= 1
 SYS_PACKAGES := libcgal-dev libgmp-dev libmpfr-dev libboost-dev
@@ -46,7 +48,7 @@ test: setup
 
 fuzz: setup
 	@stamp=$$(date -u +%Y%m%dT%H%M%SZ); mkdir -p runs; \
-	$(VENV)/bin/qhlab fuzz --seconds $(SECONDS_BUDGET) --jobs $(JOBS) --seed $(SEED) --out runs/$$stamp && \
+	$(VENV)/bin/qhlab fuzz --seconds $(SECONDS_BUDGET) --shrink-seconds $(SHRINK_SECONDS) --jobs $(JOBS) --seed $(SEED) --out runs/$$stamp && \
 	ln -sfn $$stamp runs/latest && echo "report: runs/latest/report.html"
 
 bench: setup

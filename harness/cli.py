@@ -170,6 +170,11 @@ def mutants(
     self_check: bool = typer.Option(True, help="With the default checker, a hull status "
                                     "'failed' (its own self-check tripped) is a self_check finding."),
     fail_undetected: bool = typer.Option(False, help="Also exit 1 when a mutant goes undetected."),
+    executor: str = typer.Option("local", help="Where hulls run: local (worker processes here) "
+                                 "or dask (a distributed cluster; see --scheduler)."),
+    scheduler: Optional[str] = typer.Option(None, help="Dask scheduler address (tcp://host:8786); "
+                                            "without one, --executor dask starts a LocalCluster "
+                                            "of --jobs workers."),
     report: bool = typer.Option(True, help="Write OUT/report.html at the end."),
 ) -> None:
     """Detection power: a campaign per planted bug until its first finding; the unmutated hull
@@ -183,7 +188,8 @@ def mutants(
                         precision=precision, tolerance=tolerance,
                         generators=list(generator) or None, timeout=timeout, shrink=shrink,
                         shrink_seconds=shrink_seconds, case_source=case_source, checker=checker,
-                        self_check=self_check, report=report, sys_path=[os.getcwd()])
+                        self_check=self_check, report=report, sys_path=[os.getcwd()],
+                        executor=executor, scheduler=scheduler)
 
     def line(o) -> None:
         if o.detected:

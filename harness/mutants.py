@@ -117,6 +117,8 @@ class MutantsConfig:
     self_check: bool = True            # with the default checker: status "failed" is a finding
     report: bool = True
     sys_path: list[str] = field(default_factory=list)
+    executor: str = "local"            # local | dask (harness/executors.py), as for fuzz
+    scheduler: str | None = None       # dask scheduler address; None: a LocalCluster
 
     @property
     def judge(self) -> str:
@@ -146,6 +148,12 @@ class MutantsConfig:
             raise ValueError(f"--jobs must be >= 1, got {self.jobs}")
         if not self.timeout > 0:
             raise ValueError(f"--timeout must be > 0, got {self.timeout}")
+        from qhlab.harness.executors import EXECUTORS
+
+        if self.executor not in EXECUTORS:
+            raise ValueError(f"--executor {self.executor!r}: expected one of {', '.join(EXECUTORS)}")
+        if self.scheduler and self.executor != "dask":
+            raise ValueError("--scheduler needs --executor dask")
         known = available_mutants(self.impl)
         names = list(self.mutants) if self.mutants else list(known)
         unknown = [m for m in names if m not in known]
@@ -240,11 +248,13 @@ def _shrink_separating(points: np.ndarray, mutated: Cell, base: Cell, oracle: st
     """Shrink ``points`` while the mutated hull still fails ``oracle`` **and** the unmutated hull
     does not (each trial runs both, in isolated workers, so crash/hang cases shrink
     too); bounded by ``cfg.shrink_seconds``. Returns (smallest such points, trials)."""
-    from qhlab.harness.pool import WorkerPool
+    from qhlab.harness.executors import make_pool
     from qhlab.harness.shrink import ShrinkJob
 
     job = ShrinkJob(points, time.monotonic() + cfg.shrink_seconds)
-    with WorkerPool(min(2, int(cfg.jobs)), cfg.timeout, list(cfg.sys_path)) as pool:
+    pool = make_pool(cfg.executor, min(2, int(cfg.jobs)), cfg.timeout, list(cfg.sys_path),
+                     cfg.scheduler)
+    try:
         while not job.done:
             todo = [("m", mutated), ("b", base)]
             got: dict[str, dict] = {}
@@ -257,6 +267,8 @@ def _shrink_separating(points: np.ndarray, mutated: Cell, base: Cell, oracle: st
                     got[key] = result
             new = separating(got["m"]["findings"], got["b"]["findings"])
             job.feed(any(f["oracle"] == oracle for f in new))
+    finally:
+        pool.close()
     return job.best, job.trials
 
 
@@ -340,7 +352,7 @@ def run_one(cfg: MutantsConfig, mutant: str, doc: str) -> tuple[MutantOutcome, d
         cells=[mutated, base], generators=cfg.generators, timeout=cfg.timeout,
         shrink=False, case_source=cfg.case_source,
         checker=cfg.judge, kind="mutants", report=False, sys_path=list(cfg.sys_path),
-        stop_when=det))
+        executor=cfg.executor, scheduler=cfg.scheduler, stop_when=det))
     n_base, base_sigs = _unmutated(run_dir, base)
     hit = det.hit
     if hit:  # from the campaign's own start (the runs row), so set-up in this process is not in it

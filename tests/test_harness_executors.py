@@ -88,3 +88,25 @@ def test_a_dask_worker_lost_mid_run_loses_no_finding(tmp_path):
         assert got[k] == want[k], (k, errs)  # errs: units Dask gave up on
     assert got["errors"] == 0  # no unit became a dask error
     assert set(got["by_signature"]) == set(want["by_signature"])
+
+
+def test_mutants_on_dask_detect_what_local_detects(tmp_path):
+    # the fixture's planted drop and its segfault: detection, oracle and case index agree
+    pytest.importorskip("distributed")
+    from pathlib import Path
+
+    from qhlab.harness.mutants import MutantsConfig, run_mutants
+
+    root = Path(__file__).resolve().parent.parent
+    common = dict(seconds_per_mutant=6.0, jobs=2, seed=1, mutants=["drop_far", "segfault"],
+                  impl="user:tests.fixtures.mutant_hulls:hull", timeout=1.0, shrink=False,
+                  report=False, sys_path=[str(root)], case_source="tests.fixtures.standins:draw_case",
+                  checker="tests.fixtures.standins:check")
+    with pytest.raises(ValueError, match="--scheduler needs --executor dask"):
+        MutantsConfig(out=tmp_path / "x", scheduler="tcp://h:1", **common).validate()
+    a = run_mutants(MutantsConfig(out=tmp_path / "l", **common)).outcomes
+    b = run_mutants(MutantsConfig(out=tmp_path / "d", executor="dask", **common)).outcomes
+    for m in common["mutants"]:
+        assert a[m].detected and b[m].detected, m
+        assert a[m].oracle == b[m].oracle, m
+    assert b["segfault"].oracle == "crash"
