@@ -52,14 +52,16 @@ def default_history_path(run_dir: str | Path) -> Path:
 
 
 def run_signatures(run_dir: str | Path) -> set[str]:
-    """Signatures a run found: from results.sqlite findings, else corpus/ folder names."""
+    """Signatures a run found: from results.sqlite error findings (warnings are stored with
+    their would-be signature but are never one), else corpus/ folder names."""
     run_dir = Path(run_dir)
     sigs: set[str] = set()
     db = run_dir / "results.sqlite"
     if db.exists():
         con = sqlite3.connect(f"file:{db}?mode=ro", uri=True)
         try:
-            sigs = {r[0] for r in con.execute("SELECT DISTINCT signature FROM findings") if r[0]}
+            sigs = {r[0] for r in con.execute("SELECT DISTINCT signature FROM findings"
+                                              " WHERE severity = 'error'") if r[0]}
         except sqlite3.DatabaseError:
             sigs = set()
         finally:

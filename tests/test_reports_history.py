@@ -54,3 +54,14 @@ def test_history_path_from_environment(tmp_path, monkeypatch):
     monkeypatch.setenv("QHLAB_HISTORY", str(tmp_path / "elsewhere.sqlite"))
     assert default_history_path(tmp_path / "runs" / "x") == tmp_path / "elsewhere.sqlite"
     assert load_history(tmp_path / "none.sqlite") == []
+
+
+def test_warnings_are_not_signatures_in_the_history(tmp_path):
+    run = make_fixture_run(tmp_path / "runs" / "W", seed=1, started=1000.0)
+    before = run_signatures(run)
+    con = sqlite3.connect(run / "results.sqlite")
+    con.execute("INSERT INTO findings(run_id, case_index, oracle, severity, message, signature, new)"
+                " VALUES ('W', 0, 'planarity', 'warning', 'bent by 1.5 eps', 'planarity-only-a-warning', 0)")
+    con.commit()
+    con.close()
+    assert run_signatures(run) == before and "planarity-only-a-warning" not in before
