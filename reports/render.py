@@ -372,7 +372,15 @@ def _history(history: Path | None) -> dict | None:
     runs = load_history(history)
     if not runs:
         return None
-    fig = figures.history_trend([r.run_id[-15:] for r in runs], [r.cases_per_s for r in runs],
+    import time as _time
+
+    def when(r) -> str:  # short x labels (a run id cut to 15 chars lost its start)
+        try:
+            return f"{_time.strftime('%m-%d %H:%M', _time.gmtime(float(r.stamp)))} {r.kind}"
+        except (TypeError, ValueError, OverflowError):
+            return str(r.run_id)[:16]
+
+    fig = figures.history_trend([when(r) for r in runs], [r.cases_per_s for r in runs],
                                 [r.signatures for r in runs], [r.new_signatures for r in runs],
                                 [r.known_signatures for r in runs])
     return {"runs": runs[-20:][::-1], "figure": fig, "path": str(history), "n": len(runs)}
