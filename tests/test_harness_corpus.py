@@ -57,6 +57,7 @@ def test_import_public_keeps_provenance_verbatim(tmp_path):
 
 def test_keep_copies_entry_and_original_with_new_replay_path(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(corpus, "repo_root", lambda: tmp_path)  # tmp_path plays the checkout
     a = np.random.default_rng(2).random((9, 3))
     corpus.write_entry("runs/x/corpus", a, {"signature": "s", "role": "original"})
     m = corpus.write_entry("runs/x/corpus", a[:3], {"signature": "s", "role": "minimized",
