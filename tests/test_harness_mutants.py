@@ -155,7 +155,9 @@ def test_cli_exits_nonzero_when_the_unmutated_hull_fails(tmp_path):
     out = tmp_path / "m"
     r = subprocess.run(QHLAB + ["mutants", "--seconds-per-mutant", "2", "--jobs", "2",
                                 "--out", str(out), "--impl", "user:tests.fixtures.mutant_hulls:flaky",
-                                "--mutant", "harmless", "--timeout", "1", "--no-shrink",
+                                # no case here should hang: a generous timeout keeps a
+                                # loaded machine from turning a slow case into a hang finding
+                                "--mutant", "harmless", "--timeout", "10", "--no-shrink",
                                 "--case-source", STANDIN["case_source"],
                                 "--checker", STANDIN["checker"], "--no-report"],
                        cwd=ROOT, capture_output=True, text=True, timeout=120)
