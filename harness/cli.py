@@ -375,10 +375,17 @@ def replay(
     except ValueError as e:
         console.print(f"[red]error:[/red] {e}")
         raise typer.Exit(2)
+    def verdict(o) -> str:
+        if not o.still_failing:
+            return "[green]fixed[/green]"
+        own = o.signature.split("-", 1)[0]  # the entry's oracle (public entries: any failure)
+        if own in o.oracles or o.signature.startswith("public-"):
+            return "[red]still failing[/red]"
+        # e.g. an import error on another machine: failing, but not as recorded
+        return "[red]still failing[/red] [yellow](differently)[/yellow]"
+
     for o in outcomes:
-        t.add_row(str(o.path), o.cell.key, str(o.n_points),
-                  "[red]still failing[/red]" if o.still_failing else "[green]fixed[/green]",
-                  ", ".join(o.oracles))
+        t.add_row(str(o.path), o.cell.key, str(o.n_points), verdict(o), ", ".join(o.oracles))
     console.print(t)
     failing = sum(o.still_failing for o in outcomes)
     console.print(f"{failing} still failing, {len(outcomes) - failing} fixed")
