@@ -450,3 +450,17 @@ def test_qhull_coincident_points_raise_an_internal_error():
     res = run_task({"points": np.zeros((4, 3)), "cell": {"impl": "qhull", "strategy": "-",
                                                           "precision": "-"}})
     assert res["status"] == "error" and "QH6421" in res["findings"][0]["message"]
+
+
+def test_peer_conversion_is_deferred_out_of_the_timed_build():
+    # The harness times build() as the library's speed; the lab's conversion of the output runs
+    # on first access to faces/epsilon/stats instead.
+    from qhlab.harness.adapters import DeferredHullResult
+
+    p = _cube_cloud()
+    for name in ("qhull", "manifold3d"):
+        r = get_adapter(name).build(p)
+        assert isinstance(r, DeferredHullResult) and r.status == "ok" and r.dimension == 3
+        assert r._value is None                       # nothing converted yet
+        assert len(r.faces) in (6, 12) and r.epsilon > 0 and isinstance(r.stats, dict)
+        assert r._value is not None
