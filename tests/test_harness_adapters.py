@@ -464,3 +464,43 @@ def test_peer_conversion_is_deferred_out_of_the_timed_build():
         assert r._value is None                       # nothing converted yet
         assert len(r.faces) in (6, 12) and r.epsilon > 0 and isinstance(r.stats, dict)
         assert r._value is not None
+
+
+# Shrunk from a cube_surface case scaled to 2e13 (jittered 60 ulps): Qhull keeps point 7, which
+# lies inside the face y = −2.06e13 (within the triangle 1-2-3 in that plane), as a vertex of
+# the merged facet, and its Qt triangulation of that facet folds: simplex (3, 2, 7) is inverted
+# with respect to the facet's own equation. scipy users who take normals from `simplices` get an
+# inward triangle; Qhull's own facets (equations) are within its tolerance.
+QT_FOLD = np.array([
+    [18033849667089.906, -19897285218607.617, 20582523511152.113],
+    [-20043551969151.402, -20582523511151.88, 15000627382251.469],
+    [-13957654823000.34, -20582523511152.105, -15830465435738.1],
+    [4253754867539.6514, -20582523511152.125, 19970341709036.363],
+    [5395748207171.685, -20582523511151.785, -13932723453719.174],
+    [-20582523511152.19, -7319329558873.902, 18443507391913.01],
+    [15954509123393.953, -20582523511151.98, 15976524711596.38],
+    [3405028084207.8906, -20582523511152.195, 19562130595404.996],
+    [20582523511152.18, -224231329977.85147, -4985748153118.373]])
+
+
+def test_qt_fold_is_judged_on_qhulls_facets_not_its_triangles():
+    from scipy.spatial import ConvexHull
+
+    from qhlab.harness.adapters import is_consistently_wound
+
+    check = _oracles()
+    p = QT_FOLD
+    h = ConvexHull(p)
+    tris = orient_triangles(p, h.simplices, h.equations[:, :3])
+    assert is_consistently_wound(tris)
+    a, b, c = p[tris[:, 0]], p[tris[:, 1]], p[tris[:, 2]]
+    cr = np.cross(b - a, c - a)
+    cos = np.einsum("ij,ij->i", cr, h.equations[:, :3]) / np.linalg.norm(cr, axis=1)
+    assert (cos < -0.99).sum() == 1                   # one triangle folded over, wholly inverted
+    ad = get_adapter("qhull")
+    r = ad.build(p)
+    as_triangles = {f.oracle for f in check(p, list(tris), epsilon=r.epsilon, convexity="weak")}
+    assert "orientation" in as_triangles
+    assert any(len(f) == 4 for f in r.faces)          # the folded facet, as Qhull's quad
+    assert [f for f in check(p, r.faces, epsilon=r.epsilon, convexity=ad.convexity)
+            if f.severity == "error"] == []
