@@ -38,8 +38,9 @@ DEFAULT_PRECISION = "float64"
 
 JUDGED_AT = {
     "qhlab": "its strategy's plane thickness (Hull.epsilon), at least talk ε at float64",
-    "qhull": "Qhull's outer planes: max(2·DISTround, the largest distance of an input point above "
-             "any output facet's hyperplane, capped at qh_WIDEmaxoutside·2·DISTround)",
+    "qhull": "Qhull's own plane width: max(2·DISTround, outer − inner) over its facets (outer = "
+             "the largest distance of an input point above a facet's hyperplane, inner = the lowest "
+             "facet vertex below it), capped at qh_WIDEmaxoutside2·2·DISTround; faces = its facets",
     "manifold3d": "max(talk ε at float64, 1e-7·max|coord|) (its quickhull's own thickness)",
     "cgal": "talk ε at float64 (exact: no thickness of its own)",
     "user": "talk ε at float64 (no stated tolerance)",
