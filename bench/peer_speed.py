@@ -1,7 +1,9 @@
 """Peer hull speed as ratios to Qhull (scipy) in the same process: cube and ball clouds.
 
-Prints one line per (cloud, n, impl): median seconds over repeats and the ratio to qhull. Ratios,
-not absolute times, are the result (the machine is shared). Usage: python bench/peer_speed.py [N...]
+Prints one line per (cloud, n, impl): median seconds of the library's build (what the harness
+times; peers' output conversion is deferred, see adapters.DeferredHullResult), its ratio to qhull,
+and the same with the lab's conversion (faces, judging ε) included. Ratios, not absolute times,
+are the result (the machine is shared). Usage: python bench/peer_speed.py [N...]
 """
 from __future__ import annotations
 
@@ -51,17 +53,22 @@ def main(sizes: list[int]) -> None:
             adapters[name] = a
         except Exception as e:  # an impl not built in this tree is skipped, and said so
             print(f"# {name}: skipped ({type(e).__name__}: {e})")
-    print(f"{'cloud':6} {'n':>8} {'impl':12} {'median s':>10} {'vs qhull':>9}")
+    print(f"{'cloud':6} {'n':>8} {'impl':12} {'median s':>10} {'vs qhull':>9} {'+convert s':>11}"
+          f" {'vs qhull':>9}")
     for n in sizes:
         for cname, p in clouds(n, rng).items():
             repeats = max(3, int(2e5 / n))
             base = median_seconds(adapters["qhull"].build, p, repeats)
+            full_base = median_seconds(lambda q: (adapters["qhull"].build(q)).epsilon, p, repeats)
             for name, a in adapters.items():
                 build = a.build
                 if name == "cgal":
                     build = _uncached(a.build)
                 s = base if name == "qhull" else median_seconds(build, p, repeats)
-                print(f"{cname:6} {n:8d} {name:12} {s:10.5f} {s / base:9.2f}")
+                full = full_base if name == "qhull" else \
+                    median_seconds(lambda q, b=build: b(q).epsilon, p, repeats)
+                print(f"{cname:6} {n:8d} {name:12} {s:10.5f} {s / base:9.2f} {full:11.5f}"
+                      f" {full / full_base:9.2f}")
 
 
 if __name__ == "__main__":
