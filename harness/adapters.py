@@ -7,7 +7,7 @@ and no library is flagged for what it never promised:
 |---|---|---|---|---|
 | ``qhlab`` | convex polygons | yes | its strategy's plane thickness | yes (its own check) |
 | ``qhull`` / ``qhull:OPTS`` | its facets (polygons rebuilt from the Qt triangles) | yes | its outer−inner plane width, ≥ 2·DISTround (``C-x``: ≥ x; ``QJ``: joggle) | on QH6154 / QH6214 |
-| ``manifold3d`` | triangles | mapped back (nearest; recorded) | 1e-7·max|coord| | never |
+| ``manifold3d`` | its faces (``face_id`` groups of its triangles) | mapped back (nearest; recorded) | 1e-7·max|coord| | never |
 | ``cgal`` | exact polygons | yes | none (NaN) | yes (exact dimension) |
 | ``user:M:F`` | either | assumed | none (NaN) | never |
 
@@ -109,7 +109,7 @@ class Adapter:
 IMPLS: dict[str, str] = {
     "qhlab": "this lab's Quickhull (C++), fat planes per --strategy/--precision; convex polygons",
     "qhull": "scipy.spatial.ConvexHull (Qhull), its facets rebuilt from the Qt triangles; qhull:OPTIONS passes e.g. QJ or C-1e-6",
-    "manifold3d": "manifold3d Manifold.hull_points → to_mesh64, triangles mapped back to input indices",
+    "manifold3d": "manifold3d Manifold.hull_points → to_mesh64, its faces (face_id) mapped back to input indices",
     "cgal": "exact CGAL convex_hull_3 reference (exact predicates), merged coplanar polygons",
     "user:MODULE:FUNCTION": "your callable: (N,3) float64 array → polygons or triangles of input indices",
 }
@@ -289,7 +289,10 @@ def qhull_epsilon(points: np.ndarray, options: str) -> float:
 
 
 def merge_coplanar_triangles(tris: np.ndarray, equations: np.ndarray) -> list[np.ndarray]:
-    """Qhull's own facets back from its ``Qt`` triangles: polygons of input indices.
+    """A library's own facets back from its triangles: polygons of input indices.
+
+    ``equations``: one key row (or value) per triangle; triangles with equal keys form one facet
+    (Qhull: its ``equations`` rows; manifold3d: its ``face_id``).
 
     scipy always triangulates (``Qt``), and every triangle of one merged Qhull facet carries that
     facet's hyperplane (identical ``equations`` rows). Qt's triangles are an output artefact: Qhull
@@ -303,7 +306,9 @@ def merge_coplanar_triangles(tris: np.ndarray, equations: np.ndarray) -> list[np
     tris = np.asarray(tris, np.int64).reshape(-1, 3)
     if len(tris) == 0:
         return []
-    _, group = np.unique(np.asarray(equations, np.float64), axis=0, return_inverse=True)
+    keys = np.asarray(equations)
+    keys = keys.reshape(len(tris), -1)
+    _, group = np.unique(keys, axis=0, return_inverse=True)
     group = np.asarray(group).ravel()
     order = np.argsort(group, kind="stable")
     cuts = np.flatnonzero(np.diff(group[order])) + 1
@@ -486,9 +491,20 @@ def _manifold() -> Adapter:
         mesh = manifold3d.Manifold.hull_points(p).to_mesh64()
         verts = np.asarray(mesh.vert_properties, np.float64)[:, :3]
         tris = np.asarray(mesh.tri_verts, np.int64).reshape(-1, 3)
+        face_id = np.asarray(mesh.face_id, np.int64).ravel()
+
         def finish() -> tuple:
             idx, dist = map_to_inputs(p, verts)
-            faces = [t for t in idx[tris].astype(np.int32)] if len(tris) else []
+            faces: list[np.ndarray] = []
+            if len(tris):
+                # manifold3d's own faces: its face_id groups its coplanar triangles. Judged as
+                # those polygons, a non-extreme point it keeps on an edge shows as a vertex of
+                # degree 2 (vertex_degree) instead of hiding among flat triangles.
+                mapped = idx[tris]
+                if len(face_id) == len(tris):
+                    faces = merge_coplanar_triangles(mapped, face_id)
+                else:
+                    faces = list(mapped.astype(np.int32))
             off = int(np.count_nonzero(dist > 0))
             stats = {"n_mesh_vertices": int(len(verts)), "n_faces": len(faces),
                      "non_input_vertices": off, "max_vertex_offset": float(dist.max(initial=0.0)),
@@ -505,8 +521,10 @@ def _manifold() -> Adapter:
 
     # vertices_are_inputs: hull_points selects input points; map_to_inputs records any that are not.
     # manifold3d never says "degenerate": flat input comes back as a zero-volume closed mesh.
-    return Adapter("manifold3d", True, True, build, description=IMPLS["manifold3d"],
-                   detects_degenerate=False)
+    # Faces are its face_id polygons; weak convexity, as its merge radius (1e-7·M) is not the ε
+    # it is judged at (at least talk at float64).
+    return Adapter("manifold3d", False, True, build, description=IMPLS["manifold3d"],
+                   detects_degenerate=False, merges_near_coplanar=False)
 
 
 # --- cgal (the exact reference) -----------------------------------------------------------------

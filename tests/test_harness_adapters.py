@@ -81,11 +81,12 @@ def test_peer_cube_is_the_eight_corners(name):
     ids = _check_hull(p, r.faces, tol=1e-9 if name != "qhull:QJ" else 1e-6)
     assert _vertex_points(p, ids) == {tuple(c) for c in CUBE}
     assert a.convexity == "weak" and a.vertices_are_inputs
-    if name in ("qhull", "qhull:C-1e-6"):
-        # Qhull's own facets, rebuilt from its Qt triangles: the cube's six squares.
+    if name != "qhull:QJ":
+        # The library's own facets (Qhull's from its Qt triangles, manifold3d's by face_id):
+        # the cube's six squares.
         assert not a.triangulated and sorted(len(f) for f in r.faces) == [4] * 6
     else:
-        assert a.triangulated or name == "qhull:QJ"
+        # joggled: simplicial, every facet a triangle
         assert all(len(f) == 3 for f in r.faces) and len(r.faces) == 12
 
 
@@ -140,6 +141,13 @@ def test_manifold_keeps_a_non_extreme_point_on_an_edge():
     assert 2 in used                                   # the defect, visible through the adapter
     qh = get_adapter("qhull").build(p)
     assert 2 not in {v for f in qh.faces for v in f.tolist()}
+    # Judged as manifold3d's own faces (face_id polygons) the kept point is a vertex of degree 2.
+    check = _oracles()
+    found = check(p, r.faces, epsilon=r.epsilon, convexity=get_adapter("manifold3d").convexity)
+    deg = [f for f in found if f.oracle == "vertex_degree" and f.severity == "error"]
+    assert deg and 2 in np.asarray(deg[0].elements).ravel().tolist()
+    assert [f for f in check(p, qh.faces, epsilon=qh.epsilon, convexity="weak")
+            if f.severity == "error"] == []
 
 
 def test_manifold_collinear_input_gives_a_tetra_with_interior_points():
