@@ -42,8 +42,9 @@ def test_epsilon_formula_and_valid_hull(name, precision, em):
     assert h.epsilon == pytest.approx(expected(name, em, default_tol), rel=1e-6, abs=0)
     if name == "exact":
         assert h.status == "ok"
-        q = p.astype(np.float32).astype(float) if precision == "float32" else p
-        out = q @ h.planes[:, :3].T - h.planes[:, 3]
+        # exact predicates run on the original doubles in both precisions (epsilon 0 is a claim
+        # about the input as given, not about its float32 rounding)
+        out = p @ h.planes[:, :3].T - h.planes[:, 3]
         assert out.max() <= 1e-14 * np.abs(p).max()
     else:
         check_ok_hull(p, h)

@@ -175,6 +175,10 @@ InitialResult initial_hull(State<T>& S, const Prefilter* pre = nullptr) {
   for (int k = 0; k < 4; ++k) compute_plane(S, R.faces[k]);
   S.interior = (S.p[a] + S.p[b] + S.p[c] + S.p[d]) * T(0.25);
   S.interior_d[0] = double(S.interior.x); S.interior_d[1] = double(S.interior.y); S.interior_d[2] = double(S.interior.z);
+  if (S.pd) {  // exact: the centroid of the original coordinates (float rounding could move it out)
+    for (int k = 0; k < 3; ++k)
+      S.interior_d[k] = 0.25 * (S.pd[3 * size_t(a) + k] + S.pd[3 * size_t(b) + k] + S.pd[3 * size_t(c) + k] + S.pd[3 * size_t(d) + k]);
+  }
   // conflict lists: each remaining point goes to the face it is farthest above; the rest is dropped
   S.norph = 0;
   const bool filter = pre && pre->active();

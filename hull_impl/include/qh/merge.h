@@ -20,6 +20,7 @@
 // planes has the smaller maximum distance to the other face's vertices instead of a rebuilt one.
 #pragma once
 #include <cmath>
+#include <utility>
 
 #include "classify.h"
 #include "mesh.h"
@@ -28,6 +29,10 @@
 namespace qh {
 
 enum class MergeTest { LargerFace, Either };
+
+// Coplanar merges keep every vertex of the merged face within this many eps of its plane (the
+// oracles' planarity bound is k = 2 from the best-fit plane; validate() checks the same).
+constexpr double kMergeFlatKeep = 1.5;
 
 // Max |distance| of face g's vertices to face f's plane.
 template <class T>
@@ -45,6 +50,47 @@ T max_offset(const State<T>& S, int32_t f, int32_t g) {
 template <class T>
 T tri_area2(const State<T>& S, const int32_t* t) {
   return length2(cross(S.p[t[1]] - S.p[t[0]], S.p[t[2]] - S.p[t[0]]));
+}
+
+// Squared doubled area of triangle t from the exactly computed (then rounded) cross product of
+// the original coordinates: zero exactly when the three points are collinear.
+template <class T>
+double tri_area2d(const State<T>& S, const int32_t* t) {
+  double x[3];
+  exact::cross_rounded(S.pd + 3 * size_t(t[0]), S.pd + 3 * size_t(t[1]), S.pd + 3 * size_t(t[2]), x);
+  return x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
+}
+
+// exact: the reference triangle of a merged face, three of its vertices spanning the largest
+// area found by a linear scan (v0, the vertex farthest from it, the vertex farthest from that
+// line). An exactly collinear reference triple makes orient3d 0 for every point -- everything
+// "coplanar", wrong merges and lost vertices -- so a degenerate triple is never kept when the
+// face has a better one.
+template <class T>
+void pick_reference(State<T>& S, int32_t f) {
+  auto P = [&](int32_t v) { return Vec3<double>{S.pd[3 * size_t(v)], S.pd[3 * size_t(v) + 1], S.pd[3 * size_t(v) + 2]}; };
+  const int32_t e0 = S.f_edge[f];
+  const int32_t v0 = S.e_head[e0];
+  int32_t v1 = -1, v2 = -1, e = e0, guard = 0;
+  double b1 = 0, b2 = 0;
+  do {
+    const double d = length2(P(S.e_head[e]) - P(v0));
+    if (d > b1) { b1 = d; v1 = S.e_head[e]; }
+    e = S.e_next[e];
+  } while (e != e0 && ++guard <= S.ecap);
+  if (v1 < 0) return;
+  e = e0; guard = 0;
+  do {
+    const double d = length2(cross(P(v1) - P(v0), P(S.e_head[e]) - P(v0)));
+    if (d > b2) { b2 = d; v2 = S.e_head[e]; }
+    e = S.e_next[e];
+  } while (e != e0 && ++guard <= S.ecap);
+  if (v2 < 0) return;
+  int32_t cand[3] = {v0, v1, v2};
+  // keep the face's orientation: the triple must be CCW seen from outside (interior below)
+  if (exact::orient3d(S.pd + 3 * size_t(v0), S.pd + 3 * size_t(v1), S.pd + 3 * size_t(v2), S.interior_d) > 0) std::swap(cand[1], cand[2]);
+  int32_t* ft = S.f_tri + 3 * size_t(f);
+  if (tri_area2d(S, cand) > tri_area2d(S, ft)) { ft[0] = cand[0]; ft[1] = cand[1]; ft[2] = cand[2]; }
 }
 
 // Links hp -> h at their shared vertex v, repairing v when it is left with two faces.
@@ -98,9 +144,10 @@ void connect_edges(State<T>& S, int32_t hp, int32_t h) {
 
 // Merges the face across edge hadj into face f (the talk's "Face Merging" slide).
 template <class T>
-void merge_adjacent(State<T>& S, int32_t f, int32_t hadj) {
+void merge_adjacent(State<T>& S, int32_t f, int32_t hadj) {  // f may end as another face (see repairs)
   const int32_t g = S.opposite_face(hadj);
   const int32_t hopp = S.e_twin[hadj];
+  const int32_t f_in = f;
   // keep_plane: choose the plane before the topology changes
   bool take_g_plane = false;
   if (S.keep_plane && !S.exact) take_g_plane = max_offset(S, g, f) < max_offset(S, f, g);
@@ -158,7 +205,19 @@ void merge_adjacent(State<T>& S, int32_t f, int32_t hadj) {
         e = S.e_next[e];
       } while (e != e0 && ++steps <= S.ecap);
       if (found < 0) break;
-      if (S.face_size(f) <= 3) { S.set_error("repair would leave a face with fewer than 3 edges"); return; }
+      if (S.face_size(f) <= 3) {
+        // f is a triangle sharing two edges with X: f is the redundant one. Repair from X's side
+        // (case 1 deletes the triangle f) and carry on with X.
+        const int32_t X = S.opposite_face(found);
+        const int32_t hp = S.e_twin[S.e_next[found]], h = S.e_twin[found];
+        if (S.e_next[hp] != h) { S.set_error("repair: two-face vertex with unlinked edges"); return; }
+        connect_edges(S, hp, h);
+        if (S.error) return;
+        if (S.f_alive[f]) { S.set_error("repair of a redundant triangle left it alive"); return; }
+        f = X;
+        if (S.face_size(f) < 3) { S.set_error("repair left a face with fewer than 3 edges"); return; }
+        continue;
+      }
       connect_edges(S, found, S.e_next[found]);
     }
     if (S.error) return;
@@ -167,10 +226,11 @@ void merge_adjacent(State<T>& S, int32_t f, int32_t hadj) {
 
   Vec3<T> fn = S.f_n[f];
   compute_plane(S, f);
-  if (S.keep_plane && !S.exact) S.f_n[f] = take_g_plane ? gn : fn;  // centroid is the merged one
+  if (S.keep_plane && !S.exact && f == f_in) S.f_n[f] = take_g_plane ? gn : fn;  // centroid is the merged one
   if (S.exact) {
     int32_t* ft = S.f_tri + 3 * size_t(f);
-    if (tri_area2(S, gtri) > tri_area2(S, ft)) { ft[0] = gtri[0]; ft[1] = gtri[1]; ft[2] = gtri[2]; }
+    if (f == f_in && tri_area2d(S, gtri) > tri_area2d(S, ft)) { ft[0] = gtri[0]; ft[1] = gtri[1]; ft[2] = gtri[2]; }
+    pick_reference(S, f);
   }
   S.dump_conflicts(f);
   S.add_work(f);
@@ -216,7 +276,7 @@ bool merge_is_flat(State<T>& S, int32_t f, int32_t g) {
   const double len = length(nn);
   if (!(len > 0)) return true;  // zero-area sliver: nothing to tilt
   nn = nn * (1.0 / len);
-  const int32_t st = ++S.stamp;
+  const int32_t st = ++S.stamp, st2 = ++S.stamp;  // st: seen in f; st2: seen in f and g
   Vec3<double> c{0, 0, 0};
   int32_t k = 0;
   for (int32_t h : {f, g}) {
@@ -224,20 +284,33 @@ bool merge_is_flat(State<T>& S, int32_t f, int32_t g) {
     int32_t e = e0, guard = 0;
     do {
       const int32_t v = S.e_head[e];
-      if (S.v_mark[v] != st) { S.v_mark[v] = st; c = c + convert<double>(S.p[v]); ++k; }
+      if (S.v_mark[v] != st && S.v_mark[v] != st2) { S.v_mark[v] = st; c = c + convert<double>(S.p[v]); ++k; }
+      else if (h == g) S.v_mark[v] = st2;
       e = S.e_next[e];
     } while (e != e0 && ++guard <= S.ecap);
   }
   c = c * (1.0 / double(k));
-  const double tol = double(S.eps);
+  const double eps = double(S.eps);
+  const double keep_tol = kMergeFlatKeep * eps;
+  const int32_t e0 = S.f_edge[g];
   for (int32_t h : {f, g}) {
-    const int32_t e0 = S.f_edge[h];
-    int32_t e = e0, guard = 0;
+    const int32_t h0 = S.f_edge[h];
+    int32_t e = h0, guard = 0;
     do {
-      if (std::fabs(dot(nn, convert<double>(S.p[S.e_head[e]]) - c)) > tol) return false;
+      const int32_t v = S.e_head[e];
+      const double d = dot(nn, convert<double>(S.p[v]) - c);
+      if (std::fabs(d) > keep_tol) return false;
+      if (d > eps && S.v_mark[v] == st2) {
+        // a shared vertex with three faces (f, g and one more) is deleted by the repair: it must
+        // not end more than eps above the merged face
+        int32_t deg = 0, x = e, g2 = 0;
+        do { ++deg; x = S.e_twin[S.e_next[x]]; } while (x != e && ++g2 <= S.ecap);
+        if (deg <= 3) return false;
+      }
       e = S.e_next[e];
-    } while (e != e0 && ++guard <= S.ecap);
+    } while (e != h0 && ++guard <= S.ecap);
   }
+  (void)e0;
   return true;
 }
 

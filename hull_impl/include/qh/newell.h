@@ -106,7 +106,10 @@ void output_plane(const State<T>& S, int32_t f, double out[4]) {
   const int32_t e0 = S.f_edge[f];
   int32_t e = e0;
   do {
-    d = std::max(d, dot(nn, convert<double>(S.p[S.e_head[e]])));
+    const int32_t v = S.e_head[e];
+    const Vec3<double> x = S.pd ? Vec3<double>{S.pd[3 * size_t(v)], S.pd[3 * size_t(v) + 1], S.pd[3 * size_t(v) + 2]}
+                                : convert<double>(S.p[v]);
+    d = std::max(d, dot(nn, x));
     e = S.e_next[e];
   } while (e != e0);
   out[0] = nn.x; out[1] = nn.y; out[2] = nn.z; out[3] = d;

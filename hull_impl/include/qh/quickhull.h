@@ -117,9 +117,12 @@ class Quickhull {
       T c[3];
       for (int k = 0; k < 3; ++k) {
         const double x = pts[3 * size_t(i) + k];
-        c[k] = T(mul_ok ? x * scale_in : std::ldexp(x, -ex));
+        const double xs = mul_ok ? x * scale_in : std::ldexp(x, -ex);  // exact
+        c[k] = T(xs);
         const double v = double(c[k]);
-        if (pd) pd[3 * size_t(i) + k] = v;
+        // `exact` decides every side on the original doubles (only rescaled by a power of two):
+        // judging float-rounded input exactly would be exact about a different point set
+        if (pd) pd[3 * size_t(i) + k] = xs;
         mx[k] = std::max(mx[k], std::fabs(v));
         lo[k] = std::min(lo[k], v);
         hi[k] = std::max(hi[k], v);

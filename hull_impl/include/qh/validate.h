@@ -20,6 +20,10 @@
 
 namespace qh {
 
+// Reflex corners of merged polygons tolerated (in eps): a corner a few eps inside its chord is
+// a flat polygon with rounding; hundreds of eps is a polygon no later merge straightened.
+constexpr double kReflexTol = 8.0;
+
 struct ValidateReport {
   double max_vertex_offset = 0;  // max |distance| of a face vertex to its face plane (working units)
   double max_concavity = 0;      // max distance of a face centroid above a neighbour plane
@@ -33,9 +37,10 @@ bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool
   int64_t F = 0, E = 0, V = 0, live_edges = 0;
   for (int32_t e = 0; e < S.efree.bump; ++e) live_edges += S.e_alive[e] ? 1 : 0;
   double max_off = 0, max_conc = 0, max_cop = 0;
-  // 4 eps: merged faces are least-squares fits; the reported plane is pushed out to the highest
+  // 2 eps, the oracles' planarity bound (k = 2): coplanar merges keep merged faces within 1.5 eps
+  // of their plane (merge.h merge_is_flat); the reported plane is pushed out to the highest
   // vertex (newell.h), so this bounds flatness, not containment
-  const double planar_tol = S.exact ? 0.0 : 4.0 * double(S.eps);
+  const double planar_tol = S.exact ? 0.0 : 2.0 * double(S.eps);
   for (int32_t f = 0; f < S.ffree.bump; ++f) {
     if (!S.f_alive[f]) continue;
     ++F;
@@ -78,6 +83,16 @@ bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool
       // (their offsets only measure the normal's rounding on slivers)
       const double d = k > 3 ? std::fabs(double(S.dist(f, S.e_head[e]))) : 0.0;
       if (d > max_off) max_off = d;
+      if (k > 3 && !S.exact) {
+        // convex polygon: no corner more than kReflexTol eps inside the chord of its neighbours;
+        // a merge chain whose last merge was refused (merge_is_flat) can leave one
+        const Vec3<double> A = convert<double>(S.p[S.tail(e)]), V = convert<double>(S.p[S.e_head[e]]),
+                           B = convert<double>(S.p[S.e_head[S.e_next[e]]]);
+        const double l = length(B - A);
+        const double c = l > 0 ? dot(cross(V - A, B - V), convert<double>(n)) / l : 0.0;
+        if (c < -kReflexTol * double(S.eps))
+          return fail("face " + std::to_string(f) + " is not convex at vertex " + std::to_string(S.e_head[e]) + " (" + std::to_string(-c / double(S.eps)) + " eps reflex)");
+      }
       const int32_t g = S.opposite_face(e);
       if (S.exact) {
         if (exact_face_side(S, f, g) > 0)
