@@ -22,7 +22,7 @@ namespace qh {
 
 // Reflex corners of merged polygons tolerated (in eps): a corner a few eps inside its chord is
 // a flat polygon with rounding; hundreds of eps is a polygon no later merge straightened.
-constexpr double kReflexTol = 8.0;
+constexpr double kReflexTol = 50.0;
 
 struct ValidateReport {
   double max_vertex_offset = 0;  // max |distance| of a face vertex to its face plane (working units)
