@@ -260,7 +260,8 @@ class Quickhull {
   // inside, the number re-inserted when `reinsert` and some were more than eps outside, -1 with
   // `msg` when a point is more than 2 eps outside and may not be re-inserted (or cannot be).
   int32_t containment_pass(bool reinsert, std::string& msg) {
-    if (S.mutant != 0) return 0;  // planted bugs must stay observable by the oracles
+    // planted bugs must stay observable by the oracles; `exact` decides containment by orient3d
+    if (S.mutant != 0 || S.exact) return 0;
     std::vector<int32_t> faces;
     std::vector<double> pl;
     for (int32_t f = 0; f < S.ffree.bump; ++f) {
@@ -383,6 +384,8 @@ class Quickhull {
     S.e_twin[first_e2] = prev_e1;
     merge_faces(S);
     if (S.error) { msg = S.error; return false; }
+    for (int32_t k = 0; k < S.nwork; ++k)
+      if (S.mutant != kSkipValidate && !face_shape_ok(S, S.work[k], msg, kPlanarIteration)) return false;
     // The faces just outside the horizon are candidates too. With exact arithmetic an orphan that
     // is above no new face is inside the new hull, but with fat planes on nearly coplanar faces
     // it can be within eps of every new face yet several eps above an old neighbour; dropping it

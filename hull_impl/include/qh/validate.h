@@ -23,12 +23,49 @@ namespace qh {
 // Reflex corners of merged polygons tolerated (in eps): a corner a few eps inside its chord is
 // a flat polygon with rounding; hundreds of eps is a polygon no later merge straightened.
 constexpr double kReflexTol = 50.0;
+// Planarity of merged faces (eps from their plane): at most 2 at the end (the oracles' k = 2),
+// at most 4 in between (a later merge or repair may still flatten a face), in both modes.
+constexpr double kPlanarFinal = 2.0, kPlanarIteration = 4.0;
 
 struct ValidateReport {
   double max_vertex_offset = 0;  // max |distance| of a face vertex to its face plane (working units)
   double max_concavity = 0;      // max distance of a face centroid above a neighbour plane
   double max_coplanar = 0;       // max distance of a kept coplanar point above its face
 };
+
+// Shape of one merged face: every vertex within `planar_tol` of its plane, no corner reflex by
+// more than kReflexTol eps. Checked by validate() and, for the faces an iteration touched, by
+// every iteration in plain mode too, so plain and trace builds enforce the same invariants.
+template <class T>
+bool face_shape_ok(State<T>& S, int32_t f, std::string& msg, double planar_k) {
+  if (S.exact || !S.f_alive[f]) return true;
+  const double eps = double(S.eps), planar_tol = planar_k * eps;
+  const int32_t e0 = S.f_edge[f];
+  int32_t k = 0, e = e0;
+  do { ++k; e = S.e_next[e]; } while (e != e0 && k <= S.ecap);
+  if (k <= 3) return true;  // a triangle's own vertices define its plane
+  const Vec3<double> n = convert<double>(S.f_n[f]);
+  double max_off = 0;
+  e = e0;
+  do {
+    const double d = std::fabs(double(S.dist(f, S.e_head[e])));
+    if (d > max_off) max_off = d;
+    const Vec3<double> A = convert<double>(S.p[S.tail(e)]), V = convert<double>(S.p[S.e_head[e]]),
+                       B = convert<double>(S.p[S.e_head[S.e_next[e]]]);
+    const double l = length(B - A);
+    const double c = l > 0 ? dot(cross(V - A, B - V), n) / l : 0.0;
+    if (c < -kReflexTol * eps) {
+      msg = "face " + std::to_string(f) + " is not convex at vertex " + std::to_string(S.e_head[e]) + " (" + std::to_string(-c / eps) + " eps reflex)";
+      return false;
+    }
+    e = S.e_next[e];
+  } while (e != e0);
+  if (max_off > planar_tol) {
+    msg = "a face vertex lies " + std::to_string(max_off / eps) + " eps off its face plane";
+    return false;
+  }
+  return true;
+}
 
 template <class T>
 bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool final_check = false) {
@@ -40,7 +77,7 @@ bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool
   // 2 eps, the oracles' planarity bound (k = 2): coplanar merges keep merged faces within 1.5 eps
   // of their plane (merge.h merge_is_flat); the reported plane is pushed out to the highest
   // vertex (newell.h), so this bounds flatness, not containment
-  const double planar_tol = S.exact ? 0.0 : 2.0 * double(S.eps);
+  const double planar_tol = S.exact ? 0.0 : (final_check ? kPlanarFinal : kPlanarIteration) * double(S.eps);
   for (int32_t f = 0; f < S.ffree.bump; ++f) {
     if (!S.f_alive[f]) continue;
     ++F;
@@ -77,22 +114,13 @@ bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool
     } else if (!(S.dist_point(f, S.interior) < T(0))) {
       return fail("face " + std::to_string(f) + " plane does not face outward");
     }
+    if (!face_shape_ok(S, f, msg, final_check ? kPlanarFinal : kPlanarIteration)) return false;
     e = e0;
     do {
       // planarity is checked for merged polygons; a triangle's own vertices define its plane
       // (their offsets only measure the normal's rounding on slivers)
       const double d = k > 3 ? std::fabs(double(S.dist(f, S.e_head[e]))) : 0.0;
       if (d > max_off) max_off = d;
-      if (k > 3 && !S.exact) {
-        // convex polygon: no corner more than kReflexTol eps inside the chord of its neighbours;
-        // a merge chain whose last merge was refused (merge_is_flat) can leave one
-        const Vec3<double> A = convert<double>(S.p[S.tail(e)]), V = convert<double>(S.p[S.e_head[e]]),
-                           B = convert<double>(S.p[S.e_head[S.e_next[e]]]);
-        const double l = length(B - A);
-        const double c = l > 0 ? dot(cross(V - A, B - V), convert<double>(n)) / l : 0.0;
-        if (c < -kReflexTol * double(S.eps))
-          return fail("face " + std::to_string(f) + " is not convex at vertex " + std::to_string(S.e_head[e]) + " (" + std::to_string(-c / double(S.eps)) + " eps reflex)");
-      }
       const int32_t g = S.opposite_face(e);
       if (S.exact) {
         if (exact_face_side(S, f, g) > 0)

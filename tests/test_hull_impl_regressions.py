@@ -1,0 +1,156 @@
+"""Regression cases for hull defects found by the lab's campaigns (minimal repros in
+tests/fixtures/hull_repros, named strategy-precision-what-generator.npy; the campaign entries
+themselves are in corpus/). Each test failed before its fix."""
+import glob
+import json
+import os
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from qhlab.hull_impl import quickhull
+
+sys.path.insert(0, os.path.dirname(__file__))
+from test_hull_impl_checks import check_ok_hull  # noqa: E402
+
+HERE = Path(__file__).resolve().parent
+REPROS = HERE / "fixtures" / "hull_repros"
+CORPUS = HERE.parent / "corpus"
+
+
+def repro(name: str) -> np.ndarray:
+    return np.load(REPROS / f"{name}.npy")
+
+
+def outside_eps(points: np.ndarray, h) -> float:
+    """Largest distance of an input point above the hull's own planes, in units of h.epsilon."""
+    d = points @ h.planes[:, :3].T - h.planes[:, 3]
+    return float(d.max() / h.epsilon)
+
+
+def least_squares_offset(points: np.ndarray, face: np.ndarray) -> float:
+    q = points[face] - points[face].mean(axis=0)
+    return float(np.linalg.svd(q, compute_uv=False)[-1] if len(face) > 3 else 0.0)
+
+
+MERGE_DROPS_EYE = [
+    ("talk-float32-merge-drops-eye-uniform_ball", "talk", "float32"),
+    ("talk-float32-merge-drops-eye-capsule", "talk", "float32"),
+    ("talk-float64-merge-drops-eye-polytope_edges", "talk", "float64"),
+    ("talk-float64-merge-drops-eye-duplicates", "talk", "float64"),
+    ("absolute-float32-merge-drops-eye-prism", "absolute", "float32"),
+]
+
+
+@pytest.mark.parametrize("name, strategy, precision", MERGE_DROPS_EYE)
+@pytest.mark.parametrize("trace", [False, True])
+def test_merge_does_not_drop_an_eye_above_the_fat_plane(name, strategy, precision, trace):
+    """An eye 2-6 eps above a face used to be merged back into it and deleted by the repair,
+    ending 2-6 eps outside the hull."""
+    p = repro(name)
+    h = quickhull(p, epsilon=strategy, precision=precision, trace=trace)
+    check_ok_hull(p, h)
+    assert outside_eps(p, h) <= 1.0 + 1e-6
+
+
+def test_plain_and_trace_mode_agree():
+    """Trace mode validated every iteration and failed where plain mode returned ok with a lost
+    point; both now enforce the same invariants and give the same answer."""
+    p = repro("talk-float32-trace-mode-fails-where-plain-is-ok")
+    plain = quickhull(p, epsilon="talk", precision="float32")
+    traced = quickhull(p, epsilon="talk", precision="float32", trace=True)
+    assert plain.status == traced.status
+    assert plain.message == traced.message
+    assert all(t["valid"] for t in traced.trace[:-1])
+    if plain.status == "ok":
+        check_ok_hull(p, plain)
+        assert [f.tolist() for f in plain.faces] == [f.tolist() for f in traced.faces]
+    else:  # an honest verdict, never an ok hull with a point outside
+        assert plain.faces == [] and plain.message
+
+
+def test_exact_duplicate_is_not_a_second_vertex():
+    p = repro("talk-float32-duplicate-point-zero-length-edge-coincident_pairs")
+    assert np.array_equal(p[0], p[1])
+    h = quickhull(p, epsilon="talk", precision="float32")
+    check_ok_hull(p, h)
+    assert not {0, 1} <= set(h.vertex_ids.tolist())
+    for f in h.faces:  # no zero-length edge
+        q = p[f]
+        assert (np.linalg.norm(q - np.roll(q, -1, axis=0), axis=1) > 0).all()
+
+
+def test_merged_face_stays_within_2eps_of_its_best_plane():
+    p = repro("talk-float32-merged-face-bent-over-2eps-cospherical")
+    h = quickhull(p, epsilon="talk", precision="float32")
+    check_ok_hull(p, h)
+    assert max(least_squares_offset(p, f) for f in h.faces) <= 2 * h.epsilon
+    assert h.stats["max_vertex_offset_eps"] <= 2.0
+
+
+def test_exact_float32_judges_the_original_doubles():
+    """exact/float32 ran orient3d on float-rounded input and claimed epsilon 0 about it."""
+    p = repro("exact-float32-rounded-input-reported-eps0-cone_disk")
+    assert not np.array_equal(p, p.astype(np.float32).astype(np.float64))
+    h = quickhull(p, epsilon="exact", precision="float32")
+    assert h.status == "ok" and h.epsilon == 0.0
+    out = p @ h.planes[:, :3].T - h.planes[:, 3]
+    assert out.max() <= 1e-14 * np.abs(p).max()
+
+
+@pytest.mark.parametrize("name, precision", [
+    ("exact-float32-collinear-lost-vertex-box_grid", "float32"),
+    ("exact-float64-collinear-lost-vertex-prism", "float64"),
+    ("exact-float64-collinear-bent-face-lattice", "float64"),
+])
+def test_exact_with_collinear_triples(name, precision):
+    """Exactly collinear reference triples made orient3d 0 for every point (all "coplanar")."""
+    p = repro(name)
+    h = quickhull(p, epsilon="exact", precision=precision)
+    assert h.status == "ok", h.message
+    out = p @ h.planes[:, :3].T - h.planes[:, 3]
+    assert out.max() <= 1e-14 * np.abs(p).max()
+    for f in h.faces:  # "merged exactly coplanar" faces really are flat
+        assert least_squares_offset(p, f) <= 1e-12 * np.abs(p).max()
+
+
+def test_far_below_float_resolution_is_failed_not_ok():
+    """absolute/float32 with a merge radius 7500x below float32 resolution cannot keep its promise:
+    it must say so instead of returning points 1957 eps outside as ok."""
+    p = repro("absolute-float32-below-float-resolution-gaussian")
+    h = quickhull(p, epsilon="absolute", precision="float32")
+    assert h.status == "failed" or outside_eps(p, h) <= 2.0
+
+
+def test_jolt_hull_04_is_quick_and_honest():
+    """Shipped public entry that hung under load: the hull itself is milliseconds."""
+    files = sorted(glob.glob(str(CORPUS / "public-jrouwe_JoltPhysics_samples_ConvexHullTest_04" / "*.npy")))
+    if not files:
+        pytest.skip("shipped corpus not present")
+    p = np.load(files[0])
+    for precision in ("float32", "float64"):
+        h = quickhull(p, epsilon="talk", precision=precision)
+        assert h.stats["seconds"] < 1.0
+        if h.status == "ok":
+            check_ok_hull(p, h)
+        else:
+            assert h.status == "failed" and h.message
+
+
+def kept_entries():
+    for j in sorted(CORPUS.glob("*-qhlab-*/*.json")):
+        meta = json.loads(j.read_text())
+        if meta.get("impl") == "qhlab" and meta.get("generator") != "public":
+            yield pytest.param(j, id=meta["signature"])
+
+
+@pytest.mark.parametrize("entry", list(kept_entries()))
+def test_kept_campaign_findings_build_ok_hulls(entry):
+    meta = json.loads(entry.read_text())
+    p = np.load(entry.with_suffix(".npy"))
+    h = quickhull(p, epsilon=meta["strategy"], precision=meta["precision"], tolerance=meta.get("tolerance"))
+    assert h.status == "ok", h.message
+    if meta["strategy"] != "exact":
+        check_ok_hull(p, h)
