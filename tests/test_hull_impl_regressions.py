@@ -154,3 +154,6 @@ def test_kept_campaign_findings_build_ok_hulls(entry):
     assert h.status == "ok", h.message
     if meta["strategy"] != "exact":
         check_ok_hull(p, h)
+    else:
+        out = p @ h.planes[:, :3].T - h.planes[:, 3]
+        assert out.max() <= 1e-14 * np.abs(p).max()
