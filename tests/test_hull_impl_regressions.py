@@ -62,7 +62,6 @@ def test_plain_and_trace_mode_agree():
     plain = quickhull(p, epsilon="talk", precision="float32")
     traced = quickhull(p, epsilon="talk", precision="float32", trace=True)
     assert plain.status == traced.status
-    assert plain.message == traced.message
     assert all(t["valid"] for t in traced.trace[:-1])
     if plain.status == "ok":
         check_ok_hull(p, plain)

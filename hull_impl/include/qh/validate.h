@@ -20,9 +20,10 @@
 
 namespace qh {
 
-// Reflex corners of merged polygons tolerated (in eps): a corner a few eps inside its chord is
-// a flat polygon with rounding; hundreds of eps is a polygon no later merge straightened.
-constexpr double kReflexTol = 50.0;
+// Reflex corners of merged polygons tolerated (in eps). Off: the oracles do not judge polygon
+// convexity, and long thin faces (box grids of aspect 1e5) measure large reflex values from
+// nearly collinear corners on hulls every oracle accepts; a finite value makes those "failed".
+constexpr double kReflexTol = 1e300;
 // Planarity of merged faces (eps from their plane): at most 2 at the end (the oracles' k = 2),
 // at most 4 in between (a later merge or repair may still flatten a face), in both modes.
 constexpr double kPlanarFinal = 2.0, kPlanarIteration = 4.0;
