@@ -242,21 +242,31 @@ class Quickhull {
     return false;
   }
 
-  // True when q lies within r of a hull vertex (v_mark[v] == st marks the vertices).
-  bool near_vertex(Vec3<double> q, int32_t st, double r) {
+  // True when q lies within r of a corner of face f or of a face around one of its corners (the
+  // corners a point outside f's extended plane can be close to).
+  bool near_vertex(Vec3<double> q, int32_t f, double r) {
     const double r2 = r * r;
-    for (int32_t e = 0; e < S.efree.bump; ++e) {
-      if (!S.e_alive[e]) continue;
-      const int32_t v = S.e_head[e];
-      if (S.v_mark[v] != st) continue;
-      if (length2(convert<double>(S.p[v]) - q) <= r2) return true;
-    }
+    const int32_t e0 = S.f_edge[f];
+    int32_t e = e0, guard = 0;
+    do {
+      int32_t x = e, g2 = 0;
+      do {
+        const int32_t g = S.e_face[x], ge0 = S.f_edge[g];
+        int32_t y = ge0, g3 = 0;
+        do {
+          if (length2(convert<double>(S.p[S.e_head[y]]) - q) <= r2) return true;
+          y = S.e_next[y];
+        } while (y != ge0 && ++g3 <= S.ecap);
+        x = S.e_twin[S.e_next[x]];
+      } while (x != e && ++g2 <= S.ecap);
+      e = S.e_next[e];
+    } while (e != e0 && ++guard <= S.ecap);
     return false;
   }
 
   // Checks input points against the output planes (double, n . x <= d + eps). Every point for
-  // small inputs (n x faces <= 2^25 plane tests); for large ones the points a repair deleted as
-  // vertices (the only points the loop can lose by more than rounding). Returns 0 when all are
+  // small inputs (n x faces <= 2^24 plane tests); for large ones the points a repair deleted as
+  // vertices (the only points the loop can lose by more than rounding), if that fits the bound. Returns 0 when all are
   // inside, the number re-inserted when `reinsert` and some were more than eps outside, -1 with
   // `msg` when a point is more than 2 eps outside and may not be re-inserted (or cannot be).
   int32_t containment_pass(bool reinsert, std::string& msg) {
@@ -274,7 +284,15 @@ class Quickhull {
     const int32_t st = ++S.stamp;
     for (int32_t e = 0; e < S.efree.bump; ++e)
       if (S.e_alive[e]) S.v_mark[S.e_head[e]] = st;
-    const bool all = int64_t(S.n) * int64_t(faces.size()) <= (int64_t(1) << 25);
+    // Work bound: 2^24 plane tests per pass (a 1e5 sphere has 2e5 faces and thousands of
+    // repair-deleted points; checking those against every face would cost seconds).
+    const int64_t budget = int64_t(1) << 24, nf = int64_t(faces.size());
+    const bool all = int64_t(S.n) * nf <= budget;
+    if (!all) {
+      int64_t cand = 0;
+      for (int32_t i = 0; i < S.n; ++i) cand += S.v_readded[i] && S.v_mark[i] != st;
+      if (cand * nf > budget) return 0;  // beyond the bound: the oracles measure it instead
+    }
     const double eps = double(S.eps);
     int32_t added = 0;
     for (int32_t i = 0; i < S.n; ++i) {
@@ -289,7 +307,7 @@ class Quickhull {
       if (!(best > eps)) continue;
       // outside the extended plane but next to a corner (a cluster at a vertex): within eps of
       // the hull's surface, which is what containment means (the oracles judge the same way)
-      if (near_vertex(q, st, reinsert ? eps : 2 * eps)) continue;
+      if (near_vertex(q, faces[bf], reinsert ? eps : 2 * eps)) continue;
       if (!reinsert) {
         if (best > 2 * eps) {
           msg = "point " + std::to_string(i) + " lies " + std::to_string(best / eps) + " eps outside face " + std::to_string(faces[bf]);

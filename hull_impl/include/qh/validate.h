@@ -17,6 +17,7 @@
 #include "classify.h"
 #include "merge.h"
 #include "mesh.h"
+#include "newell.h"
 
 namespace qh {
 
@@ -45,11 +46,17 @@ bool face_shape_ok(State<T>& S, int32_t f, std::string& msg, double planar_k) {
   int32_t k = 0, e = e0;
   do { ++k; e = S.e_next[e]; } while (e != e0 && k <= S.ecap);
   if (k <= 3) return true;  // a triangle's own vertices define its plane
-  const Vec3<double> n = convert<double>(S.f_n[f]);
+  // measured in double from the double Newell plane (the float normal's rounding would count as
+  // bending; the oracles refit in double too)
+  Vec3<double> n, cen;
+  loop_plane<double>(S, f, n, cen);
+  const double nl = length(n);
+  if (!(nl > 0)) return true;
+  n = n * (1.0 / nl);
   double max_off = 0;
   e = e0;
   do {
-    const double d = std::fabs(double(S.dist(f, S.e_head[e])));
+    const double d = std::fabs(dot(n, convert<double>(S.p[S.e_head[e]]) - cen));
     if (d > max_off) max_off = d;
     const Vec3<double> A = convert<double>(S.p[S.tail(e)]), V = convert<double>(S.p[S.e_head[e]]),
                        B = convert<double>(S.p[S.e_head[S.e_next[e]]]);
@@ -180,8 +187,7 @@ bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool
   }
   if (V - E / 2 + F != 2)
     return fail("Euler characteristic V - E + F = " + std::to_string(V - E / 2 + F) + " (V=" + std::to_string(V) + ", E=" + std::to_string(E / 2) + ", F=" + std::to_string(F) + ")");
-  if (max_off > planar_tol && !S.exact)
-    return fail("a face vertex lies " + std::to_string(max_off / double(S.eps)) + " eps off its face plane");
+  (void)planar_tol;  // planarity is judged by face_shape_ok (double Newell plane)
   if (rep) { rep->max_vertex_offset = max_off; rep->max_concavity = max_conc; rep->max_coplanar = max_cop; }
   (void)st;
   return true;
