@@ -221,8 +221,14 @@ class Quickhull {
     const Vec3<T> q = S.p[eye];
     const double e2 = double(S.eps) * double(S.eps);
     auto near = [&](int32_t v) {
+      if (v == eye) return true;
+      if (S.pd) {  // exact: only a true duplicate of the original doubles (float32 may merge others)
+        const double* a = S.pd + 3 * size_t(v);
+        const double* b = S.pd + 3 * size_t(eye);
+        return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
+      }
       const Vec3<double> d = convert<double>(S.p[v]) - convert<double>(q);
-      return v == eye || length2(d) <= e2;
+      return length2(d) <= e2;
     };
     const int32_t e0 = S.f_edge[f0];
     int32_t e = e0, guard = 0;
