@@ -197,7 +197,10 @@ def _hull_run(tmp_path, name, **kw):
 
 @needs_hull_mutants
 def test_hull_crash_mutant_is_a_crash_finding(tmp_path):
-    o, res = _hull_run(tmp_path, "horizon_overflow")
+    # Cylinder caps give horizons longer than the 24 edges the mutant needs to write past its
+    # pool; on other families a mutated build can first differ from the unmutated one by its
+    # disabled containment pass (a self_check or containment finding) before any long horizon.
+    o, res = _hull_run(tmp_path, "horizon_overflow", generators=["cylinder"])
     assert o.detected and o.oracle == "crash", o
 
 
