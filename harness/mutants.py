@@ -127,11 +127,23 @@ class MutantsConfig:
             return SELF_CHECK_CHECKER
         return self.checker
 
+    def baseline_options(self) -> dict:
+        """Options of the unmutated build a mutant is told apart from. Our hull switches its final
+        containment pass off under a mutant (a safety net would hide the planted bug), so its
+        baseline is built without the pass too: the two builds differ by the planted bug alone."""
+        return {"safety_nets": False} if self.impl == "qhlab" else {}
+
     def cells(self, mutant: str) -> tuple[Cell, Cell]:
-        """(mutated, unmutated) cells for ``mutant``."""
-        base = Cell(self.impl, self.strategy, self.precision, self.tolerance)
+        """(mutated, baseline) cells for ``mutant``: detection needs a case the mutated build
+        fails and the baseline passes."""
+        opts = self.baseline_options()
+        base = Cell(self.impl, self.strategy, self.precision, self.tolerance, dict(opts))
         return Cell(self.impl, self.strategy, self.precision, self.tolerance,
-                    {"mutant": mutant}), base
+                    {**opts, "mutant": mutant}), base
+
+    def shipped_cell(self) -> Cell:
+        """The unmutated hull as users run it; it runs the same cases and must stay clean."""
+        return Cell(self.impl, self.strategy, self.precision, self.tolerance)
 
     def identity(self) -> dict:
         """What must match for a rerun into the same ``out`` to reuse its recorded mutants."""
@@ -341,6 +353,8 @@ def run_one(cfg: MutantsConfig, mutant: str, doc: str) -> tuple[MutantOutcome, d
     """One mutant's campaign (into ``OUT/runs/<mutant>``, started afresh); its outcome and the
     campaign's summary."""
     mutated, base = cfg.cells(mutant)
+    shipped = cfg.shipped_cell()
+    cells = [mutated, base] + ([shipped] if shipped.key != base.key else [])
     run_dir = Path(cfg.out) / "runs" / mutant
     if run_dir.exists():  # an interrupted earlier attempt: a detection needs the whole sequence
         shutil.rmtree(run_dir)
@@ -349,11 +363,11 @@ def run_one(cfg: MutantsConfig, mutant: str, doc: str) -> tuple[MutantOutcome, d
     # the detecting case is shrunk afterwards (``_keep_case``), the time to detect excludes it.
     res = run_campaign(CampaignConfig(
         out=run_dir, seed=cfg.seed, seconds=cfg.seconds_per_mutant, jobs=cfg.jobs,
-        cells=[mutated, base], generators=cfg.generators, timeout=cfg.timeout,
+        cells=cells, generators=cfg.generators, timeout=cfg.timeout,
         shrink=False, case_source=cfg.case_source,
         checker=cfg.judge, kind="mutants", report=False, sys_path=list(cfg.sys_path),
         executor=cfg.executor, scheduler=cfg.scheduler, stop_when=det))
-    n_base, base_sigs = _unmutated(run_dir, base)
+    n_base, base_sigs = _unmutated(run_dir, shipped)
     hit = det.hit
     if hit:  # from the campaign's own start (the runs row), so set-up in this process is not in it
         hit["seconds"] = max(0.0, hit["at"] - _started(run_dir, res.run_id))

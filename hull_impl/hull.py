@@ -84,7 +84,7 @@ def as_points(points) -> np.ndarray:
 def quickhull(points, *, epsilon: str = "talk", precision: str = "float32",
               tolerance: float | None = None, trace: bool = False,
               merge_larger: bool = True, keep_plane: bool = False,
-              mutant: str | None = None) -> Hull:
+              mutant: str | None = None, safety_nets: bool = True) -> Hull:
     """Convex hull of ``points`` by the talk's Quickhull (fat planes, face merging).
 
     Parameters
@@ -103,6 +103,12 @@ def quickhull(points, *, epsilon: str = "talk", precision: str = "float32",
         maximum distance to the other face's vertices instead of a rebuilt Newell plane.
     mutant: name of a planted bug from :data:`MUTANTS` (detection-power runs only; two of them
         crash or hang on purpose, run those in a subprocess).
+    safety_nets: the two guards beyond the talk: a coplanar merge is refused when it would put
+        a vertex more than 1.5ε off the merged plane or delete one more than ε above it, and a
+        final double-precision containment pass re-inserts any input point more than ε outside
+        the output planes (ending as "failed" past 2ε). Always off with a mutant, so no net hides
+        the planted bug; ``safety_nets=False`` builds the matching baseline of a detection-power
+        run, which then differs from the mutant by its bug alone.
 
     Defined answers: 1 point or all duplicates → "degenerate", dimension 0; 2 points or
     collinear within ε → dimension 1; 3 points or coplanar within ε → dimension 2. Coordinates
@@ -127,7 +133,7 @@ def quickhull(points, *, epsilon: str = "talk", precision: str = "float32",
         raise ValueError(f"unknown mutant {mutant!r}; choose one of {sorted(MUTANT_IDS)}")
     pts = as_points(points)
     raw = _core.build(pts, epsilon, precision, tol, bool(trace), bool(merge_larger), bool(keep_plane),
-                      MUTANT_IDS.get(mutant, 0) if mutant else 0)
+                      MUTANT_IDS.get(mutant, 0) if mutant else 0, bool(safety_nets))
     sizes = raw["face_sizes"]
     flat = raw["face_indices"]
     # views into one flat array (np.split costs microseconds per face: 0.5 s on a 1e5 sphere)

@@ -225,7 +225,7 @@ def test_hull_mutant_is_detected_by_the_right_oracle_family(tmp_path, name, fami
     o, res = _hull_run(tmp_path, name)
     assert o.detected and o.oracle in family, (o.oracle, o.message)
     entry = json.loads(Path(o.case).read_text())
-    assert entry["options"] == {"mutant": name} and entry["impl"] == "qhlab"
+    assert entry["options"] == {"safety_nets": False, "mutant": name} and entry["impl"] == "qhlab"
 
 
 def test_report_shows_the_case_relative_to_the_run_folder(tmp_path):

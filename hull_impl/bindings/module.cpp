@@ -36,7 +36,7 @@ qh::Strategy parse_strategy(const std::string& s) {
 
 py::dict build(py::array_t<double, py::array::c_style | py::array::forcecast> pts, const std::string& strategy,
                const std::string& precision, double tolerance, bool trace, bool merge_larger, bool keep_plane,
-               int mutant) {
+               int mutant, bool safety_nets) {
   if (pts.ndim() != 2 || pts.shape(1) != 3) throw py::value_error("points must have shape (N, 3)");
   const py::ssize_t n = pts.shape(0);
   if (n < 1) throw py::value_error("points is empty");
@@ -50,6 +50,7 @@ py::dict build(py::array_t<double, py::array::c_style | py::array::forcecast> pt
   opt.keep_plane = keep_plane;
   if (mutant < 0 || mutant > qh::kSkipValidate) throw py::value_error("unknown mutant id");
   opt.mutant = mutant;
+  opt.safety_nets = safety_nets;
   const double* data = pts.data();
   for (py::ssize_t i = 0; i < 3 * n; ++i)
     if (!std::isfinite(data[i])) throw py::value_error("points contain NaN or inf");
@@ -130,5 +131,5 @@ PYBIND11_MODULE(_core, m) {
   m.doc() = "quickhull-lab hull core: the talk's 3D Quickhull in C++17";
   m.def("build", &build, py::arg("points"), py::arg("strategy") = "talk", py::arg("precision") = "float32",
         py::arg("tolerance") = 1e-4, py::arg("trace") = false, py::arg("merge_larger") = true,
-        py::arg("keep_plane") = false, py::arg("mutant") = 0);
+        py::arg("keep_plane") = false, py::arg("mutant") = 0, py::arg("safety_nets") = true);
 }

@@ -338,7 +338,7 @@ bool merge_one(State<T>& S, int32_t f, MergeTest test) {
         merge = (S.f_area[f] > S.f_area[g] || S.mutant == kOneWayConvexity) ? d1 > -S.eps : d2 > -S.eps;
       }
       // coplanar (not concave) edges merge only when the merged face stays within the fat plane
-      if (merge && S.mutant == 0 && !(d1 > S.eps || d2 > S.eps) && !merge_is_flat(S, f, g)) merge = false;
+      if (merge && S.safety_nets && !(d1 > S.eps || d2 > S.eps) && !merge_is_flat(S, f, g)) merge = false;
     }
     if (merge) {
       merge_adjacent(S, f, e);

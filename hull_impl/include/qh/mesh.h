@@ -31,6 +31,7 @@ struct State {
   T eps = 0;
   bool exact = false;
   int mutant = 0;  // planted bug (mutants.h), 0 = none
+  bool safety_nets = true;  // Options::safety_nets
   bool merge_larger = true;   // first merge pass judges convexity against the larger face
   bool keep_plane = false;    // on merge keep the better of the two planes instead of rebuilding
   Vec3<T> interior{0, 0, 0};  // centroid of the initial tetrahedron: strictly inside every face

@@ -36,6 +36,11 @@ struct Options {
   bool keep_plane = false;
   bool trace = false;
   int mutant = 0;  // planted bug for detection-power runs (mutants.h); 0 = none
+  // The two safety nets beyond the talk: coplanar merges refused when they would drop a vertex
+  // more than eps above (merge.h), and the final double-precision containment pass. Off under a
+  // mutant (a net would hide the planted bug) and in a mutant's baseline build, so the two builds
+  // differ by the planted bug alone.
+  bool safety_nets = true;
 };
 
 struct TraceEntry {
@@ -138,6 +143,7 @@ class Quickhull {
     const double eps_w = strategy_epsilon(opt.strategy, X, sizeof(T) == 4, opt.tolerance * scale_in);
     S.eps = T(eps_w);
     S.mutant = opt.mutant;
+    S.safety_nets = opt.safety_nets && opt.mutant == 0;
     if (S.mutant == kTinyEpsilon) S.eps = T(eps_w * 1e-3);
     if (S.mutant == kAbsoluteEpsilon) S.eps = T(1e-6 * scale_in);  // 1e-6 in input units
     R.epsilon = std::ldexp(double(S.eps), ex);
@@ -276,8 +282,9 @@ class Quickhull {
   // inside, the number re-inserted when `reinsert` and some were more than eps outside, -1 with
   // `msg` when a point is more than 2 eps outside and may not be re-inserted (or cannot be).
   int32_t containment_pass(bool reinsert, std::string& msg) {
-    // planted bugs must stay observable by the oracles; `exact` decides containment by orient3d
-    if (S.mutant != 0 || S.exact) return 0;
+    // planted bugs must stay observable by the oracles (and their baselines are built without
+    // the pass too, Options::safety_nets); `exact` decides containment by orient3d
+    if (!S.safety_nets || S.exact) return 0;
     std::vector<int32_t> faces;
     std::vector<double> pl;
     for (int32_t f = 0; f < S.ffree.bump; ++f) {
