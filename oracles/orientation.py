@@ -2,7 +2,9 @@
 
 With c the mean of all hull vertices (strictly inside any non-flat convex polytope), a face whose
 plane has c more than ε in front of it (n_f·c − d_f > ε) points inward: error, measure = s/ε.
-The signed volume (divergence theorem) must be positive: error otherwise, measure = 1.
+The signed volume V (divergence theorem) must not be negative beyond what a hull ε thick can
+account for: V < −ε·A (A the total face area) is an error, measure = −V/(ε·A). A hull thinner than
+ε (an exact hull of nearly flat input, say) may legitimately have |V| below rounding.
 """
 from __future__ import annotations
 
@@ -17,15 +19,22 @@ def check_orientation(points: np.ndarray, polys: Polygons, fp: FacePlanes, eps: 
     if polys.n_faces == 0:
         return []
     c = points[polys.vertices()].mean(axis=0)
-    s = fp.normal @ c - fp.d
     out = []
-    inward = (s > eps) & (fp.area > 0)
+    with np.errstate(invalid="ignore"):  # zero-area faces have NaN normals; they never count
+        s = fp.normal @ c - fp.d
+        inward = (s > eps) & (fp.area > 0)
     if inward.any():
         ids = np.flatnonzero(inward)
         out.append(Finding("orientation", "error",
                            f"{len(ids)} face(s) facing inward (hull centre {s[ids].max() / eps:.3g}ε in "
                            f"front): faces {preview(ids)}", s[ids].max() / eps, ids))
-    vol = float(np.sum(fp.area * (fp.d - fp.normal @ c)) / 3.0)
-    if not vol > 0:
-        out.append(Finding("orientation", "error", f"signed volume {vol:.6g} is not positive", 1.0, []))
+    # faces of zero area (coincident or collinear corners) have no normal and add no volume
+    sized = (fp.area > 0) & np.isfinite(fp.normal).all(axis=1) & np.isfinite(fp.d)
+    vol = float(np.sum(fp.area[sized] * (fp.d[sized] - fp.normal[sized] @ c)) / 3.0)
+    slack = eps * float(np.sum(fp.area[sized]))
+    if not vol >= -slack:  # also catches NaN
+        measure = -vol / slack if slack > 0 else float("inf")
+        out.append(Finding("orientation", "error",
+                           f"signed volume {vol:.6g} is negative beyond ε·area ({slack:.3g})",
+                           measure, []))
     return out
