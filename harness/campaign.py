@@ -74,6 +74,20 @@ def check_cell(cell: Cell) -> None:
         raise ValueError(f"--impl {cell.impl!r}: {e}") from e
 
 
+def check_run_settings(jobs: int, timeout: float, executor: str, scheduler: str | None) -> None:
+    """ValueError naming the option when a setting every campaign kind shares is bad."""
+    if int(jobs) < 1:
+        raise ValueError(f"--jobs must be >= 1, got {jobs}")
+    if not timeout > 0:
+        raise ValueError(f"--timeout must be > 0, got {timeout}")
+    from qhlab.harness.executors import EXECUTORS
+
+    if executor not in EXECUTORS:
+        raise ValueError(f"--executor {executor!r}: expected one of {', '.join(EXECUTORS)}")
+    if scheduler and executor != "dask":
+        raise ValueError("--scheduler needs --executor dask")
+
+
 @dataclass
 class CampaignConfig:
     """Everything a campaign needs; ``out`` is its run folder (created; reused to resume)."""
@@ -113,16 +127,7 @@ class CampaignConfig:
             raise ValueError(f"--seconds must be > 0 (got {self.seconds}) unless --cases is given")
         if self.cases is not None and self.cases < 0:
             raise ValueError(f"--cases must be >= 0, got {self.cases}")
-        if int(self.jobs) < 1:
-            raise ValueError(f"--jobs must be >= 1, got {self.jobs}")
-        if not self.timeout > 0:
-            raise ValueError(f"--timeout must be > 0, got {self.timeout}")
-        from qhlab.harness.executors import EXECUTORS
-
-        if self.executor not in EXECUTORS:
-            raise ValueError(f"--executor {self.executor!r}: expected one of {', '.join(EXECUTORS)}")
-        if self.scheduler and self.executor != "dask":
-            raise ValueError("--scheduler needs --executor dask")
+        check_run_settings(self.jobs, self.timeout, self.executor, self.scheduler)
         for p in reversed(self.sys_path):  # the parent imports user code the way workers do
             if str(p) not in sys.path:
                 sys.path.insert(0, str(p))

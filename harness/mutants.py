@@ -48,7 +48,8 @@ from typing import Callable
 import numpy as np
 
 from qhlab.harness import atomic, corpus
-from qhlab.harness.campaign import DEFAULT_CASE_SOURCE, CampaignConfig, run_campaign
+from qhlab.harness.campaign import (DEFAULT_CASE_SOURCE, CampaignConfig, check_run_settings,
+                                    run_campaign)
 from qhlab.harness.cells import Cell, signature
 from qhlab.harness.worker import DEFAULT_CHECKER
 
@@ -156,16 +157,7 @@ class MutantsConfig:
         """ValueError for a bad setting; returns ``{mutant: doc}`` of the mutants to run."""
         if not self.seconds_per_mutant > 0:
             raise ValueError(f"--seconds-per-mutant must be > 0, got {self.seconds_per_mutant}")
-        if int(self.jobs) < 1:
-            raise ValueError(f"--jobs must be >= 1, got {self.jobs}")
-        if not self.timeout > 0:
-            raise ValueError(f"--timeout must be > 0, got {self.timeout}")
-        from qhlab.harness.executors import EXECUTORS
-
-        if self.executor not in EXECUTORS:
-            raise ValueError(f"--executor {self.executor!r}: expected one of {', '.join(EXECUTORS)}")
-        if self.scheduler and self.executor != "dask":
-            raise ValueError("--scheduler needs --executor dask")
+        check_run_settings(self.jobs, self.timeout, self.executor, self.scheduler)
         known = available_mutants(self.impl)
         names = list(self.mutants) if self.mutants else list(known)
         unknown = [m for m in names if m not in known]
