@@ -16,6 +16,14 @@ from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
+
+# Options every campaign command shares (one definition, one help text).
+EXECUTOR_OPTION = typer.Option("local", help="Where hulls run: local (worker processes here) or "
+                               "dask (a distributed cluster; see --scheduler).")
+SCHEDULER_OPTION = typer.Option(None, help="Dask scheduler address (tcp://host:8786); without one, "
+                                "--executor dask starts a LocalCluster of --jobs workers.")
+REPORT_OPTION = typer.Option(True, help="Write OUT/report.html at the end.")
+
 app = typer.Typer(add_completion=False, no_args_is_help=True,
                   help="quickhull-lab: fuzz 3D Quickhull, shrink failures, keep and replay a corpus.")
 console = Console() if sys.stdout.isatty() else Console(width=160)
@@ -116,12 +124,9 @@ def fuzz(
     case_source: str = typer.Option("qhlab.generators.cases:draw_case",
                                     help="MODULE:FUNCTION(seed, index, families) -> case."),
     checker: str = typer.Option("qhlab.oracles:check", help="MODULE:FUNCTION judging a hull."),
-    executor: str = typer.Option("local", help="Where hulls run: local (worker processes here) "
-                                 "or dask (a distributed cluster; see --scheduler)."),
-    scheduler: Optional[str] = typer.Option(None, help="Dask scheduler address (tcp://host:8786); "
-                                            "without one, --executor dask starts a LocalCluster "
-                                            "of --jobs workers."),
-    report: bool = typer.Option(True, help="Write OUT/report.html at the end."),
+    executor: str = EXECUTOR_OPTION,
+    scheduler: Optional[str] = SCHEDULER_OPTION,
+    report: bool = REPORT_OPTION,
 ) -> None:
     """Run a fuzz campaign: draw cases, build hulls in isolated workers, judge, shrink, store."""
     from qhlab.harness.campaign import CampaignConfig
@@ -170,12 +175,9 @@ def mutants(
     self_check: bool = typer.Option(True, help="With the default checker, a hull status "
                                     "'failed' (its own self-check tripped) is a self_check finding."),
     fail_undetected: bool = typer.Option(False, help="Also exit 1 when a mutant goes undetected."),
-    executor: str = typer.Option("local", help="Where hulls run: local (worker processes here) "
-                                 "or dask (a distributed cluster; see --scheduler)."),
-    scheduler: Optional[str] = typer.Option(None, help="Dask scheduler address (tcp://host:8786); "
-                                            "without one, --executor dask starts a LocalCluster "
-                                            "of --jobs workers."),
-    report: bool = typer.Option(True, help="Write OUT/report.html at the end."),
+    executor: str = EXECUTOR_OPTION,
+    scheduler: Optional[str] = SCHEDULER_OPTION,
+    report: bool = REPORT_OPTION,
 ) -> None:
     """Detection power: a campaign per planted bug until its first finding; the unmutated hull
     runs the same cases and must stay clean (else exit 1)."""
@@ -247,12 +249,9 @@ def compare(
                                   "it is a hang finding."),
     shrink: bool = typer.Option(True, help="Minimize every new signature."),
     shrink_seconds: float = typer.Option(10.0, help="Time bound for shrinking one signature."),
-    executor: str = typer.Option("local", help="Where hulls run: local (worker processes here) "
-                                 "or dask (a distributed cluster; see --scheduler)."),
-    scheduler: Optional[str] = typer.Option(None, help="Dask scheduler address (tcp://host:8786); "
-                                            "without one, --executor dask starts a LocalCluster "
-                                            "of --jobs workers."),
-    report: bool = typer.Option(True, help="Write OUT/report.html at the end."),
+    executor: str = EXECUTOR_OPTION,
+    scheduler: Optional[str] = SCHEDULER_OPTION,
+    report: bool = REPORT_OPTION,
 ) -> None:
     """Run every case under every strategy × precision: failure rates (Wilson CI), quality, speed."""
     from qhlab.harness.campaign import CampaignConfig
@@ -309,9 +308,9 @@ def leaderboard(
     shrink_seconds: float = typer.Option(10.0, help="Time bound for shrinking one signature."),
     quality: bool = typer.Option(False, help="Also record quality measures (exact-hull distances, "
                                  "volume error); slower."),
-    executor: str = typer.Option("local", help="Where hulls run: local or dask."),
-    scheduler: Optional[str] = typer.Option(None, help="Dask scheduler address (tcp://host:8786)."),
-    report: bool = typer.Option(True, help="Write OUT/report.html at the end."),
+    executor: str = EXECUTOR_OPTION,
+    scheduler: Optional[str] = SCHEDULER_OPTION,
+    report: bool = REPORT_OPTION,
 ) -> None:
     """Run identical cases on several hull libraries, judged by the same oracles: a table of who
     fails what (failure rate per oracle, crashes, hangs, errors, speed)."""
