@@ -133,7 +133,7 @@ def quickhull(points, *, epsilon: str = "talk", precision: str = "float32",
         raise ValueError(f"unknown mutant {mutant!r}; choose one of {sorted(MUTANT_IDS)}")
     pts = as_points(points)
     raw = _core.build(pts, epsilon, precision, tol, bool(trace), bool(merge_larger), bool(keep_plane),
-                      MUTANT_IDS.get(mutant, 0) if mutant else 0, bool(safety_nets))
+                      MUTANT_IDS.get(mutant, 0) if mutant else 0, bool(safety_nets), True)
     sizes = raw["face_sizes"]
     flat = raw["face_indices"]
     # views into one flat array (np.split costs microseconds per face: 0.5 s on a 1e5 sphere)

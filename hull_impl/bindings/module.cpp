@@ -1,5 +1,5 @@
 // pybind11 binding: qhlab.hull_impl._core.build(points, strategy, precision, tolerance, trace,
-// merge_larger, keep_plane) -> dict. Input validation (shape, dtype, finiteness) happens in the
+// merge_larger, keep_plane, mutant, safety_nets, finite_checked) -> dict. Input validation (shape, dtype, finiteness) happens in the
 // Python wrapper; this layer re-checks shape and finiteness cheaply so it can never read out of
 // bounds. The GIL is released while the hull is built.
 #include <pybind11/numpy.h>
@@ -36,7 +36,7 @@ qh::Strategy parse_strategy(const std::string& s) {
 
 py::dict build(py::array_t<double, py::array::c_style | py::array::forcecast> pts, const std::string& strategy,
                const std::string& precision, double tolerance, bool trace, bool merge_larger, bool keep_plane,
-               int mutant, bool safety_nets) {
+               int mutant, bool safety_nets, bool finite_checked) {
   if (pts.ndim() != 2 || pts.shape(1) != 3) throw py::value_error("points must have shape (N, 3)");
   const py::ssize_t n = pts.shape(0);
   if (n < 1) throw py::value_error("points is empty");
@@ -52,8 +52,11 @@ py::dict build(py::array_t<double, py::array::c_style | py::array::forcecast> pt
   opt.mutant = mutant;
   opt.safety_nets = safety_nets;
   const double* data = pts.data();
-  for (py::ssize_t i = 0; i < 3 * n; ++i)
-    if (!std::isfinite(data[i])) throw py::value_error("points contain NaN or inf");
+  // The Python wrapper has already rejected NaN/inf (with the offending row in its message), so
+  // it passes finite_checked=true and the 3N-value scan is not done twice; a direct call keeps it.
+  if (!finite_checked)
+    for (py::ssize_t i = 0; i < 3 * n; ++i)
+      if (!std::isfinite(data[i])) throw py::value_error("points contain NaN or inf");
   qh::Result R;
   {
     py::gil_scoped_release release;
@@ -131,5 +134,6 @@ PYBIND11_MODULE(_core, m) {
   m.doc() = "quickhull-lab hull core: the talk's 3D Quickhull in C++17";
   m.def("build", &build, py::arg("points"), py::arg("strategy") = "talk", py::arg("precision") = "float32",
         py::arg("tolerance") = 1e-4, py::arg("trace") = false, py::arg("merge_larger") = true,
-        py::arg("keep_plane") = false, py::arg("mutant") = 0, py::arg("safety_nets") = true);
+        py::arg("keep_plane") = false, py::arg("mutant") = 0, py::arg("safety_nets") = true,
+        py::arg("finite_checked") = false);
 }
