@@ -125,3 +125,15 @@ def test_input_is_not_modified():
     before = p.copy()
     quickhull(p)
     np.testing.assert_array_equal(p, before)
+
+
+@pytest.mark.parametrize("value", [np.nan, np.inf, -np.inf])
+def test_core_direct_call_still_rejects_non_finite(value):
+    """The wrapper scans finiteness once and tells the core so; a direct core call scans itself."""
+    from qhlab.hull_impl import _core
+    pts = BOX.copy()
+    pts[5, 1] = value
+    with pytest.raises(ValueError, match="NaN or inf"):
+        _core.build(pts)
+    with pytest.raises(ValueError, match="first at row 5"):
+        quickhull(pts)
