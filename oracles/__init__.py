@@ -14,7 +14,7 @@ from typing import Iterable
 
 import numpy as np
 
-from .containment import check_containment, check_interior_vertex, check_lost_vertex
+from .containment import check_containment, check_interior_vertex, check_lost_vertex, output_planes
 from .convexity import check_convexity
 from .degenerate import STATUSES, check_degenerate_status
 from .epsilon import check_epsilon
@@ -120,10 +120,12 @@ def check(points, faces=None, *, epsilon, hull=None, convexity: str = "strict", 
         out += check_convexity(polys, fp, n, eps, convexity, k, resolved=eps_given >= eps)
     if "planarity" in wanted:
         out += check_planarity(p, polys, fp, eps, k)
+    planes = (output_planes(p, polys, fp, k * eps)
+              if polys.n_faces and {"containment", "lost_vertex"} & wanted else None)
     if "containment" in wanted:
-        out += check_containment(p, polys, fp, eps, k, exact)
+        out += check_containment(p, polys, fp, eps, k, exact, planes)
     if "lost_vertex" in wanted:
-        out += check_lost_vertex(p, polys, fp, eps, k, exact)
+        out += check_lost_vertex(p, polys, fp, eps, k, exact, planes)
     if "interior_vertex" in wanted:
         out += check_interior_vertex(p, polys, eps, k, exact)
     if "degenerate_status" in wanted:

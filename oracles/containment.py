@@ -32,27 +32,35 @@ from .inputs import Polygons
 from .surface import refine_outside
 
 
-def outside_output(points: np.ndarray, polys: Polygons, fp: FacePlanes, query_ids: np.ndarray,
-                   cap: float = 0.0) -> np.ndarray:
-    """max over faces of n_f·p − d'_f for the query points, with d'_f the supporting offsets
-    (geometry.supporting_offsets, raised by at most ``cap``)."""
+def output_planes(points: np.ndarray, polys: Polygons, fp: FacePlanes,
+                  cap: float = 0.0) -> tuple[np.ndarray, Polygons]:
+    """The supporting planes (n_f, d'_f) of the faces with area, d'_f raised by at most ``cap``
+    (geometry.supporting_offsets), and those faces: what out() is evaluated against. Built once
+    per check and shared by containment and lost_vertex."""
     ok = fp.area > 0
     d_sup = supporting_offsets(points, polys, fp, cap)
     planes = np.column_stack([fp.normal, d_sup])[ok]
-    sub = polys.subset(ok) if not ok.all() else polys
-    return max_plane_distance(points[query_ids], planes, points=points, polys=sub, query_ids=query_ids)
+    return planes, (polys.subset(ok) if not ok.all() else polys)
 
 
-def check_containment(points, polys, fp, eps, k, exact=None) -> list[Finding]:
+def outside_output(points: np.ndarray, planes: tuple[np.ndarray, Polygons],
+                   query_ids: np.ndarray) -> np.ndarray:
+    """max over faces of n_f·p − d'_f for the query points (``planes`` from output_planes)."""
+    pl, sub = planes
+    return max_plane_distance(points[query_ids], pl, points=points, polys=sub, query_ids=query_ids)
+
+
+def check_containment(points, polys, fp, eps, k, exact=None, planes=None) -> list[Finding]:
     if polys.n_faces == 0:
         return []
     tol = k * eps
+    planes = planes if planes is not None else output_planes(points, polys, fp, tol)
     if exact is not None and len(exact.vertex_ids):
-        worst = outside_output(points, polys, fp, np.asarray(exact.vertex_ids, np.int64), tol).max()
+        worst = outside_output(points, planes, np.asarray(exact.vertex_ids, np.int64)).max()
         if worst <= tol:
             return []
     ids = np.arange(len(points))
-    dist = refine_outside(points, polys, points, outside_output(points, polys, fp, ids, tol), tol)
+    dist = refine_outside(points, polys, points, outside_output(points, planes, ids), tol)
     bad = dist > tol
     if not bad.any():
         return []
@@ -62,14 +70,15 @@ def check_containment(points, polys, fp, eps, k, exact=None) -> list[Finding]:
                     f"{dist[bad].max() / eps:.3g}ε): points {preview(off)}", dist[bad].max() / eps, off)]
 
 
-def check_lost_vertex(points, polys, fp, eps, k, exact) -> list[Finding]:
+def check_lost_vertex(points, polys, fp, eps, k, exact, planes=None) -> list[Finding]:
     if polys.n_faces == 0 or exact is None:
         return []
     ev = np.asarray(exact.vertex_ids, np.int64)
     cand = ev[~np.isin(ev, polys.vertices(), assume_unique=True)]
     if len(cand) == 0:
         return []
-    dist = refine_outside(points, polys, points[cand], outside_output(points, polys, fp, cand, k * eps), k * eps)
+    planes = planes if planes is not None else output_planes(points, polys, fp, k * eps)
+    dist = refine_outside(points, polys, points[cand], outside_output(points, planes, cand), k * eps)
     bad = dist > k * eps
     if not bad.any():
         return []
