@@ -12,7 +12,6 @@ from __future__ import annotations
 import re
 from dataclasses import asdict, dataclass
 
-import numpy as np
 
 HARNESS_ORACLES = ("crash", "hang", "error")
 _UNSAFE = re.compile(r"[:/\\\s]")
@@ -83,15 +82,3 @@ def signature(oracle: str, cell: Cell, generator: str) -> str:
     """``oracle-impl-strategy-precision-generator`` with ``:``, ``/`` (and blanks) made ``_``;
     ``impl`` is the cell's ``label`` (the impl plus its options, if any)."""
     return _UNSAFE.sub("_", f"{oracle}-{cell.label}-{cell.strategy}-{cell.precision}-{generator}")
-
-
-def talk_epsilon(points: np.ndarray, precision: str = "float64") -> float:
-    """The talk's plane thickness 3·S·ε_m, S = Σ_axis max|coord| (DESIGN §4).
-
-    Used to judge peers, which have no thickness of their own (float64, CONTRACTS.md).
-    """
-    eps_m = np.finfo(np.float32 if precision == "float32" else np.float64).eps
-    p = np.asarray(points, dtype=np.float64).reshape(-1, 3)
-    if len(p) == 0:
-        return 0.0
-    return float(3.0 * np.abs(p).max(axis=0).sum() * eps_m)

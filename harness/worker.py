@@ -26,7 +26,8 @@ from typing import Callable
 
 import numpy as np
 
-from qhlab.harness.cells import Cell, talk_epsilon
+from qhlab.generators.units import talk_epsilon
+from qhlab.harness.cells import Cell
 
 DEFAULT_CHECKER = "qhlab.oracles:check"
 _adapters: dict = {}
@@ -101,7 +102,7 @@ def run_task(payload: dict) -> dict:
         tb = traceback.format_exception_only(type(e), e)[-1].strip()
         return _error(f"{cell.impl} raised {tb}", time.perf_counter() - t0)
     seconds = time.perf_counter() - t0
-    eps = r.epsilon if r.epsilon is not None and math.isfinite(r.epsilon) else talk_epsilon(points)
+    eps = r.epsilon if r.epsilon is not None and math.isfinite(r.epsilon) else talk_epsilon(points, "float64")
     faces = [np.asarray(f, dtype=np.int64) for f in r.faces]
     verts = np.unique(np.concatenate(faces)) if faces else np.zeros(0, np.int64)
     result = {"status": r.status, "dimension": int(r.dimension), "seconds": seconds,

@@ -1,7 +1,8 @@
 import numpy as np
 import pytest
 
-from qhlab.harness.cells import Cell, signature, talk_epsilon
+from qhlab.generators.units import talk_epsilon
+from qhlab.harness.cells import Cell, signature
 
 
 def test_signature_is_folder_safe_and_ordered():
@@ -21,5 +22,5 @@ def test_peers_have_no_strategy():
 
 def test_talk_epsilon_formula():
     p = np.array([[1.0, -2.0, 0.5], [-3.0, 1.0, 0.0]])
-    assert talk_epsilon(p) == pytest.approx(3 * (3 + 2 + 0.5) * np.finfo(np.float64).eps)
+    assert talk_epsilon(p, "float64") == pytest.approx(3 * (3 + 2 + 0.5) * np.finfo(np.float64).eps)
     assert talk_epsilon(p, "float32") == pytest.approx(3 * 5.5 * np.finfo(np.float32).eps)
