@@ -5,6 +5,8 @@
 // With `exact`, eps = 0 and the side is the exact sign of orient3d on the face's reference
 // triangle (three input points that lie exactly in the face's plane, kept through exact merges).
 #pragma once
+#include <limits>
+
 #include "mesh.h"
 #include "predicates.h"
 
@@ -40,40 +42,84 @@ inline void resolve_orphans(State<T>& S, const int32_t* faces, int32_t nf, int32
   S.count.plane_tests += int64_t(no) * nprimary;
   for (int32_t w = 0; w < nf; ++w) S.w_cnt[w] = 0;
   const bool first_fit = S.mutant == kFirstVisibleFace;  // hoisted: free when off
-  for (int32_t k = 0; k < no; ++k) {
-    const Vec3<T> q = S.orph[k].q;
-    int32_t best = -1;
-    T bd = T(0);
-    if (S.exact) {
-      const int32_t i = S.orph[k].i;
-      for (int32_t w = 0; w < nf; ++w) {
-        const int32_t f = faces[w];
-        if (!S.f_alive[f]) continue;
-        const T d = S.dist_point(f, q);
-        if ((best < 0 || d > bd) && exact_side(S, f, i) > 0) { best = w; bd = d; }
+  if (S.exact || first_fit) {
+    for (int32_t k = 0; k < no; ++k) {
+      const Vec3<T> q = S.orph[k].q;
+      int32_t best = -1;
+      T bd = T(0);
+      if (S.exact) {
+        const int32_t i = S.orph[k].i;
+        for (int32_t w = 0; w < nf; ++w) {
+          const int32_t f = faces[w];
+          if (!S.f_alive[f]) continue;
+          const T d = S.dist_point(f, q);
+          if ((best < 0 || d > bd) && exact_side(S, f, i) > 0) { best = w; bd = d; }
+        }
+      } else {
+        for (int32_t w = 0; w < nprimary; ++w) {
+          const int32_t f = faces[w];
+          if (!S.f_alive[f]) continue;
+          const T d = S.dist_point(f, q);
+          if (best < 0 || d > bd) { best = w; bd = d; }
+          if (d > S.eps) break;  // planted: the first face the point is outside of
+        }
+        if (!(best >= 0 && bd > S.eps)) {
+          for (int32_t w = nprimary; w < nf; ++w) {
+            const int32_t f = faces[w];
+            if (!S.f_alive[f]) continue;
+            ++S.count.plane_tests;
+            const T d = S.dist_point(f, q);
+            if (best < 0 || d > bd) { best = w; bd = d; }
+          }
+        }
+        if (best >= 0 && !(bd > -S.eps)) best = -1;  // inside: dropped
       }
-    } else {
-      for (int32_t w = 0; w < nprimary; ++w) {
-        const int32_t f = faces[w];
-        if (!S.f_alive[f]) continue;
-        const T d = S.dist_point(f, q);
-        if (best < 0 || d > bd) { best = w; bd = d; }
-        if (first_fit && d > S.eps) break;
+      S.o_face[k] = best;
+      S.o_dist[k] = bd;
+      if (best >= 0) ++S.w_cnt[best];
+    }
+  } else {
+    // Faces in the outer loop and orphans (one coordinate array each) in the inner one: the
+    // inner loop is the same distance n . (q - c) for every orphan, branch-free, vectorised.
+    // Ties keep the first face, as a scan per orphan would.
+    T* __restrict ox = S.o_x;
+    T* __restrict oy = S.o_y;
+    T* __restrict oz = S.o_z;
+    T* __restrict bd = S.o_dist;
+    int32_t* __restrict bf = S.o_face;
+    for (int32_t k = 0; k < no; ++k) {
+      ox[k] = S.orph[k].q.x; oy[k] = S.orph[k].q.y; oz[k] = S.orph[k].q.z;
+      bd[k] = -std::numeric_limits<T>::infinity();
+      bf[k] = -1;
+    }
+    for (int32_t w = 0; w < nprimary; ++w) {
+      const int32_t f = faces[w];
+      if (!S.f_alive[f]) continue;
+      const T nx = S.f_n[f].x, ny = S.f_n[f].y, nz = S.f_n[f].z;
+      const T cx = S.f_c[f].x, cy = S.f_c[f].y, cz = S.f_c[f].z;
+      for (int32_t k = 0; k < no; ++k) {
+        const T d = nx * (ox[k] - cx) + ny * (oy[k] - cy) + nz * (oz[k] - cz);
+        const T cur = bd[k];
+        const int32_t cb = bf[k];
+        const int32_t m = -int32_t(d > cur);  // all ones where d wins (a mask: vectorises)
+        bd[k] = d > cur ? d : cur;
+        bf[k] = (cb & ~m) | (w & m);
       }
-      if (!(best >= 0 && bd > S.eps)) {
+    }
+    for (int32_t k = 0; k < no; ++k) {
+      if (!(bf[k] >= 0 && bd[k] > S.eps)) {
+        const Vec3<T> q = S.orph[k].q;
         for (int32_t w = nprimary; w < nf; ++w) {
           const int32_t f = faces[w];
           if (!S.f_alive[f]) continue;
           ++S.count.plane_tests;
           const T d = S.dist_point(f, q);
-          if (best < 0 || d > bd) { best = w; bd = d; }
+          if (bf[k] < 0 || d > bd[k]) { bf[k] = w; bd[k] = d; }
         }
       }
-      if (best >= 0 && !(bd > -S.eps)) best = -1;  // inside: dropped
+      if (bf[k] >= 0 && !(bd[k] > -S.eps)) bf[k] = -1;  // inside: dropped
+      if (bf[k] >= 0) ++S.w_cnt[bf[k]];
     }
-    S.o_face[k] = best;
-    S.o_dist[k] = bd;
-    if (best >= 0) ++S.w_cnt[best];
   }
   // new segments: old records first, then room for the new ones
   int64_t need = 0;

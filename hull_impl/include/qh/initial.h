@@ -6,6 +6,7 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "classify.h"
@@ -78,29 +79,97 @@ int32_t make_triangle(State<T>& S, int32_t i, int32_t j, int32_t k) {
 // 1978): the extreme points along 13 directions (axes, face and space diagonals) span a polytope
 // inside the hull; a point deeper than `margin` inside all of its planes can neither be a hull
 // vertex nor end up outside the hull, so it skips the conflict lists entirely. planes: (n, d) in
-// working units. Returns false for "keep the point".
+// working units. A ball around an interior point of the polytope (radius: its distance to the
+// nearest shrunken plane) decides most points of a full input with one test instead of one per
+// plane.
 struct Prefilter {
   std::vector<double> planes;  // k x 4
   double margin = 0;
+  double center[3] = {0, 0, 0}, radius = 0;  // inside every plane shrunk by margin
+  int32_t ext[6] = {-1, -1, -1, -1, -1, -1};  // axis extremes found by the same scan (or -1)
   bool active() const { return !planes.empty(); }
 };
+
+// Appends every point not thrown away by `pre` (all points when it is inactive) to S.orph, in
+// index order. Blocks of points in structure-of-arrays form, planes in the outer loop: the inner
+// loop is a branch-free multiply-add and max the compiler vectorises. Working precision T is
+// enough: the margin (4 eps) dwarfs the rounding of one dot product.
+template <class T>
+void collect_candidates(State<T>& S, const Prefilter* pre) {
+  const int32_t n = S.n;
+  S.norph = 0;
+  if (!pre || !pre->active()) {
+    for (int32_t i = 0; i < n; ++i) { S.orph[i].q = S.p[i]; S.orph[i].i = i; }
+    S.norph = n;
+    return;
+  }
+  constexpr int32_t kBlock = 256;
+  T bx[kBlock], by[kBlock], bz[kBlock], mx[kBlock];
+  int32_t idx[kBlock];
+  const size_t np = pre->planes.size() / 4;
+  const T cx = T(pre->center[0]), cy = T(pre->center[1]), cz = T(pre->center[2]);
+  // the ball test must never throw away a point the planes would keep: shrink it by far more
+  // than the float rounding of a squared distance of points with |x| < 1
+  const T r2 = pre->radius > 0 ? T(pre->radius * pre->radius * (1 - 1e-4)) : T(-1);
+  const T margin = T(pre->margin);
+  for (int32_t i0 = 0; i0 < n; i0 += kBlock) {
+    const int32_t m = std::min(kBlock, n - i0);
+    int32_t k2 = 0;
+    for (int32_t k = 0; k < m; ++k) {  // outside the ball: tested against the planes
+      const Vec3<T> q = S.p[i0 + k];
+      const T dx = q.x - cx, dy = q.y - cy, dz = q.z - cz;
+      idx[k2] = i0 + k;
+      bx[k2] = q.x; by[k2] = q.y; bz[k2] = q.z;
+      k2 += (dx * dx + dy * dy + dz * dz >= r2) ? 1 : 0;
+    }
+    for (int32_t k = 0; k < k2; ++k) mx[k] = -std::numeric_limits<T>::infinity();
+    for (size_t j = 0; j < np; ++j) {
+      const double* pl = &pre->planes[4 * j];
+      const T nx = T(pl[0]), ny = T(pl[1]), nz = T(pl[2]), dd = T(pl[3]) - margin;
+      for (int32_t k = 0; k < k2; ++k) {
+        const T v = nx * bx[k] + ny * by[k] + nz * bz[k] - dd;
+        mx[k] = mx[k] > v ? mx[k] : v;
+      }
+    }
+    for (int32_t k = 0; k < k2; ++k) {
+      if (!(mx[k] > T(0))) continue;
+      const int32_t i = idx[k];
+      S.orph[S.norph].q = S.p[i];
+      S.orph[S.norph].i = i;
+      ++S.norph;
+    }
+  }
+  S.count.prefiltered = n - S.norph;
+}
 
 template <class T>
 InitialResult initial_hull(State<T>& S, const Prefilter* pre = nullptr) {
   InitialResult R;
   const int32_t n = S.n;
   const double eps = double(S.eps);
-  // extreme points per axis
+  // extreme points per axis (found by the prefilter's scan when there is one)
   int32_t ext[6] = {0, 0, 0, 0, 0, 0};
-  for (int32_t i = 1; i < n; ++i) {
-    const Vec3<T> q = S.p[i];
-    if (q.x < S.p[ext[0]].x) ext[0] = i;
-    if (q.x > S.p[ext[1]].x) ext[1] = i;
-    if (q.y < S.p[ext[2]].y) ext[2] = i;
-    if (q.y > S.p[ext[3]].y) ext[3] = i;
-    if (q.z < S.p[ext[4]].z) ext[4] = i;
-    if (q.z > S.p[ext[5]].z) ext[5] = i;
+  if (pre && pre->ext[0] >= 0) {
+    for (int k = 0; k < 6; ++k) ext[k] = pre->ext[k];
+  } else {
+    for (int32_t i = 1; i < n; ++i) {
+      const Vec3<T> q = S.p[i];
+      if (q.x < S.p[ext[0]].x) ext[0] = i;
+      if (q.x > S.p[ext[1]].x) ext[1] = i;
+      if (q.y < S.p[ext[2]].y) ext[2] = i;
+      if (q.y > S.p[ext[3]].y) ext[3] = i;
+      if (q.z < S.p[ext[4]].z) ext[4] = i;
+      if (q.z > S.p[ext[5]].z) ext[5] = i;
+    }
   }
+  // The points that can matter: the prefilter keeps every hull vertex, and a distance to a line
+  // or plane is convex, so its maximum over all points is attained at a kept point (a point
+  // strictly inside the polytope cannot attain it unless every distance is zero). Searching
+  // the kept points gives the same extremes and the same degenerate verdicts.
+  collect_candidates(S, pre);
+  using Rec = typename State<T>::Rec;
+  const Rec* cand = S.orph;
+  const int32_t nc = S.norph;
   // farthest pair among them
   int32_t a = ext[0], b = ext[0];
   double best = -1;
@@ -116,9 +185,9 @@ InitialResult initial_hull(State<T>& S, const Prefilter* pre = nullptr) {
   const double dl2 = length2(dir);
   int32_t c = -1;
   best = -1;
-  for (int32_t i = 0; i < n; ++i) {
-    double d2 = length2(cross(convert<double>(S.p[i]) - A, dir));
-    if (d2 > best) { best = d2; c = i; }
+  for (int32_t k = 0; k < nc; ++k) {
+    double d2 = length2(cross(convert<double>(cand[k].q) - A, dir));
+    if (d2 > best) { best = d2; c = cand[k].i; }
   }
   if (!(std::sqrt(best / dl2) > eps)) {
     R.dimension = 1;
@@ -131,9 +200,9 @@ InitialResult initial_hull(State<T>& S, const Prefilter* pre = nullptr) {
   nn = nn * (1.0 / length(nn));
   int32_t d = -1;
   best = -1;
-  for (int32_t i = 0; i < n; ++i) {
-    double h = std::fabs(dot(nn, convert<double>(S.p[i]) - A));
-    if (h > best) { best = h; d = i; }
+  for (int32_t k = 0; k < nc; ++k) {
+    double h = std::fabs(dot(nn, convert<double>(cand[k].q) - A));
+    if (h > best) { best = h; d = cand[k].i; }
   }
   bool flat = !(best > eps);
   if (S.exact) {
@@ -180,41 +249,13 @@ InitialResult initial_hull(State<T>& S, const Prefilter* pre = nullptr) {
       S.interior_d[k] = 0.25 * (S.pd[3 * size_t(a) + k] + S.pd[3 * size_t(b) + k] + S.pd[3 * size_t(c) + k] + S.pd[3 * size_t(d) + k]);
   }
   // conflict lists: each remaining point goes to the face it is farthest above; the rest is dropped
-  S.norph = 0;
-  const bool filter = pre && pre->active();
-  // Blocks of points in structure-of-arrays form, planes in the outer loop: the inner loop is a
-  // branch-free multiply-add and compare the compiler vectorises. Working precision T is enough:
-  // the margin (4 eps) dwarfs the rounding of one dot product.
-  constexpr int32_t kBlock = 256;
-  T bx[kBlock], by[kBlock], bz[kBlock];
-  uint8_t keep[kBlock];
-  const size_t np = filter ? pre->planes.size() / 4 : 0;
-  const T margin = T(filter ? pre->margin : 0.0);
-  for (int32_t i0 = 0; i0 < n; i0 += kBlock) {
-    const int32_t m = std::min(kBlock, n - i0);
-    for (int32_t k = 0; k < m; ++k) {
-      bx[k] = S.p[i0 + k].x; by[k] = S.p[i0 + k].y; bz[k] = S.p[i0 + k].z;
-      keep[k] = filter ? 0 : 1;
-    }
-    for (size_t j = 0; j < np; ++j) {
-      const double* pl = &pre->planes[4 * j];
-      const T nx = T(pl[0]), ny = T(pl[1]), nz = T(pl[2]), dd = T(pl[3]) - margin;
-      int32_t any_in = 0;
-      for (int32_t k = 0; k < m; ++k) {
-        const uint8_t out = (nx * bx[k] + ny * by[k] + nz * bz[k] > dd) ? 1 : 0;
-        keep[k] |= out;
-        any_in += 1 - keep[k];
-      }
-      if (any_in == 0) break;  // every point of the block is already kept
-    }
-    for (int32_t k = 0; k < m; ++k) {
-      const int32_t i = i0 + k;
-      if (!keep[k] || i == a || i == b || i == c || i == d) continue;
-      S.orph[S.norph].q = S.p[i];
-      S.orph[S.norph].i = i;
-      ++S.norph;
-    }
+  int32_t m = 0;
+  for (int32_t k = 0; k < nc; ++k) {
+    const int32_t i = S.orph[k].i;
+    if (i == a || i == b || i == c || i == d) continue;
+    S.orph[m++] = S.orph[k];
   }
+  S.norph = m;
   resolve_orphans(S, R.faces, 4);
   return R;
 }

@@ -19,7 +19,8 @@ namespace qh {
 
 struct Counters {
   int64_t iterations = 0, merges = 0, repairs_triangle = 0, repairs_edge = 0, horizon_edges = 0,
-          max_horizon = 0, orphans = 0, plane_tests = 0, exact_tests = 0;
+          max_horizon = 0, orphans = 0, plane_tests = 0, exact_tests = 0,
+          prefiltered = 0;  // points the Akl-Toussaint throw-away kept out of the conflict lists
 };
 
 template <class T>
@@ -72,6 +73,7 @@ struct State {
   int32_t norph = 0, orphcap = 0;
   int32_t* o_face = nullptr;
   T* o_dist = nullptr;
+  T *o_x = nullptr, *o_y = nullptr, *o_z = nullptr;  // the orphans' coordinates, one array each
   int32_t* w_cnt = nullptr;  // per work-list entry: records assigned this iteration
 
   // ---- per input point
@@ -120,6 +122,7 @@ struct State {
     segbuf[0] = a.take<Rec>(segcap); segbuf[1] = a.take<Rec>(segcap);
     orphcap = n + 64;
     orph = a.take<Rec>(orphcap); o_face = a.take<int32_t>(orphcap); o_dist = a.take<T>(orphcap);
+    o_x = a.take<T>(orphcap); o_y = a.take<T>(orphcap); o_z = a.take<T>(orphcap);
     w_cnt = a.take<int32_t>(fcap);
     v_mark = a.take<int32_t>(n); v_readded = a.take<uint8_t>(n);
     heapcap = 2 * fcap + 64;

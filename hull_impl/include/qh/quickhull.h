@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -91,8 +92,14 @@ class Quickhull {
   void run(const double* pts, int32_t n, const Options& opt, Result& R) {
     if (n <= 0) { R.message = "no points"; return; }
     // exact power-of-two rescale
-    double M = 0;
-    for (int64_t i = 0; i < int64_t(n) * 3; ++i) M = std::max(M, std::fabs(pts[i]));
+    // (four running maxima: one would chain every comparison on the previous one)
+    double M = 0, m4[4] = {0, 0, 0, 0};
+    const int64_t n3 = int64_t(n) * 3;
+    int64_t i4 = 0;
+    for (; i4 + 4 <= n3; i4 += 4)
+      for (int q = 0; q < 4; ++q) m4[q] = std::max(m4[q], std::fabs(pts[i4 + q]));
+    for (; i4 < n3; ++i4) m4[0] = std::max(m4[0], std::fabs(pts[i4]));
+    M = std::max(std::max(m4[0], m4[1]), std::max(m4[2], m4[3]));
     int ex = 0;
     if (M > 0) std::frexp(M, &ex);
     R.scale_exponent = ex;
@@ -118,24 +125,42 @@ class Quickhull {
     double* pd = S.exact ? arena.take<double>(3 * size_t(n)) : nullptr;
     Extents X;
     double mx[3] = {0, 0, 0}, lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-    for (int32_t i = 0; i < n; ++i) {
-      T c[3];
-      for (int k = 0; k < 3; ++k) {
-        const double x = pts[3 * size_t(i) + k];
-        const double xs = mul_ok ? x * scale_in : std::ldexp(x, -ex);  // exact
-        c[k] = T(xs);
-        const double v = double(c[k]);
-        // `exact` decides every side on the original doubles (only rescaled by a power of two):
-        // judging float-rounded input exactly would be exact about a different point set
-        if (pd) pd[3 * size_t(i) + k] = xs;
-        mx[k] = std::max(mx[k], std::fabs(v));
-        lo[k] = std::min(lo[k], v);
-        hi[k] = std::max(hi[k], v);
+    const bool want_filter = !S.exact && n >= 2048;
+    // x * 2^-ex is exact; rounding it to T is the only rounding of the input. `exact` decides
+    // every side on the original doubles (only rescaled by a power of two): judging float-rounded
+    // input exactly would be exact about a different point set.
+    if (mul_ok) {
+      for (int32_t i = 0; i < n; ++i) {  // straight-line, vectorised
+        const double* x = pts + 3 * size_t(i);
+        S.p[i].x = T(x[0] * scale_in); S.p[i].y = T(x[1] * scale_in); S.p[i].z = T(x[2] * scale_in);
       }
-      S.p[i] = {c[0], c[1], c[2]};
-      S.v_mark[i] = -1;
-      S.v_readded[i] = 0;
+      if (pd) for (int64_t i = 0; i < n3; ++i) pd[i] = pts[i] * scale_in;
+    } else {
+      for (int32_t i = 0; i < n; ++i) {
+        const double* x = pts + 3 * size_t(i);
+        S.p[i] = {T(std::ldexp(x[0], -ex)), T(std::ldexp(x[1], -ex)), T(std::ldexp(x[2], -ex))};
+      }
+      if (pd) for (int64_t i = 0; i < n3; ++i) pd[i] = std::ldexp(pts[i], -ex);
     }
+    std::memset(S.v_mark, 0xff, sizeof(int32_t) * size_t(n));  // all ones: -1
+    std::memset(S.v_readded, 0, size_t(n));
+    // extents of the rounded points: from the prefilter's extreme points when there is one
+    Extremes13 xt;
+    if (want_filter) {
+      xt = find_extremes();
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = double(component(S.p[xt.lo[k]], k));
+        hi[k] = double(component(S.p[xt.hi[k]], k));
+      }
+    } else {
+      for (int32_t i = 0; i < n; ++i)
+        for (int k = 0; k < 3; ++k) {
+          const double v = double(component(S.p[i], k));
+          lo[k] = std::min(lo[k], v);
+          hi[k] = std::max(hi[k], v);
+        }
+    }
+    for (int k = 0; k < 3; ++k) mx[k] = std::max(std::fabs(lo[k]), std::fabs(hi[k]));
     S.pd = pd;
     X.M = std::max(mx[0], std::max(mx[1], mx[2]));
     X.S = mx[0] + mx[1] + mx[2];
@@ -149,7 +174,7 @@ class Quickhull {
     R.epsilon = std::ldexp(double(S.eps), ex);
 
     Prefilter pre;
-    if (!S.exact && n >= 2048) make_prefilter(pre);
+    if (want_filter) make_prefilter(pre, xt);
     InitialResult I = initial_hull(S, &pre);
     if (I.dimension < 0) { R.message = "pool exhausted building the initial hull"; return; }
     if (I.dimension < 3) {
@@ -335,34 +360,81 @@ class Quickhull {
     return added;
   }
 
-  // Extreme points along 13 directions, their hull (a nested build of <= 26 points), and its
-  // planes with a margin of 4 eps for the Akl-Toussaint throw-away (initial.h).
-  void make_prefilter(Prefilter& pre) {
-    static const double dirs[13][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 0}, {1, -1, 0}, {1, 0, 1}, {1, 0, -1},
-                                       {0, 1, 1}, {0, 1, -1}, {1, 1, 1}, {1, 1, -1}, {1, -1, 1}, {-1, 1, 1}};
+  // Extreme points along 13 directions: axes, face diagonals, space diagonals; the lowest index
+  // on ties. Blocks of points: per direction a branch-free (vectorised) min and max over the
+  // block, and only a block that beats the best so far is scanned for the index -- for most
+  // inputs that is a handful of blocks. Values in working precision: the axis extremes are exact,
+  // a diagonal extreme off by a rounding is still an input point, all the filter needs.
+  struct Extremes13 {
     int32_t lo[13], hi[13];
-    double vlo[13], vhi[13];
-    for (int k = 0; k < 13; ++k) { lo[k] = hi[k] = 0; vlo[k] = INFINITY; vhi[k] = -INFINITY; }
-    for (int32_t i = 0; i < S.n; ++i) {
-      const double x = double(S.p[i].x), y = double(S.p[i].y), z = double(S.p[i].z);
+  };
+  static T dir_value(const Vec3<T>& q, int k) {
+    switch (k) {
+      case 0: return q.x; case 1: return q.y; case 2: return q.z;
+      case 3: return q.x + q.y; case 4: return q.x - q.y; case 5: return q.x + q.z; case 6: return q.x - q.z;
+      case 7: return q.y + q.z; case 8: return q.y - q.z; case 9: return q.x + q.y + q.z;
+      case 10: return q.x + q.y - q.z; case 11: return q.x - q.y + q.z; default: return -q.x + q.y + q.z;
+    }
+  }
+  Extremes13 find_extremes() const {
+    Extremes13 xt;
+    T vlo[13], vhi[13];
+    for (int k = 0; k < 13; ++k) { xt.lo[k] = xt.hi[k] = 0; vlo[k] = vhi[k] = dir_value(S.p[0], k); }
+    constexpr int32_t kBlock = 512;
+    alignas(16) T bx[kBlock], by[kBlock], bz[kBlock], val[kBlock];
+    static const T w[13][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 0}, {1, -1, 0}, {1, 0, 1}, {1, 0, -1},
+                               {0, 1, 1}, {0, 1, -1}, {1, 1, 1}, {1, 1, -1}, {1, -1, 1}, {-1, 1, 1}};
+    for (int32_t i0 = 0; i0 < S.n; i0 += kBlock) {
+      const int32_t m = std::min(kBlock, S.n - i0);
+      for (int32_t j = 0; j < m; ++j) { bx[j] = S.p[i0 + j].x; by[j] = S.p[i0 + j].y; bz[j] = S.p[i0 + j].z; }
       for (int k = 0; k < 13; ++k) {
-        const double v = dirs[k][0] * x + dirs[k][1] * y + dirs[k][2] * z;
-        if (v < vlo[k]) { vlo[k] = v; lo[k] = i; }
-        if (v > vhi[k]) { vhi[k] = v; hi[k] = i; }
+        // weights 0 and +-1: every product is exact, so val equals dir_value (up to the sign of 0)
+        const T a = w[k][0], b = w[k][1], c = w[k][2];
+        for (int32_t j = 0; j < m; ++j) val[j] = a * bx[j] + b * by[j] + c * bz[j];
+        T bl, bh;
+        block_minmax(val, m, bl, bh);
+        if (bl < vlo[k]) {
+          for (int32_t j = 0; j < m; ++j)
+            if (val[j] == bl) { vlo[k] = bl; xt.lo[k] = i0 + j; break; }
+        }
+        if (bh > vhi[k]) {
+          for (int32_t j = 0; j < m; ++j)
+            if (val[j] == bh) { vhi[k] = bh; xt.hi[k] = i0 + j; break; }
+        }
       }
     }
-    std::vector<int32_t> ids(lo, lo + 13);
-    ids.insert(ids.end(), hi, hi + 13);
+    return xt;
+  }
+
+  // The hull of the 13 directions' extreme points (a nested build of <= 26 points), its planes
+  // with a margin of 4 eps for the Akl-Toussaint throw-away (initial.h), and a ball inside them.
+  void make_prefilter(Prefilter& pre, const Extremes13& xt) {
+    for (int k = 0; k < 3; ++k) { pre.ext[2 * k] = xt.lo[k]; pre.ext[2 * k + 1] = xt.hi[k]; }
+    std::vector<int32_t> ids(xt.lo, xt.lo + 13);
+    ids.insert(ids.end(), xt.hi, xt.hi + 13);
     std::sort(ids.begin(), ids.end());
     ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
     std::vector<double> q;
-    for (int32_t i : ids) { q.push_back(double(S.p[i].x)); q.push_back(double(S.p[i].y)); q.push_back(double(S.p[i].z)); }
+    double c[3] = {0, 0, 0};
+    for (int32_t i : ids) {
+      const double v[3] = {double(S.p[i].x), double(S.p[i].y), double(S.p[i].z)};
+      for (int k = 0; k < 3; ++k) { q.push_back(v[k]); c[k] += v[k] / double(ids.size()); }
+    }
     Quickhull<double> inner;
     Options o;
     const Result r = inner.build(q.data(), int32_t(ids.size()), o);
     if (r.status != Status::Ok) return;
     pre.planes = r.planes;
     pre.margin = 4.0 * double(S.eps);
+    // the centroid of the extreme points is inside their hull; the ball's radius is its distance
+    // to the nearest plane shrunk by the margin (<= 0: no ball, every point meets the planes)
+    double rad = INFINITY;
+    for (size_t j = 0; j + 3 < pre.planes.size(); j += 4) {
+      const double* pl = &pre.planes[j];
+      rad = std::min(rad, pl[3] - pre.margin - (pl[0] * c[0] + pl[1] * c[1] + pl[2] * c[2]));
+    }
+    for (int k = 0; k < 3; ++k) pre.center[k] = c[k];
+    pre.radius = rad > 0 ? rad : 0;
   }
 
   void record(Result& R, int64_t it, int32_t eye, int64_t m0, int64_t r0, bool ok, const std::string& m) {
