@@ -28,7 +28,7 @@ inline bool outside(State<T>& S, int32_t f, int32_t i, T& d) {
   return exact_side(S, f, i) > 0;
 }
 
-// Repartitions the orphans S.orph[0..norph) over the faces faces[0..nf): each goes to the face
+// Repartitions the orphans [0, S.norph) over the faces faces[0..nf): each goes to the face
 // it is farthest above, if it is outside (the talk: "assign each point to its closest face";
 // "We can also remove internal points"); a point within the fat plane of its best face
 // (-eps < d <= eps) is kept as that face's coplanar point; anything deeper is inside and dropped.
@@ -44,11 +44,11 @@ inline void resolve_orphans(State<T>& S, const int32_t* faces, int32_t nf, int32
   const bool first_fit = S.mutant == kFirstVisibleFace;  // hoisted: free when off
   if (S.exact || first_fit) {
     for (int32_t k = 0; k < no; ++k) {
-      const Vec3<T> q = S.orph[k].q;
+      const Vec3<T> q = S.orphan_q(k);
       int32_t best = -1;
       T bd = T(0);
       if (S.exact) {
-        const int32_t i = S.orph[k].i;
+        const int32_t i = S.o_i[k];
         for (int32_t w = 0; w < nf; ++w) {
           const int32_t f = faces[w];
           if (!S.f_alive[f]) continue;
@@ -82,13 +82,12 @@ inline void resolve_orphans(State<T>& S, const int32_t* faces, int32_t nf, int32
     // Faces in the outer loop and orphans (one coordinate array each) in the inner one: the
     // inner loop is the same distance n . (q - c) for every orphan, branch-free, vectorised.
     // Ties keep the first face, as a scan per orphan would.
-    T* __restrict ox = S.o_x;
-    T* __restrict oy = S.o_y;
-    T* __restrict oz = S.o_z;
+    const T* __restrict ox = S.o_x;
+    const T* __restrict oy = S.o_y;
+    const T* __restrict oz = S.o_z;
     T* __restrict bd = S.o_dist;
     int32_t* __restrict bf = S.o_face;
     for (int32_t k = 0; k < no; ++k) {
-      ox[k] = S.orph[k].q.x; oy[k] = S.orph[k].q.y; oz[k] = S.orph[k].q.z;
       bd[k] = -std::numeric_limits<T>::infinity();
       bf[k] = -1;
     }
@@ -108,7 +107,7 @@ inline void resolve_orphans(State<T>& S, const int32_t* faces, int32_t nf, int32
     }
     for (int32_t k = 0; k < no; ++k) {
       if (!(bf[k] >= 0 && bd[k] > S.eps)) {
-        const Vec3<T> q = S.orph[k].q;
+        const Vec3<T> q = S.orphan_q(k);
         for (int32_t w = nprimary; w < nf; ++w) {
           const int32_t f = faces[w];
           if (!S.f_alive[f]) continue;
@@ -125,7 +124,7 @@ inline void resolve_orphans(State<T>& S, const int32_t* faces, int32_t nf, int32
   int64_t need = 0;
   for (int32_t w = 0; w < nf; ++w)
     if (S.w_cnt[w] > 0) need += S.w_cnt[w] + S.f_cnt[faces[w]];
-  if (S.segbump + need > S.segcap) S.compact_segments();
+  if (S.segbump + need > S.seglimit) S.compact_segments();
   if (S.segbump + need > S.segcap) { S.set_error("conflict buffer full"); return; }
   for (int32_t w = 0; w < nf; ++w) {
     if (S.w_cnt[w] == 0) continue;
@@ -140,10 +139,12 @@ inline void resolve_orphans(State<T>& S, const int32_t* faces, int32_t nf, int32
     const int32_t w = S.o_face[k];
     if (w < 0) continue;
     const int32_t f = faces[w];
-    S.seg[S.f_seg[f] + S.f_cnt[f]++] = S.orph[k];
+    Rec& r = S.seg[S.f_seg[f] + S.f_cnt[f]++];
+    r.q = S.orphan_q(k);
+    r.i = S.o_i[k];
     const T d = S.o_dist[k];
     if (S.exact || d > S.eps) {
-      if (S.f_far[f] < 0 || d > S.f_fardist[f]) { S.f_far[f] = S.orph[k].i; S.f_fardist[f] = d; S.w_cnt[w] = -1; }
+      if (S.f_far[f] < 0 || d > S.f_fardist[f]) { S.f_far[f] = S.o_i[k]; S.f_fardist[f] = d; S.w_cnt[w] = -1; }
     }
   }
   // a face whose farthest point changed gets a fresh heap entry (older ones become stale)

@@ -90,8 +90,8 @@ struct Prefilter {
   bool active() const { return !planes.empty(); }
 };
 
-// Appends every point not thrown away by `pre` (all points when it is inactive) to S.orph, in
-// index order. Blocks of points in structure-of-arrays form, planes in the outer loop: the inner
+// Appends every point not thrown away by `pre` (all points when it is inactive) to the orphan
+// arrays, in index order. Blocks of points in structure-of-arrays form, planes in the outer loop: the inner
 // loop is a branch-free multiply-add and max the compiler vectorises. Working precision T is
 // enough: the margin (4 eps) dwarfs the rounding of one dot product.
 template <class T>
@@ -99,7 +99,7 @@ void collect_candidates(State<T>& S, const Prefilter* pre) {
   const int32_t n = S.n;
   S.norph = 0;
   if (!pre || !pre->active()) {
-    for (int32_t i = 0; i < n; ++i) { S.orph[i].q = S.p[i]; S.orph[i].i = i; }
+    for (int32_t i = 0; i < n; ++i) S.set_orphan(i, S.p[i], i);
     S.norph = n;
     return;
   }
@@ -134,9 +134,7 @@ void collect_candidates(State<T>& S, const Prefilter* pre) {
     for (int32_t k = 0; k < k2; ++k) {
       if (!(mx[k] > T(0))) continue;
       const int32_t i = idx[k];
-      S.orph[S.norph].q = S.p[i];
-      S.orph[S.norph].i = i;
-      ++S.norph;
+      S.set_orphan(S.norph++, S.p[i], i);
     }
   }
   S.count.prefiltered = n - S.norph;
@@ -167,9 +165,7 @@ InitialResult initial_hull(State<T>& S, const Prefilter* pre = nullptr) {
   // strictly inside the polytope cannot attain it unless every distance is zero). Searching
   // the kept points gives the same extremes and the same degenerate verdicts.
   collect_candidates(S, pre);
-  using Rec = typename State<T>::Rec;
-  const Rec* cand = S.orph;
-  const int32_t nc = S.norph;
+  const int32_t nc = S.norph;  // candidates: the orphan arrays
   // farthest pair among them
   int32_t a = ext[0], b = ext[0];
   double best = -1;
@@ -186,8 +182,8 @@ InitialResult initial_hull(State<T>& S, const Prefilter* pre = nullptr) {
   int32_t c = -1;
   best = -1;
   for (int32_t k = 0; k < nc; ++k) {
-    double d2 = length2(cross(convert<double>(cand[k].q) - A, dir));
-    if (d2 > best) { best = d2; c = cand[k].i; }
+    double d2 = length2(cross(convert<double>(S.orphan_q(k)) - A, dir));
+    if (d2 > best) { best = d2; c = S.o_i[k]; }
   }
   if (!(std::sqrt(best / dl2) > eps)) {
     R.dimension = 1;
@@ -201,8 +197,8 @@ InitialResult initial_hull(State<T>& S, const Prefilter* pre = nullptr) {
   int32_t d = -1;
   best = -1;
   for (int32_t k = 0; k < nc; ++k) {
-    double h = std::fabs(dot(nn, convert<double>(cand[k].q) - A));
-    if (h > best) { best = h; d = cand[k].i; }
+    double h = std::fabs(dot(nn, convert<double>(S.orphan_q(k)) - A));
+    if (h > best) { best = h; d = S.o_i[k]; }
   }
   bool flat = !(best > eps);
   if (S.exact) {
@@ -251,9 +247,9 @@ InitialResult initial_hull(State<T>& S, const Prefilter* pre = nullptr) {
   // conflict lists: each remaining point goes to the face it is farthest above; the rest is dropped
   int32_t m = 0;
   for (int32_t k = 0; k < nc; ++k) {
-    const int32_t i = S.orph[k].i;
+    const int32_t i = S.o_i[k];
     if (i == a || i == b || i == c || i == d) continue;
-    S.orph[m++] = S.orph[k];
+    S.set_orphan(m++, S.orphan_q(k), i);
   }
   S.norph = m;
   resolve_orphans(S, R.faces, 4);

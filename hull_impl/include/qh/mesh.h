@@ -8,6 +8,7 @@
 // Everything lives in one Arena sized from N before the first iteration; the iteration loop never
 // allocates.
 #pragma once
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 
@@ -67,13 +68,19 @@ struct State {
   Rec* segbuf[2] = {nullptr, nullptr};
   Rec* seg = nullptr;
   int64_t segcap = 0, segbump = 0;
+  // Compaction is due once the bump pointer passes seglimit (2x the live records after the last
+  // compaction, at least 64k), long before segcap: the two buffers are then reused instead of
+  // the bump walking through fresh pages (each first touch is a page fault, a tenth of a large
+  // build). Live records shrink as the hull grows, so compactions get cheaper.
+  int64_t seglimit = 0;
   int32_t *f_seg = nullptr, *f_cnt = nullptr;
-  // orphans of the current iteration, and their assignment scratch
-  Rec* orph = nullptr;
+  // orphans of the current iteration (coordinates and index, one array each: the repartition
+  // runs face by face over them, vectorised), and their assignment scratch
+  T *o_x = nullptr, *o_y = nullptr, *o_z = nullptr;
+  int32_t* o_i = nullptr;
   int32_t norph = 0, orphcap = 0;
   int32_t* o_face = nullptr;
   T* o_dist = nullptr;
-  T *o_x = nullptr, *o_y = nullptr, *o_z = nullptr;  // the orphans' coordinates, one array each
   int32_t* w_cnt = nullptr;  // per work-list entry: records assigned this iteration
 
   // ---- per input point
@@ -121,8 +128,8 @@ struct State {
     segcap = 2 * int64_t(n) + 64;
     segbuf[0] = a.take<Rec>(segcap); segbuf[1] = a.take<Rec>(segcap);
     orphcap = n + 64;
-    orph = a.take<Rec>(orphcap); o_face = a.take<int32_t>(orphcap); o_dist = a.take<T>(orphcap);
-    o_x = a.take<T>(orphcap); o_y = a.take<T>(orphcap); o_z = a.take<T>(orphcap);
+    o_x = a.take<T>(orphcap); o_y = a.take<T>(orphcap); o_z = a.take<T>(orphcap); o_i = a.take<int32_t>(orphcap);
+    o_face = a.take<int32_t>(orphcap); o_dist = a.take<T>(orphcap);
     w_cnt = a.take<int32_t>(fcap);
     v_mark = a.take<int32_t>(n); v_readded = a.take<uint8_t>(n);
     heapcap = 2 * fcap + 64;
@@ -168,11 +175,11 @@ struct State {
   T dist(int32_t f, int32_t i) const { return dot(f_n[f], p[i] - f_c[f]); }
   T dist_point(int32_t f, Vec3<T> q) const { return dot(f_n[f], q - f_c[f]); }
 
+  void set_orphan(int32_t k, Vec3<T> q, int32_t i) { o_x[k] = q.x; o_y[k] = q.y; o_z[k] = q.z; o_i[k] = i; }
+  Vec3<T> orphan_q(int32_t k) const { return {o_x[k], o_y[k], o_z[k]}; }
   void push_orphan(int32_t i) {
     if (norph >= orphcap) { set_error("orphan buffer full"); return; }
-    orph[norph].q = p[i];
-    orph[norph].i = i;
-    ++norph;
+    set_orphan(norph++, p[i], i);
     ++count.orphans;
   }
   // Moves the whole segment of f (conflict and coplanar points) to the orphans, skipping `except`.
@@ -182,7 +189,7 @@ struct State {
     if (norph + int64_t(c) > orphcap) { set_error("orphan buffer full"); return; }
     for (int32_t k = 0; k < c; ++k) {
       if (r[k].i == except) continue;
-      orph[norph++] = r[k];
+      set_orphan(norph++, r[k].q, r[k].i);
     }
     count.orphans += c;
     f_cnt[f] = 0; f_far[f] = -1; f_fardist[f] = T(0);
@@ -283,6 +290,7 @@ struct State {
     }
     seg = dst;
     segbump = pos;
+    seglimit = std::min<int64_t>(segcap, std::max<int64_t>(int64_t(1) << 16, 2 * pos));
   }
   // Kills face f (its conflicts become orphans). Its edges are freed by the caller.
   void kill_face(int32_t f) {

@@ -121,6 +121,7 @@ class Quickhull {
     S.carve(arena);
     S.seg = S.segbuf[0];
     S.segbump = 0;
+    S.seglimit = std::min<int64_t>(S.segcap, int64_t(1) << 16);
     S.p = arena.take<Vec3<T>>(n);
     double* pd = S.exact ? arena.take<double>(3 * size_t(n)) : nullptr;
     Extents X;
