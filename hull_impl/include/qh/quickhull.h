@@ -373,38 +373,27 @@ class Quickhull {
   struct Extremes13 {
     int32_t lo[13], hi[13];
   };
-  static T dir_value(const Vec3<T>& q, int k) {
-    switch (k) {
-      case 0: return q.x; case 1: return q.y; case 2: return q.z;
-      case 3: return q.x + q.y; case 4: return q.x - q.y; case 5: return q.x + q.z; case 6: return q.x - q.z;
-      case 7: return q.y + q.z; case 8: return q.y - q.z; case 9: return q.x + q.y + q.z;
-      case 10: return q.x + q.y - q.z; case 11: return q.x - q.y + q.z; default: return -q.x + q.y + q.z;
-    }
-  }
+  static T dir_value(const Vec3<T>& q, int k) { return dir13(q.x, q.y, q.z, k); }
   Extremes13 find_extremes() const {
     Extremes13 xt;
     T vlo[13], vhi[13];
     for (int k = 0; k < 13; ++k) { xt.lo[k] = xt.hi[k] = 0; vlo[k] = vhi[k] = dir_value(S.p[0], k); }
     constexpr int32_t kBlock = 512;
-    alignas(16) T bx[kBlock], by[kBlock], bz[kBlock], val[kBlock];
-    static const T w[13][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 0}, {1, -1, 0}, {1, 0, 1}, {1, 0, -1},
-                               {0, 1, 1}, {0, 1, -1}, {1, 1, 1}, {1, 1, -1}, {1, -1, 1}, {-1, 1, 1}};
+    alignas(16) T bx[kBlock], by[kBlock], bz[kBlock];
+    T bl[13], bh[13];
     for (int32_t i0 = 0; i0 < S.n; i0 += kBlock) {
       const int32_t m = std::min(kBlock, S.n - i0);
       for (int32_t j = 0; j < m; ++j) { bx[j] = S.p[i0 + j].x; by[j] = S.p[i0 + j].y; bz[j] = S.p[i0 + j].z; }
+      block_extremes13(bx, by, bz, m, bl, bh);
       for (int k = 0; k < 13; ++k) {
-        // weights 0 and +-1: every product is exact, so val equals dir_value (up to the sign of 0)
-        const T a = w[k][0], b = w[k][1], c = w[k][2];
-        for (int32_t j = 0; j < m; ++j) val[j] = a * bx[j] + b * by[j] + c * bz[j];
-        T bl, bh;
-        block_minmax(val, m, bl, bh);
-        if (bl < vlo[k]) {
+        // the block beats the best so far: find the first point that attains its value
+        if (bl[k] < vlo[k]) {
           for (int32_t j = 0; j < m; ++j)
-            if (val[j] == bl) { vlo[k] = bl; xt.lo[k] = i0 + j; break; }
+            if (dir_value(S.p[i0 + j], k) == bl[k]) { vlo[k] = bl[k]; xt.lo[k] = i0 + j; break; }
         }
-        if (bh > vhi[k]) {
+        if (bh[k] > vhi[k]) {
           for (int32_t j = 0; j < m; ++j)
-            if (val[j] == bh) { vhi[k] = bh; xt.hi[k] = i0 + j; break; }
+            if (dir_value(S.p[i0 + j], k) == bh[k]) { vhi[k] = bh[k]; xt.hi[k] = i0 + j; break; }
         }
       }
     }
