@@ -222,15 +222,11 @@ class Quickhull {
       T bd = 0;
       while (S.nheap > 0 && !S.heap_valid(S.heap[0])) S.heap_pop();
       if (S.nheap > 0) { f0 = S.heap[0].f; eye = S.f_far[f0]; bd = S.f_fardist[f0]; }
+      (void)bd;
       if (f0 < 0) break;
       const int64_t m0 = S.count.merges, r0 = S.count.repairs_edge + S.count.repairs_triangle;
       ++S.count.iterations;
-      // A vertex within eps of the eye lies >= bd - eps above f0's plane, and no hull vertex lies
-      // more than ~2 eps above a face plane (merged faces are flat within 2 eps, edges convex
-      // within eps): an eye more than 4 eps above its face cannot coincide with a vertex, and the
-      // walk over the faces around f0 (a third of a sphere's build time) is skipped. `exact`
-      // compares true duplicates, whose float distance is only rounding: always walked.
-      if ((S.exact || !(bd > 4 * S.eps)) && coincides_with_vertex(eye, f0)) {
+      if (coincides_with_vertex(eye, f0)) {
         // an eye within eps of a hull vertex adds only a zero-length edge: it is already on the
         // hull (within eps), so it leaves the conflict lists without becoming a vertex
         S.drop_point(f0, eye, [this](int32_t f, int32_t i, T& d) { return outside(S, f, i, d); });
