@@ -1,6 +1,6 @@
 """The Akl–Toussaint throw-away (initial.h) never discards a point the hull needs.
 
-From 2048 points on, points deeper than 4ε inside the hull of the extreme points along 13
+From 1024 points on, points deeper than 4ε inside the hull of the extreme points along 13
 directions skip the conflict lists; a ball inside those planes decides most of them with one
 test. A discarded hull vertex would end outside the result, so each case is built with the
 safety nets off (the final containment pass would re-insert it and hide the bug) and must still
@@ -77,7 +77,7 @@ def test_throw_away_is_active_on_large_inputs_only():
     assert h.status == "ok"
     # a uniform ball loses most of its points to the filter (≈ 3/4), none of them hull vertices
     assert h.stats["prefiltered"] > 10000
-    small = quickhull(p[:2000])
+    small = quickhull(p[:1000])
     assert small.stats["prefiltered"] == 0
     assert quickhull(p, epsilon="exact").stats["prefiltered"] == 0
 
@@ -87,9 +87,9 @@ def test_throw_away_gives_the_same_hull_as_the_full_search():
     rng = np.random.default_rng(11)
     p = ball(rng, 5000)
     h = quickhull(p, precision="float64")
-    # the same points with the hull vertices first and the rest after, below the 2048 threshold
-    # for the rest: build on the vertices plus 1000 interior points, compare vertex sets
-    keep = np.concatenate([h.vertex_ids, np.setdiff1d(np.arange(len(p)), h.vertex_ids)[:1000]])
+    # the same points with the hull vertices first and the rest after, below the 1024 threshold
+    # for the rest: build on the vertices plus 300 interior points, compare vertex sets
+    keep = np.concatenate([h.vertex_ids, np.setdiff1d(np.arange(len(p)), h.vertex_ids)[:300]])
     g = quickhull(p[keep], precision="float64")
     assert g.stats["prefiltered"] == 0
     assert sorted(keep[g.vertex_ids].tolist()) == h.vertex_ids.tolist()

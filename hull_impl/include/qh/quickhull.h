@@ -126,7 +126,9 @@ class Quickhull {
     double* pd = S.exact ? arena.take<double>(3 * size_t(n)) : nullptr;
     Extents X;
     double mx[3] = {0, 0, 0}, lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-    const bool want_filter = !S.exact && n >= 2048;
+    // Below ~1000 points the nested build of the filter costs what it saves (measured on balls
+    // and cubes); from 1024 on it pays, and campaign cases (up to 2000 points) exercise it.
+    const bool want_filter = !S.exact && n >= 1024;
     // x * 2^-ex is exact; rounding it to T is the only rounding of the input. `exact` decides
     // every side on the original doubles (only rescaled by a power of two): judging float-rounded
     // input exactly would be exact about a different point set.
