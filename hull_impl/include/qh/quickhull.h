@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "coplanar_pass.h"
 #include "epsilon.h"
 #include "horizon.h"
 #include "initial.h"
@@ -76,6 +77,7 @@ class Quickhull {
   Result build(const double* pts, int32_t n, const Options& opt) {
     auto t0 = std::chrono::steady_clock::now();
     Result R;
+    absorbed_.clear();
     run(pts, n, opt, R);
     R.count = S.count;
     R.pool_bytes = int64_t(arena.bytes());
@@ -87,6 +89,8 @@ class Quickhull {
   State<T> S;
   Arena arena;
   std::vector<double> pd_store;
+  // Points a thick face absorbed in the coplanar pass (coplanar_pass.h), or empty.
+  std::vector<uint8_t> absorbed_;
 
   void run(const double* pts, int32_t n, const Options& opt, Result& R) {
     if (n <= 0) { R.message = "no points"; return; }
@@ -217,6 +221,15 @@ class Quickhull {
         if (!ok) { R.message = "iteration " + std::to_string(it) + ": " + msg; return false; }
       }
     }
+    // No conflict points left: merge the coplanar edges refused merges left, where the merged
+    // face can absorb what it covers (coplanar_pass.h). It leaves no conflict points either.
+    CoplanarPass<T> pass(S);
+    pass.run();
+    if (S.error) { R.message = std::string("coplanar pass: ") + S.error; return false; }
+    if (!pass.absorbed.empty()) {
+      if (absorbed_.empty()) absorbed_.assign(size_t(S.n), 0);
+      for (size_t i = 0; i < absorbed_.size(); ++i) absorbed_[i] |= pass.absorbed[i];
+    }
     return true;
   }
 
@@ -318,6 +331,8 @@ class Quickhull {
         if (d > best) { best = d; bf = int32_t(k); }
       }
       if (!(best > eps)) continue;
+      // absorbed by a thick face (coplanar_pass.h): re-inserting it would recreate the gray zone
+      if (reinsert && !absorbed_.empty() && absorbed_[size_t(i)] && best <= kThickOutside * eps) continue;
       // outside the extended plane but next to a corner (a cluster at a vertex): within eps of
       // the hull's surface, which is what containment means (the oracles judge the same way)
       if (near_vertex(q, faces[bf], reinsert ? eps : 2 * eps)) continue;

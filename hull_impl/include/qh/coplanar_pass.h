@@ -1,0 +1,315 @@
+// Final pass over the coplanar edges the main loop leaves behind ("the fat-plane gray zone").
+//
+// Why they exist: merge.h's merge_is_flat refuses a coplanar merge that would bend the merged face
+// more than 1.5 eps or let a repair delete a vertex more than eps above it (a safety net beyond
+// the talk, for containment). The typical case is an eye h = 1-4 eps above an old face: its fan
+// triangles have centroids ~h/3 above the old plane, so the talk's centroid test calls their
+// edges coplanar, but merging the fan back deletes the eye while it sticks out. Refusing keeps
+// the hull contained but leaves edges the talk's invariant forbids (both centroids within eps of
+// the other plane), which the strict convexity oracle reports.
+//
+// The resolution is Qhull's "thick facet" (Barber et al. 1996 §4; geom2_r.c qh_check_maxout):
+// merge anyway when the merged face can absorb the points it covers within a bounded thickness.
+// In our terms a merge is accepted when, measured in double on the hull that results (not a
+// prediction), every face it touched
+//   - is planar within kThickPlanar eps of its Newell plane (the oracles' bound is 2 eps),
+//   - keeps every point it deleted or that is now outside it within kThickOutside eps of its
+//     supporting plane (the plane the hull reports, newell.h output_plane; the oracles' bound is
+//     2 eps), and
+//   - leaves fewer coplanar edges around it than before and no edge near concave.
+// Such points are the facet's "outside" points, as Qhull's maxoutside: they stay non-vertices and
+// the final containment pass does not re-insert them while they are within kThickOutside eps
+// (it still fails the build for anything more than 2 eps out).
+//
+// A merge is tried on the real state and rolled back when it fails these tests: the merge and its
+// repairs change faces beyond the two merged ones, and predicting that outcome is what let the
+// in-loop test be wrong. The rollback copies the used prefix of every persistent array (edges,
+// faces, conflict segments, heap), so a trial costs O(hull size); trials are bounded
+// (kMaxTrials), and every accepted trial removes a face, so the pass always ends.
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <utility>
+#include <vector>
+
+#include "classify.h"
+#include "merge.h"
+#include "mesh.h"
+#include "newell.h"
+#include "validate.h"
+
+namespace qh {
+
+// Bounds of a thick face, in eps (the oracles judge at k = 2; the margin covers their
+// recomputation of planes in double from the unrounded input).
+constexpr double kThickPlanar = 1.75;
+constexpr double kThickOutside = 1.75;
+// An edge is a candidate when its worse centroid lies above -kCoplanarBand eps of the other
+// face's double Newell plane (the strict oracle's error band is -eps/2; wider for the oracle's
+// own rounding). An accepted trial must leave no touched edge above +kConcaveGuard eps.
+constexpr double kCoplanarBand = 0.75;
+constexpr double kConcaveGuard = 0.9;
+constexpr int kMaxTrials = 256;
+
+// Rollback of the persistent build state: the State struct itself (scalars, counters, free-list
+// heads, pointers) and the used prefix of each array it points to. Scratch arrays (orphans,
+// horizon, work list, v_mark) are not saved: a trial starts them afresh. Stamps stay monotonic
+// across a restore so that marks written during a trial never collide with later ones.
+template <class T>
+class StateSnapshot {
+ public:
+  void save(const State<T>& S) {
+    saved_ = S;
+    buf_.clear();
+    spans_.clear();
+    const int32_t E = S.efree.bump, F = S.ffree.bump;
+    add(S.e_head, E); add(S.e_twin, E); add(S.e_next, E); add(S.e_prev, E); add(S.e_face, E);
+    add(S.e_alive, E); add(S.efree.stack, S.efree.top);
+    add(S.f_edge, F); add(S.f_seg, F); add(S.f_cnt, F); add(S.f_far, F); add(S.f_visit, F);
+    add(S.f_nvis, F); add(S.f_work, F); add(S.f_tri, 3 * int64_t(F)); add(S.f_n, F); add(S.f_c, F);
+    add(S.f_area, F); add(S.f_fardist, F); add(S.f_alive, F); add(S.ffree.stack, S.ffree.top);
+    add(S.f_ver, F); add(S.seg, S.segbump); add(S.heap, S.nheap); add(S.v_readded, S.n);
+  }
+  void restore(State<T>& S) {
+    const int32_t stamp = std::max(S.stamp, saved_.stamp), wstamp = std::max(S.wstamp, saved_.wstamp);
+    S = saved_;
+    S.stamp = stamp;
+    S.wstamp = wstamp;
+    size_t at = 0;
+    for (const auto& s : spans_) {
+      std::memcpy(s.first, buf_.data() + at, s.second);
+      at += s.second;
+    }
+  }
+
+ private:
+  template <class U>
+  void add(U* p, int64_t count) {
+    if (!p || count <= 0) return;
+    const size_t bytes = size_t(count) * sizeof(U);
+    const size_t at = buf_.size();
+    buf_.resize(at + bytes);
+    std::memcpy(buf_.data() + at, p, bytes);
+    spans_.emplace_back(reinterpret_cast<unsigned char*>(p), bytes);
+  }
+  State<T> saved_;
+  std::vector<unsigned char> buf_;
+  std::vector<std::pair<unsigned char*, size_t>> spans_;
+};
+
+// Face f's Newell plane in double: unit normal n and centroid c; false for a zero-area face.
+template <class T>
+bool double_plane(const State<T>& S, int32_t f, Vec3<double>& n, Vec3<double>& c) {
+  if (loop_plane<double>(S, f, n, c) == 0) return false;
+  const double l = length(n);
+  if (!(l > 0)) return false;
+  n = n * (1.0 / l);
+  return true;
+}
+
+// max(n_f . (c_g - c_f), n_g . (c_f - c_g)) for the edge between f and g: the strict convexity
+// oracle's measure (its planes are Newell planes through the centroids, in double).
+template <class T>
+bool edge_measure(const State<T>& S, int32_t f, int32_t g, double& s) {
+  Vec3<double> nf, cf, ng, cg;
+  if (!double_plane(S, f, nf, cf) || !double_plane(S, g, ng, cg)) return false;
+  s = std::max(dot(nf, cg - cf), dot(ng, cf - cg));
+  return true;
+}
+
+template <class T>
+class CoplanarPass {
+ public:
+  explicit CoplanarPass(State<T>& s) : S(s) {}
+
+  // Points a thick face absorbed (outside its plane by at most kThickOutside eps); the final
+  // containment pass leaves them where they are. Empty until the pass accepts a merge.
+  std::vector<uint8_t> absorbed;
+
+  // Runs the pass; returns the number of merges accepted.
+  int run() {
+    if (S.exact || !S.safety_nets || S.error) return 0;
+    int accepted = 0;
+    for (int round = 0; round < 8 && trials_ < kMaxTrials; ++round) {
+      collect_candidates();
+      if (cand_.empty()) break;
+      int here = 0;
+      for (const auto& c : cand_) {
+        if (trials_ >= kMaxTrials) break;
+        const int32_t e = c.second;
+        // earlier trials of this round may have changed or freed the edge
+        if (!S.e_alive[e] || !S.f_alive[S.e_face[e]]) continue;
+        const int32_t f = S.e_face[e], g = S.opposite_face(e);
+        double s;
+        if (f == g || !edge_measure(S, f, g, s) || s < -kCoplanarBand * double(S.eps)) continue;
+        if (try_merge(e)) { ++accepted; ++here; }
+        if (S.error) return accepted;
+      }
+      if (here == 0) break;
+    }
+    return accepted;
+  }
+
+ private:
+  State<T>& S;
+  StateSnapshot<T> snap_;
+  int trials_ = 0;
+  std::vector<std::pair<double, int32_t>> cand_;
+  std::vector<int32_t> ring_, verts_, drop_f_, drop_i_;
+
+  // Every coplanar edge of the hull (one half-edge each), worst first.
+  void collect_candidates() {
+    cand_.clear();
+    const double band = -kCoplanarBand * double(S.eps);
+    for (int32_t e = 0; e < S.efree.bump; ++e) {
+      if (!S.e_alive[e]) continue;
+      const int32_t t = S.e_twin[e];
+      if (t < e) continue;
+      const int32_t f = S.e_face[e], g = S.e_face[t];
+      double s;
+      if (f != g && edge_measure(S, f, g, s) && s >= band) cand_.emplace_back(s, e);
+    }
+    std::sort(cand_.begin(), cand_.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  }
+
+  // Coplanar (and near-concave) edges among the edges of the faces in `faces`, each edge once.
+  void count_edges(const int32_t* faces, int32_t nf, int32_t& coplanar, bool& concave) {
+    coplanar = 0;
+    concave = false;
+    const double band = -kCoplanarBand * double(S.eps), guard = kConcaveGuard * double(S.eps);
+    const int32_t st = ++S.wstamp;  // f_work marks: faces already counted
+    for (int32_t k = 0; k < nf; ++k) {
+      const int32_t f = faces[k];
+      if (!S.f_alive[f] || S.f_work[f] == st) continue;
+      S.f_work[f] = st;
+      const int32_t e0 = S.f_edge[f];
+      int32_t e = e0, steps = 0;
+      do {
+        const int32_t g = S.opposite_face(e);
+        double s;
+        if (S.f_work[g] != st && g != f && edge_measure(S, f, g, s)) {
+          if (s >= band) ++coplanar;
+          if (s > guard) concave = true;
+        }
+        e = S.e_next[e];
+      } while (e != e0 && ++steps <= S.ecap);
+    }
+  }
+
+  // f, g and every face sharing an edge with either: the faces a merge and its repairs can change.
+  void collect_ring(int32_t f, int32_t g) {
+    ring_.clear();
+    ring_.push_back(f);
+    ring_.push_back(g);
+    for (int32_t h : {f, g}) {
+      const int32_t e0 = S.f_edge[h];
+      int32_t e = e0, steps = 0;
+      do { ring_.push_back(S.opposite_face(e)); e = S.e_next[e]; } while (e != e0 && ++steps <= S.ecap);
+    }
+    std::sort(ring_.begin(), ring_.end());
+    ring_.erase(std::unique(ring_.begin(), ring_.end()), ring_.end());
+  }
+
+  // Appends the distinct vertices of the live faces in faces[0..nf) to out (marks: v_mark).
+  void face_vertices(const int32_t* faces, int32_t nf, std::vector<int32_t>* out, int32_t st) {
+    for (int32_t k = 0; k < nf; ++k) {
+      const int32_t f = faces[k];
+      if (!S.f_alive[f]) continue;
+      const int32_t e0 = S.f_edge[f];
+      int32_t e = e0, steps = 0;
+      do {
+        const int32_t v = S.e_head[e];
+        if (S.v_mark[v] != st) { S.v_mark[v] = st; if (out) out->push_back(v); }
+        e = S.e_next[e];
+      } while (e != e0 && ++steps <= S.ecap);
+    }
+  }
+
+  // Largest distance of q above the supporting planes of the live faces in faces[0..nf).
+  double height_above(Vec3<double> q, const int32_t* faces, int32_t nf) {
+    double best = -INFINITY;
+    for (int32_t k = 0; k < nf; ++k) {
+      const int32_t f = faces[k];
+      if (!S.f_alive[f]) continue;
+      double o[4];
+      output_plane(S, f, o);
+      best = std::max(best, o[0] * q.x + o[1] * q.y + o[2] * q.z - o[3]);
+    }
+    return best;
+  }
+
+  bool try_merge(int32_t e) {
+    ++trials_;
+    const int32_t f = S.e_face[e], g = S.opposite_face(e);
+    const double eps = double(S.eps);
+    collect_ring(f, g);
+    int32_t before = 0;
+    bool concave_before = false;
+    count_edges(ring_.data(), int32_t(ring_.size()), before, concave_before);
+    verts_.clear();
+    face_vertices(ring_.data(), int32_t(ring_.size()), &verts_, ++S.stamp);
+    snap_.save(S);
+
+    // the merge as the main loop does it: merge, settle the touched faces, repartition
+    S.norph = 0;
+    ++S.wstamp;
+    S.nwork = 0;
+    merge_adjacent(S, f, e);
+    if (!S.error) merge_faces(S);
+    bool ok = !S.error;
+    if (ok) {
+      const int32_t nprimary = S.nwork;
+      for (int32_t r : ring_)
+        if (S.f_alive[r]) S.add_work(r);
+      resolve_orphans(S, S.work, S.nwork, nprimary);
+      ok = !S.error;
+    }
+    std::string msg;
+    for (int32_t k = 0; ok && k < S.nwork; ++k) ok = face_shape_ok(S, S.work[k], msg, kThickPlanar);
+    // points now outside a touched face: absorbed when within the thick bound
+    drop_f_.clear();
+    drop_i_.clear();
+    for (int32_t k = 0; ok && k < S.nwork; ++k) {
+      const int32_t w = S.work[k];
+      if (!S.f_alive[w] || S.f_far[w] < 0) continue;
+      const auto* r = S.seg + S.f_seg[w];
+      for (int32_t j = 0; ok && j < S.f_cnt[w]; ++j) {
+        T d;
+        if (!outside(S, w, r[j].i, d)) continue;
+        const double h = height_above(convert<double>(S.p[r[j].i]), S.work, S.nwork);
+        if (h > kThickOutside * eps) ok = false;
+        drop_f_.push_back(w);
+        drop_i_.push_back(r[j].i);
+      }
+    }
+    // vertices the merge and its repairs deleted (they are not orphans when deleted before)
+    if (ok) {
+      const int32_t st = ++S.stamp;
+      face_vertices(S.work, S.nwork, nullptr, st);
+      face_vertices(ring_.data(), int32_t(ring_.size()), nullptr, st);
+      for (int32_t v : verts_) {
+        if (S.v_mark[v] == st) continue;
+        if (height_above(convert<double>(S.p[v]), S.work, S.nwork) > kThickOutside * eps) { ok = false; break; }
+        drop_i_.push_back(v);  // absorbed (drop_f_ is shorter: no conflict record to drop)
+      }
+    }
+    if (ok) {
+      int32_t after = 0;
+      bool concave_after = false;
+      count_edges(S.work, S.nwork, after, concave_after);
+      ok = after < before && (!concave_after || concave_before);
+    }
+    if (!ok) {
+      snap_.restore(S);
+      return false;
+    }
+    if (absorbed.empty()) absorbed.assign(size_t(S.n), 0);
+    for (size_t k = 0; k < drop_f_.size(); ++k)
+      S.drop_point(drop_f_[k], drop_i_[k], [this](int32_t ff, int32_t i, T& d) { return outside(S, ff, i, d); });
+    for (int32_t i : drop_i_) absorbed[size_t(i)] = 1;
+    return true;
+  }
+};
+
+}  // namespace qh
