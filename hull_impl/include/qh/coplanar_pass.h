@@ -98,18 +98,79 @@ class StateSnapshot {
   std::vector<std::pair<unsigned char*, size_t>> spans_;
 };
 
-// Face f's Newell plane in double: unit normal n and centroid c; false for a zero-area face.
+// Unit eigenvector of the smallest eigenvalue of the symmetric 3x3 matrix a (cyclic Jacobi,
+// Golub & Van Loan §8.5; converges quadratically, a few sweeps reach double precision).
+inline Vec3<double> smallest_eigenvector(double a[3][3]) {
+  double v[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  for (int sweep = 0; sweep < 32; ++sweep) {
+    const double off = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
+    const double diag = a[0][0] * a[0][0] + a[1][1] * a[1][1] + a[2][2] * a[2][2];
+    if (!(off > 1e-36 * diag)) break;
+    for (int p = 0; p < 2; ++p)
+      for (int q = p + 1; q < 3; ++q) {
+        if (a[p][q] == 0) continue;
+        const double th = (a[q][q] - a[p][p]) / (2 * a[p][q]);
+        const double t = (th >= 0 ? 1.0 : -1.0) / (std::fabs(th) + std::sqrt(th * th + 1));
+        const double c = 1 / std::sqrt(t * t + 1), s = t * c;
+        for (int k = 0; k < 3; ++k) {  // a <- J^T a J, v <- v J
+          const double akp = a[k][p], akq = a[k][q];
+          a[k][p] = c * akp - s * akq;
+          a[k][q] = s * akp + c * akq;
+        }
+        for (int k = 0; k < 3; ++k) {
+          const double apk = a[p][k], aqk = a[q][k];
+          a[p][k] = c * apk - s * aqk;
+          a[q][k] = s * apk + c * aqk;
+        }
+        for (int k = 0; k < 3; ++k) {
+          const double vkp = v[k][p], vkq = v[k][q];
+          v[k][p] = c * vkp - s * vkq;
+          v[k][q] = s * vkp + c * vkq;
+        }
+      }
+  }
+  int m = 0;
+  for (int k = 1; k < 3; ++k)
+    if (a[k][k] < a[m][m]) m = k;
+  return {v[0][m], v[1][m], v[2][m]};
+}
+
+// Face f's plane in double as the oracles fit it (oracles/geometry.py): the Newell plane through
+// the centroid, or, for a polygon bent more than eps off it, its least-squares plane when that one
+// is flatter (Newell's normal is ill-conditioned on needles). Unit normal n, centroid c; false for
+// a zero-area face.
 template <class T>
 bool double_plane(const State<T>& S, int32_t f, Vec3<double>& n, Vec3<double>& c) {
-  if (loop_plane<double>(S, f, n, c) == 0) return false;
+  const int32_t k = loop_plane<double>(S, f, n, c);
+  if (k == 0) return false;
   const double l = length(n);
   if (!(l > 0)) return false;
   n = n * (1.0 / l);
+  if (k <= 3) return true;
+  const double eps = double(S.eps);
+  double dev = 0, a[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  const int32_t e0 = S.f_edge[f];
+  int32_t e = e0;
+  do {
+    const Vec3<double> r = convert<double>(S.p[S.e_head[e]]) - c;
+    dev = std::max(dev, std::fabs(dot(n, r)));
+    const double x[3] = {r.x, r.y, r.z};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) a[i][j] += x[i] * x[j];
+    e = S.e_next[e];
+  } while (e != e0);
+  if (!(dev > eps)) return true;
+  Vec3<double> m = smallest_eigenvector(a);
+  if (dot(m, n) < 0) m = m * -1.0;
+  double dm = 0;
+  e = e0;
+  do { dm = std::max(dm, std::fabs(dot(m, convert<double>(S.p[S.e_head[e]]) - c))); e = S.e_next[e]; } while (e != e0);
+  if (dm < dev) n = m * (1.0 / length(m));
   return true;
 }
 
 // max(n_f . (c_g - c_f), n_g . (c_f - c_g)) for the edge between f and g: the strict convexity
-// oracle's measure (its planes are Newell planes through the centroids, in double).
+// oracle's measure (its planes are those of double_plane, through the centroids).
 template <class T>
 bool edge_measure(const State<T>& S, int32_t f, int32_t g, double& s) {
   Vec3<double> nf, cf, ng, cg;
@@ -118,14 +179,57 @@ bool edge_measure(const State<T>& S, int32_t f, int32_t g, double& s) {
   return true;
 }
 
+// A hull whose every vertex lies within eps of one plane is flat: the talk's "all points
+// coplanar within epsilon" (initial.h tests it against the plane of its first three extreme
+// points only, so a slab up to ~2 eps thick can pass as 3-D; every edge of such a hull is
+// coplanar and no merge can fix it). Tried with the normals of the largest faces (a slab's two
+// sides), as the degenerate_status oracle measures thickness; gives the mid-plane (a, n).
+// Only called when coplanar edges remain, so a proper hull pays nothing.
+template <class T>
+bool flat_hull(State<T>& S, Vec3<double>& a, Vec3<double>& n) {
+  std::vector<std::pair<double, int32_t>> big;
+  for (int32_t f = 0; f < S.ffree.bump; ++f)
+    if (S.f_alive[f]) big.emplace_back(-double(S.f_area[f]), f);
+  const size_t m = std::min<size_t>(big.size(), 16);
+  std::partial_sort(big.begin(), big.begin() + m, big.end());
+  const int32_t st = ++S.stamp;
+  std::vector<int32_t> verts;
+  for (int32_t e = 0; e < S.efree.bump; ++e)
+    if (S.e_alive[e] && S.v_mark[S.e_head[e]] != st) { S.v_mark[S.e_head[e]] = st; verts.push_back(S.e_head[e]); }
+  const double eps = double(S.eps);
+  for (size_t k = 0; k < m; ++k) {
+    Vec3<double> nn, c;
+    if (!double_plane(S, big[k].second, nn, c)) continue;
+    double lo = INFINITY, hi = -INFINITY;
+    for (int32_t v : verts) {
+      const double d = dot(nn, convert<double>(S.p[v]) - c);
+      lo = std::min(lo, d);
+      hi = std::max(hi, d);
+    }
+    if (hi - lo <= 2 * eps) {
+      n = nn;
+      a = c + nn * (0.5 * (lo + hi));
+      return true;
+    }
+  }
+  return false;
+}
+
 template <class T>
 class CoplanarPass {
  public:
-  explicit CoplanarPass(State<T>& s) : S(s) {}
+  // absorbed / absorbed_ids: the points thick faces absorbed so far (outside their planes by at
+  // most kThickOutside eps; flags per input point, empty until the first, and their list). They
+  // persist across passes: every later trial must keep them within the bound too, and the final
+  // containment pass leaves them where they are.
+  CoplanarPass(State<T>& s, std::vector<uint8_t>& absorbed, std::vector<int32_t>& absorbed_ids)
+      : S(s), absorbed_(absorbed), ids_(absorbed_ids) {}
 
-  // Points a thick face absorbed (outside its plane by at most kThickOutside eps); the final
-  // containment pass leaves them where they are. Empty until the pass accepts a merge.
-  std::vector<uint8_t> absorbed;
+  // True when coplanar edges are left after run() (one half-edge of each in candidates()).
+  bool left() {
+    collect_candidates();
+    return !cand_.empty();
+  }
 
   // Runs the pass; returns the number of merges accepted.
   int run() {
@@ -153,6 +257,8 @@ class CoplanarPass {
 
  private:
   State<T>& S;
+  std::vector<uint8_t>& absorbed_;
+  std::vector<int32_t>& ids_;
   StateSnapshot<T> snap_;
   int trials_ = 0;
   std::vector<std::pair<double, int32_t>> cand_;
@@ -294,6 +400,9 @@ class CoplanarPass {
         drop_i_.push_back(v);  // absorbed (drop_f_ is shorter: no conflict record to drop)
       }
     }
+    // points absorbed by earlier merges must stay within the bound of the faces that moved
+    for (size_t k = 0; ok && k < ids_.size(); ++k)
+      if (height_above(convert<double>(S.p[ids_[k]]), S.work, S.nwork) > kThickOutside * eps) ok = false;
     if (ok) {
       int32_t after = 0;
       bool concave_after = false;
@@ -304,10 +413,11 @@ class CoplanarPass {
       snap_.restore(S);
       return false;
     }
-    if (absorbed.empty()) absorbed.assign(size_t(S.n), 0);
+    if (absorbed_.empty()) absorbed_.assign(size_t(S.n), 0);
     for (size_t k = 0; k < drop_f_.size(); ++k)
       S.drop_point(drop_f_[k], drop_i_[k], [this](int32_t ff, int32_t i, T& d) { return outside(S, ff, i, d); });
-    for (int32_t i : drop_i_) absorbed[size_t(i)] = 1;
+    for (int32_t i : drop_i_)
+      if (!absorbed_[size_t(i)]) { absorbed_[size_t(i)] = 1; ids_.push_back(i); }
     return true;
   }
 };

@@ -78,6 +78,7 @@ class Quickhull {
     auto t0 = std::chrono::steady_clock::now();
     Result R;
     absorbed_.clear();
+    absorbed_ids_.clear();
     run(pts, n, opt, R);
     R.count = S.count;
     R.pool_bytes = int64_t(arena.bytes());
@@ -91,6 +92,7 @@ class Quickhull {
   std::vector<double> pd_store;
   // Points a thick face absorbed in the coplanar pass (coplanar_pass.h), or empty.
   std::vector<uint8_t> absorbed_;
+  std::vector<int32_t> absorbed_ids_;
 
   void run(const double* pts, int32_t n, const Options& opt, Result& R) {
     if (n <= 0) { R.message = "no points"; return; }
@@ -223,12 +225,22 @@ class Quickhull {
     }
     // No conflict points left: merge the coplanar edges refused merges left, where the merged
     // face can absorb what it covers (coplanar_pass.h). It leaves no conflict points either.
-    CoplanarPass<T> pass(S);
+    CoplanarPass<T> pass(S, absorbed_, absorbed_ids_);
     pass.run();
     if (S.error) { R.message = std::string("coplanar pass: ") + S.error; return false; }
-    if (!pass.absorbed.empty()) {
-      if (absorbed_.empty()) absorbed_.assign(size_t(S.n), 0);
-      for (size_t i = 0; i < absorbed_.size(); ++i) absorbed_[i] |= pass.absorbed[i];
+    // a hull left with coplanar edges may be a slab within eps of a plane: the input is flat
+    Vec3<double> a, nrm;
+    if (S.safety_nets && !S.exact && pass.left() && flat_hull(S, a, nrm)) {
+      Vec3<double> u = std::fabs(nrm.x) < 0.6 ? Vec3<double>{1, 0, 0} : Vec3<double>{0, 1, 0};
+      u = cross(nrm, u);
+      u = u * (1.0 / length(u));
+      R.status = Status::Degenerate;
+      R.dimension = 2;
+      R.message = "all points are coplanar within epsilon";
+      R.outline = polygon_2d(S, a, nrm, u);
+      R.vertex_ids = R.outline;
+      std::sort(R.vertex_ids.begin(), R.vertex_ids.end());
+      return false;
     }
     return true;
   }
