@@ -51,6 +51,12 @@ constexpr double kThickOutside = 1.75;
 constexpr double kCoplanarBand = 0.75;
 constexpr double kConcaveGuard = 0.9;
 constexpr int kMaxTrials = 256;
+// Work bound of the rollbacks. A trial saves the whole used state (~250 bytes per hull vertex,
+// plus the conflict records), so the pass runs only while one save is at most kSnapshotMax bytes
+// (hulls up to ~30k vertices; a 1e5 sphere's 28 MB save would double its build time) and stops
+// after kSnapshotBudget bytes over all its trials.
+constexpr size_t kSnapshotMax = size_t(1) << 23;
+constexpr size_t kSnapshotBudget = size_t(1) << 26;
 
 // Rollback of the persistent build state: the State struct itself (scalars, counters, free-list
 // heads, pointers) and the used prefix of each array it points to. Scratch arrays (orphans,
@@ -59,6 +65,17 @@ constexpr int kMaxTrials = 256;
 template <class T>
 class StateSnapshot {
  public:
+  size_t bytes() const { return buf_.size(); }
+  // What save(S) would copy, without copying.
+  static size_t bytes_for(const State<T>& S) {
+    using Rec = typename State<T>::Rec;
+    using HeapEntry = typename State<T>::HeapEntry;
+    const size_t E = size_t(S.efree.bump), F = size_t(S.ffree.bump);
+    return E * (5 * sizeof(int32_t) + 1) + size_t(S.efree.top) * sizeof(int32_t) +
+           F * (11 * sizeof(int32_t) + 2 * sizeof(Vec3<T>) + 2 * sizeof(T) + 1) +
+           size_t(S.ffree.top) * sizeof(int32_t) + size_t(S.segbump) * sizeof(Rec) +
+           size_t(S.nheap) * sizeof(HeapEntry) + size_t(S.n);
+  }
   void save(const State<T>& S) {
     saved_ = S;
     buf_.clear();
@@ -225,22 +242,24 @@ class CoplanarPass {
   CoplanarPass(State<T>& s, std::vector<uint8_t>& absorbed, std::vector<int32_t>& absorbed_ids)
       : S(s), absorbed_(absorbed), ids_(absorbed_ids) {}
 
-  // True when coplanar edges are left after run() (one half-edge of each in candidates()).
+  // True when run() ran (the hull was small enough) and left coplanar edges.
   bool left() {
+    if (!ran_) return false;
     collect_candidates();
     return !cand_.empty();
   }
 
   // Runs the pass; returns the number of merges accepted.
   int run() {
-    if (S.exact || !S.safety_nets || S.error) return 0;
+    if (S.exact || !S.safety_nets || S.error || StateSnapshot<T>::bytes_for(S) > kSnapshotMax) return 0;
+    ran_ = true;
     int accepted = 0;
-    for (int round = 0; round < 8 && trials_ < kMaxTrials; ++round) {
+    for (int round = 0; round < 8 && within_budget(); ++round) {
       collect_candidates();
       if (cand_.empty()) break;
       int here = 0;
       for (const auto& c : cand_) {
-        if (trials_ >= kMaxTrials) break;
+        if (!within_budget()) break;
         const int32_t e = c.second;
         // earlier trials of this round may have changed or freed the edge
         if (!S.e_alive[e] || !S.f_alive[S.e_face[e]]) continue;
@@ -261,6 +280,9 @@ class CoplanarPass {
   std::vector<int32_t>& ids_;
   StateSnapshot<T> snap_;
   int trials_ = 0;
+  bool ran_ = false;
+  size_t saved_bytes_ = 0;
+  bool within_budget() const { return trials_ < kMaxTrials && saved_bytes_ <= kSnapshotBudget; }
   std::vector<std::pair<double, int32_t>> cand_;
   std::vector<int32_t> ring_, verts_, drop_f_, drop_i_;
 
@@ -356,6 +378,7 @@ class CoplanarPass {
     verts_.clear();
     face_vertices(ring_.data(), int32_t(ring_.size()), &verts_, ++S.stamp);
     snap_.save(S);
+    saved_bytes_ += snap_.bytes();
 
     // the merge as the main loop does it: merge, settle the touched faces, repartition
     S.norph = 0;
