@@ -16,6 +16,7 @@
 //   - keeps every point it deleted or that is now outside it within kThickOutside eps of its
 //     supporting plane (the plane the hull reports, newell.h output_plane; the oracles' bound is
 //     2 eps), and
+//   - is a convex polygon (no corner reflex by more than kReflexGuard eps), and
 //   - leaves fewer coplanar edges around it than before and no edge near concave.
 // Such points are the facet's "outside" points, as Qhull's maxoutside: they stay non-vertices and
 // the final containment pass does not re-insert them while they are within kThickOutside eps
@@ -50,6 +51,8 @@ constexpr double kThickOutside = 1.75;
 // own rounding). An accepted trial must leave no touched edge above +kConcaveGuard eps.
 constexpr double kCoplanarBand = 0.75;
 constexpr double kConcaveGuard = 0.9;
+// ... and no touched polygon with a corner reflex by more than this (see min_turn).
+constexpr double kReflexGuard = 1.0;
 constexpr int kMaxTrials = 256;
 // Work bound of the rollbacks. A trial saves the whole used state (~250 bytes per hull vertex,
 // plus the conflict records), so the pass runs only while one save is at most kSnapshotMax bytes
@@ -354,6 +357,26 @@ class CoplanarPass {
     }
   }
 
+  // Most reflex corner of face f, as tests/test_hull_impl_checks.py measures polygon convexity:
+  // min over corners of (e_i x e_i+1) . n / (|e_i| + |e_i+1|) (negative when reflex). The
+  // oracles do not judge it (validate.h kReflexTol), but merging two of four nearly coplanar
+  // faces around a vertex makes a reflex polygon whose dihedral test alone looks fine.
+  double min_turn(int32_t f) {
+    Vec3<double> n, c;
+    if (!double_plane(S, f, n, c)) return 0;
+    double m = INFINITY;
+    const int32_t e0 = S.f_edge[f];
+    int32_t e = e0, steps = 0;
+    do {
+      const Vec3<double> a = convert<double>(S.p[S.tail(e)]), v = convert<double>(S.p[S.e_head[e]]),
+                         b = convert<double>(S.p[S.e_head[S.e_next[e]]]);
+      const double l = length(v - a) + length(b - v);
+      if (l > 0) m = std::min(m, dot(cross(v - a, b - v), n) / l);
+      e = S.e_next[e];
+    } while (e != e0 && ++steps <= S.ecap);
+    return m;
+  }
+
   // Largest distance of q above the supporting planes of the live faces in faces[0..nf).
   double height_above(Vec3<double> q, const int32_t* faces, int32_t nf) {
     double best = -INFINITY;
@@ -395,7 +418,8 @@ class CoplanarPass {
       ok = !S.error;
     }
     std::string msg;
-    for (int32_t k = 0; ok && k < S.nwork; ++k) ok = face_shape_ok(S, S.work[k], msg, kThickPlanar);
+    for (int32_t k = 0; ok && k < S.nwork; ++k)
+      ok = face_shape_ok(S, S.work[k], msg, kThickPlanar) && !(min_turn(S.work[k]) < -kReflexGuard * eps);
     // points now outside a touched face: absorbed when within the thick bound
     drop_f_.clear();
     drop_i_.clear();

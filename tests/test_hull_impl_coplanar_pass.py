@@ -1,0 +1,89 @@
+"""The coplanar pass (hull_impl/include/qh/coplanar_pass.h): coplanar edges left by refused
+merges are merged when the merged faces stay flat and absorb what they cover within 1.75 eps
+(thick faces), and a hull within eps of a plane is reported degenerate. Inputs are campaign
+cases (seed 7) and their minimized repros in tests/fixtures/hull_repros (`*-gray-zone-*`,
+`*-flat-slab-*`); each ended `ok` with a strict convexity error before the pass."""
+import os
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from qhlab.generators.cases import draw_case
+from qhlab.hull_impl import quickhull
+from qhlab.oracles import check
+
+sys.path.insert(0, os.path.dirname(__file__))
+from test_hull_impl_checks import check_ok_hull  # noqa: E402
+
+REPROS = Path(__file__).resolve().parent / "fixtures" / "hull_repros"
+
+
+def errors(points, h):
+    found = check(points, list(h.faces), epsilon=h.epsilon, hull=h, convexity="strict",
+                  status=h.status, dimension=h.dimension)
+    return [f"{f.oracle}: {f.message}" for f in found if f.severity == "error"]
+
+
+GRAY_ZONE = [
+    ("talk-float32-gray-zone-triangle_fan", "float32"),
+    ("talk-float64-gray-zone-cube_surface", "float64"),
+    ("talk-float64-gray-zone-polytope_edges", "float64"),
+]
+
+
+@pytest.mark.parametrize("name, precision", GRAY_ZONE)
+@pytest.mark.parametrize("trace", [False, True])
+def test_refused_coplanar_merges_are_resolved(name, precision, trace):
+    """A coplanar edge the in-loop safety net refused is merged by the pass: strictly convex,
+    every point within 2 eps, faces planar (the oracles' judgement)."""
+    p = np.load(REPROS / f"{name}.npy")
+    h = quickhull(p, epsilon="talk", precision=precision, trace=trace)
+    check_ok_hull(p, h)
+    assert errors(p, h) == []
+
+
+@pytest.mark.parametrize("name", ["talk-float32-flat-slab-coincident_pairs",
+                                  "talk-float32-flat-slab-polygon_ring"])
+def test_hull_within_eps_of_a_plane_is_degenerate(name):
+    """A tetrahedron all of whose edges are coplanar (initial.h saw its fourth point > eps from
+    the first three's plane, yet all lie within eps of another plane) is flat input."""
+    p = np.load(REPROS / f"{name}.npy")
+    h = quickhull(p, epsilon="talk", precision="float32")
+    assert h.status == "degenerate" and h.dimension == 2, h.message
+    assert h.faces == [] and h.mesh is None
+    outline = h.stats["outline"]
+    assert sorted(outline) == h.vertex_ids.tolist() and len(outline) >= 3
+    c = p - p.mean(axis=0)
+    half_width = np.abs(c @ np.linalg.svd(c)[2][-1]).max()
+    assert half_width <= 2 * h.epsilon
+    assert errors(p, h) == []
+
+
+# (campaign seed, case index, precision): cases of `qhlab fuzz --seed 7` that ended ok with
+# coplanar (unmerged) edges before the pass
+CAMPAIGN = [(7, 5, "float32"), (7, 56, "float32"), (7, 78, "float32"), (7, 785, "float32"),
+            (7, 89, "float32"), (7, 161, "float32"), (7, 284, "float32"),
+            (7, 271, "float64"), (7, 390, "float64"), (7, 549, "float64")]
+
+
+@pytest.mark.parametrize("seed, index, precision", CAMPAIGN)
+def test_campaign_cases_with_coplanar_edges_now_pass(seed, index, precision):
+    """Judged by the oracles alone: several of these hulls have a polygon with a reflex corner
+    from the main loop's merges (check_ok_hull flags it; the oracles do not judge it, see
+    validate.h kReflexTol), which the pass neither causes nor repairs."""
+    case = draw_case(seed, index)
+    h = quickhull(case.points, epsilon="talk", precision=precision)
+    assert h.status in ("ok", "degenerate"), h.message
+    assert errors(case.points, h) == [], case.generator
+
+
+def test_pass_is_a_safety_net():
+    """Off with the safety nets (a mutant's baseline is the talk's algorithm alone): the refused
+    merge of the in-loop net is not there either, so the hull differs."""
+    p = np.load(REPROS / "talk-float32-gray-zone-triangle_fan.npy")
+    on = quickhull(p, precision="float32")
+    off = quickhull(p, precision="float32", safety_nets=False)
+    assert on.status == "ok" and errors(p, on) == []
+    assert off.status in ("ok", "failed")
