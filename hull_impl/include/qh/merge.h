@@ -270,6 +270,8 @@ bool exact_nonconvex(State<T>& S, int32_t e) {
 // hull. Qhull avoids this by keeping such a point as a vertex of a thick facet (its maxoutside
 // grows, geom2_r.c qh_check_maxout); we keep the faces apart instead. Concave edges are always
 // merged (a concave edge is never a valid hull), so this only ever refuses coplanar merges.
+// A refused edge stays coplanar; coplanar_pass.h retries it after the main loop, judged on the
+// real merged hull (thick faces up to 1.75 eps), and rolls it back if that fails.
 template <class T>
 bool merge_is_flat(State<T>& S, int32_t f, int32_t g) {
   Vec3<double> nn = convert<double>(S.f_n[f]) * double(S.f_area[f]) + convert<double>(S.f_n[g]) * double(S.f_area[g]);
