@@ -203,7 +203,8 @@ bool edge_measure(const State<T>& S, int32_t f, int32_t g, double& s) {
 // coplanar within epsilon" (initial.h tests it against the plane of its first three extreme
 // points only, so a slab up to ~2 eps thick can pass as 3-D; every edge of such a hull is
 // coplanar and no merge can fix it). Tried with the normals of the largest faces (a slab's two
-// sides), as the degenerate_status oracle measures thickness; gives the mid-plane (a, n).
+// sides) and the least-squares normal of the vertices, as the degenerate_status oracle measures
+// thickness; gives the mid-plane (a, n).
 // Only called when coplanar edges remain, so a proper hull pays nothing.
 template <class T>
 bool flat_hull(State<T>& S, Vec3<double>& a, Vec3<double>& n) {
@@ -217,9 +218,21 @@ bool flat_hull(State<T>& S, Vec3<double>& a, Vec3<double>& n) {
   for (int32_t e = 0; e < S.efree.bump; ++e)
     if (S.e_alive[e] && S.v_mark[S.e_head[e]] != st) { S.v_mark[S.e_head[e]] = st; verts.push_back(S.e_head[e]); }
   const double eps = double(S.eps);
-  for (size_t k = 0; k < m; ++k) {
-    Vec3<double> nn, c;
-    if (!double_plane(S, big[k].second, nn, c)) continue;
+  // the least-squares normal of the vertices first (a slab's mid-plane), then the big faces'
+  Vec3<double> c0{0, 0, 0};
+  for (int32_t v : verts) c0 = c0 + convert<double>(S.p[v]);
+  c0 = c0 * (1.0 / double(verts.size()));
+  double cov[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  for (int32_t v : verts) {
+    const Vec3<double> r = convert<double>(S.p[v]) - c0;
+    const double x[3] = {r.x, r.y, r.z};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) cov[i][j] += x[i] * x[j];
+  }
+  const Vec3<double> lsq = smallest_eigenvector(cov);
+  for (size_t k = 0; k <= m; ++k) {
+    Vec3<double> nn = lsq, c = c0;
+    if (k > 0 && !double_plane(S, big[k - 1].second, nn, c)) continue;
     double lo = INFINITY, hi = -INFINITY;
     for (int32_t v : verts) {
       const double d = dot(nn, convert<double>(S.p[v]) - c);
