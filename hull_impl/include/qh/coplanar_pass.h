@@ -261,7 +261,7 @@ class CoplanarPass {
   // True when run() ran (the hull was small enough) and left coplanar edges.
   bool left() {
     if (!ran_) return false;
-    collect_candidates();
+    if (!fresh_) collect_candidates();
     return !cand_.empty();
   }
 
@@ -282,7 +282,7 @@ class CoplanarPass {
         const int32_t f = S.e_face[e], g = S.opposite_face(e);
         double s;
         if (f == g || !edge_measure(S, f, g, s) || s < -kCoplanarBand * double(S.eps)) continue;
-        if (try_merge(e)) { ++accepted; ++here; }
+        if (try_merge(e)) { ++accepted; ++here; fresh_ = false; }
         if (S.error) return accepted;
       }
       if (here == 0) break;
@@ -297,22 +297,41 @@ class CoplanarPass {
   StateSnapshot<T> snap_;
   int trials_ = 0;
   bool ran_ = false;
+  bool fresh_ = false;  // cand_ describes the current hull
   size_t saved_bytes_ = 0;
   bool within_budget() const { return trials_ < kMaxTrials && saved_bytes_ <= kSnapshotBudget; }
   std::vector<std::pair<double, int32_t>> cand_;
+  std::vector<Vec3<double>> pn_, pc_;  // collect_candidates: plane of each face slot
+  std::vector<uint8_t> pok_;
   std::vector<int32_t> ring_, verts_, drop_f_, drop_i_;
 
   // Every coplanar edge of the hull (one half-edge each), worst first.
   void collect_candidates() {
     cand_.clear();
-    const double band = -kCoplanarBand * double(S.eps);
+    fresh_ = true;
+    const double eps = double(S.eps), band = -kCoplanarBand * eps;
+    // A float prefilter with the hull's own planes (normals rounded once from double), 3 eps
+    // wide: the oracles' planes differ from them by rounding and, for a bent polygon, by its
+    // bend (< 2 eps). Each face's double plane is fitted once, when first needed.
+    const int32_t F = S.ffree.bump;
+    pn_.resize(size_t(F));
+    pc_.resize(size_t(F));
+    pok_.assign(size_t(F), 2);  // 2: not fitted yet
+    auto plane = [&](size_t f) {
+      if (pok_[f] == 2) pok_[f] = double_plane(S, int32_t(f), pn_[f], pc_[f]) ? 1 : 0;
+      return pok_[f] == 1;
+    };
+    const T pre = T(-3.0 * eps);
     for (int32_t e = 0; e < S.efree.bump; ++e) {
       if (!S.e_alive[e]) continue;
       const int32_t t = S.e_twin[e];
       if (t < e) continue;
-      const int32_t f = S.e_face[e], g = S.e_face[t];
-      double s;
-      if (f != g && edge_measure(S, f, g, s) && s >= band) cand_.emplace_back(s, e);
+      const size_t f = size_t(S.e_face[e]), g = size_t(S.e_face[t]);
+      if (f == g) continue;
+      const bool near = !(S.dist_point(int32_t(f), S.f_c[g]) < pre) || !(S.dist_point(int32_t(g), S.f_c[f]) < pre);
+      if (!near || !plane(f) || !plane(g)) continue;
+      const double s = std::max(dot(pn_[f], pc_[g] - pc_[f]), dot(pn_[g], pc_[f] - pc_[g]));
+      if (s >= band) cand_.emplace_back(s, e);
     }
     std::sort(cand_.begin(), cand_.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
   }
