@@ -267,7 +267,10 @@ class CoplanarPass {
 
   // Runs the pass; returns the number of merges accepted.
   int run() {
-    if (S.exact || !S.safety_nets || S.error || StateSnapshot<T>::bytes_for(S) > kSnapshotMax) return 0;
+    if (S.exact || !S.safety_nets || S.error) return 0;
+    // conflict segments are bump allocated: compacting first keeps dead records out of the saves
+    if (StateSnapshot<T>::bytes_for(S) > kSnapshotMax) S.compact_segments();
+    if (StateSnapshot<T>::bytes_for(S) > kSnapshotMax) return 0;
     ran_ = true;
     int accepted = 0;
     for (int round = 0; round < 8 && within_budget(); ++round) {
