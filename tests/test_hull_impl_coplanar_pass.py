@@ -87,3 +87,20 @@ def test_pass_is_a_safety_net():
     off = quickhull(p, precision="float32", safety_nets=False)
     assert on.status == "ok" and errors(p, on) == []
     assert off.status in ("ok", "failed")
+
+
+# seed-7 float32 cases where the pass rejects (and rolls back) dozens of trials before ending
+ROLLBACK_HEAVY = [(7, 405), (7, 1029), (7, 1284), (7, 1482)]
+
+
+@pytest.mark.parametrize("seed, index", ROLLBACK_HEAVY)
+def test_rolled_back_trials_leave_a_valid_hull(seed, index):
+    """A rejected trial restores the state exactly: the final self-check (topology, planarity,
+    no conflict points) passes, and plain and trace mode build the same hull."""
+    p = draw_case(seed, index).points
+    plain = quickhull(p, epsilon="talk", precision="float32")
+    traced = quickhull(p, epsilon="talk", precision="float32", trace=True)
+    assert plain.status == traced.status == "ok", (plain.message, traced.message)
+    assert [f.tolist() for f in plain.faces] == [f.tolist() for f in traced.faces]
+    found = check(p, list(plain.faces), epsilon=plain.epsilon, hull=plain, convexity="strict")
+    assert not [f for f in found if f.severity == "error" and f.oracle != "convexity"]
