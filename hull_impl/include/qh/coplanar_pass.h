@@ -17,7 +17,8 @@
 //     supporting plane (the plane the hull reports, newell.h output_plane; the oracles' bound is
 //     2 eps), and
 //   - is a convex polygon (no corner reflex by more than kReflexGuard eps), and
-//   - leaves fewer coplanar edges around it than before and no edge near concave.
+//   - leaves fewer coplanar edges around it than before, no edge near concave and every touched
+//     face facing outward.
 // Such points are the facet's "outside" points, as Qhull's maxoutside: they stay non-vertices and
 // the final containment pass does not re-insert them while they are within kThickOutside eps
 // (it still fails the build for anything more than 2 eps out).
@@ -51,6 +52,9 @@ constexpr double kThickOutside = 1.75;
 // own rounding). An accepted trial must leave no touched edge above +kConcaveGuard eps.
 constexpr double kCoplanarBand = 0.75;
 constexpr double kConcaveGuard = 0.9;
+// The strict convexity oracle's error band (centre above -eps/2), with a margin; see count_edges.
+constexpr double kStrictBand = 0.55;
+constexpr int32_t kStrictWeight = 1 << 16;
 // ... and no touched polygon with a corner reflex by more than this (see min_turn).
 constexpr double kReflexGuard = 1.0;
 constexpr int kMaxTrials = 256;
@@ -339,11 +343,14 @@ class CoplanarPass {
     std::sort(cand_.begin(), cand_.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
   }
 
-  // Coplanar (and near-concave) edges among the edges of the faces in `faces`, each edge once.
+  // Coplanar (and near-concave) edges among the edges of the faces in `faces`, each edge once;
+  // an edge in the strict oracle's error band counts kStrictWeight times (so a merge that turns
+  // two edges near -0.75 eps into one near 0 is not "fewer").
   void count_edges(const int32_t* faces, int32_t nf, int32_t& coplanar, bool& concave) {
     coplanar = 0;
     concave = false;
-    const double band = -kCoplanarBand * double(S.eps), guard = kConcaveGuard * double(S.eps);
+    const double band = -kCoplanarBand * double(S.eps), guard = kConcaveGuard * double(S.eps),
+                 strict = -kStrictBand * double(S.eps);
     const int32_t st = ++S.wstamp;  // f_work marks: faces already counted
     for (int32_t k = 0; k < nf; ++k) {
       const int32_t f = faces[k];
@@ -355,7 +362,7 @@ class CoplanarPass {
         const int32_t g = S.opposite_face(e);
         double s;
         if (S.f_work[g] != st && g != f && edge_measure(S, f, g, s)) {
-          if (s >= band) ++coplanar;
+          if (s >= band) coplanar += s >= strict ? kStrictWeight : 1;
           if (s > guard) concave = true;
         }
         e = S.e_next[e];
@@ -431,7 +438,7 @@ class CoplanarPass {
     const double eps = double(S.eps);
     collect_ring(f, g);
     int32_t before = 0;
-    bool concave_before = false;
+    bool concave_before = false;  // not used: a trial may never leave a near-concave edge
     count_edges(ring_.data(), int32_t(ring_.size()), before, concave_before);
     verts_.clear();
     face_vertices(ring_.data(), int32_t(ring_.size()), &verts_, ++S.stamp);
@@ -489,7 +496,11 @@ class CoplanarPass {
       int32_t after = 0;
       bool concave_after = false;
       count_edges(S.work, S.nwork, after, concave_after);
-      ok = after < before && (!concave_after || concave_before);
+      // no touched edge near concave, even where one was before: merging around a concave edge
+      // can fold a face over (seen: an inward face whose corners stuck out 250 eps)
+      ok = after < before && !concave_after;
+      for (int32_t k = 0; ok && k < S.nwork; ++k)
+        if (S.f_alive[S.work[k]] && !(S.dist_point(S.work[k], S.interior) < T(0))) ok = false;
     }
     if (!ok) {
       snap_.restore(S);
