@@ -103,12 +103,15 @@ def quickhull(points, *, epsilon: str = "talk", precision: str = "float32",
         maximum distance to the other face's vertices instead of a rebuilt Newell plane.
     mutant: name of a planted bug from :data:`MUTANTS` (detection-power runs only; two of them
         crash or hang on purpose, run those in a subprocess).
-    safety_nets: the two guards beyond the talk: a coplanar merge is refused when it would put
-        a vertex more than 1.5ε off the merged plane or delete one more than ε above it, and a
-        final double-precision containment pass re-inserts any input point more than ε outside
-        the output planes (ending as "failed" past 2ε). Always off with a mutant, so no net hides
-        the planted bug; ``safety_nets=False`` builds the matching baseline of a detection-power
-        run, which then differs from the mutant by its bug alone.
+    safety_nets: the guards beyond the talk: a coplanar merge is refused when it would put
+        a vertex more than 1.5ε off the merged plane or delete one more than ε above it; after
+        the main loop a coplanar pass retries the edges so left and keeps a merge when the merged
+        faces stay within 1.75ε of their planes, convex, and absorb every point they cover within
+        1.75ε (thick faces), and reports a hull within ε of one plane as "degenerate",
+        dimension 2; a final double-precision containment pass re-inserts any input point more
+        than ε outside the output planes (ending as "failed" past 2ε). Always off with a mutant,
+        so no net hides the planted bug; ``safety_nets=False`` builds the matching baseline of a
+        detection-power run, which then differs from the mutant by its bug alone.
 
     Defined answers: 1 point or all duplicates → "degenerate", dimension 0; 2 points or
     collinear within ε → dimension 1; 3 points or coplanar within ε → dimension 2. Coordinates
