@@ -104,3 +104,15 @@ def test_rolled_back_trials_leave_a_valid_hull(seed, index):
     assert [f.tolist() for f in plain.faces] == [f.tolist() for f in traced.faces]
     found = check(p, list(plain.faces), epsilon=plain.epsilon, hull=plain, convexity="strict")
     assert not [f for f in found if f.severity == "error" and f.oracle != "convexity"]
+
+
+@pytest.mark.xfail(reason="known: the cap of a needle prism a few eps wide is a sliver whose "
+                          "centroid lies within eps/2 of the side face's plane, and every merge "
+                          "around it bends a face past 1.75 eps", strict=False)
+def test_needle_prism_cap_is_not_left_coplanar():
+    """6 points (minimized from seed 7, case 284): two at one end of a 63-unit needle, four at
+    the other within ~9 eps; the hull is ok and contained but keeps one coplanar edge."""
+    p = np.load(REPROS / "talk-float32-gray-zone-needle-cap-prism.npy")
+    h = quickhull(p, epsilon="talk", precision="float32")
+    assert h.status == "ok"
+    assert errors(p, h) == []
