@@ -1,0 +1,518 @@
+// Final pass over the coplanar edges the main loop leaves behind ("the fat-plane gray zone").
+//
+// Why they exist: merge.h's merge_is_flat refuses a coplanar merge that would bend the merged face
+// more than 1.5 eps or let a repair delete a vertex more than eps above it (a safety net beyond
+// the talk, for containment). The typical case is an eye h = 1-4 eps above an old face: its fan
+// triangles have centroids ~h/3 above the old plane, so the talk's centroid test calls their
+// edges coplanar, but merging the fan back deletes the eye while it sticks out. Refusing keeps
+// the hull contained but leaves edges the talk's invariant forbids (both centroids within eps of
+// the other plane), which the strict convexity oracle reports.
+//
+// The resolution is Qhull's "thick facet" (Barber et al. 1996 §4; geom2_r.c qh_check_maxout):
+// merge anyway when the merged face can absorb the points it covers within a bounded thickness.
+// In our terms a merge is accepted when, measured in double on the hull that results (not a
+// prediction), every face it touched
+//   - is planar within kThickPlanar eps of its Newell plane (the oracles' bound is 2 eps),
+//   - keeps every point it deleted or that is now outside it within kThickOutside eps of its
+//     supporting plane (the plane the hull reports, newell.h output_plane; the oracles' bound is
+//     2 eps), and
+//   - is a convex polygon (no corner reflex by more than kReflexGuard eps), and
+//   - leaves fewer coplanar edges around it than before, no edge near concave and every touched
+//     face facing outward.
+// Such points are the facet's "outside" points, as Qhull's maxoutside: they stay non-vertices and
+// the final containment pass does not re-insert them while they are within kThickOutside eps
+// (it still fails the build for anything more than 2 eps out).
+//
+// A merge is tried on the real state and rolled back when it fails these tests: the merge and its
+// repairs change faces beyond the two merged ones, and predicting that outcome is what let the
+// in-loop test be wrong. The rollback copies the used prefix of every persistent array (edges,
+// faces, conflict segments, heap), so a trial costs O(hull size); trials are bounded
+// (kMaxTrials), and every accepted trial removes a face, so the pass always ends.
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <utility>
+#include <vector>
+
+#include "classify.h"
+#include "merge.h"
+#include "mesh.h"
+#include "newell.h"
+#include "validate.h"
+
+namespace qh {
+
+// Bounds of a thick face, in eps (the oracles judge at k = 2; the margin covers their
+// recomputation of planes in double from the unrounded input).
+constexpr double kThickPlanar = 1.75;
+constexpr double kThickOutside = 1.75;
+// An edge is a candidate when its worse centroid lies above -kCoplanarBand eps of the other
+// face's double Newell plane (the strict oracle's error band is -eps/2; wider for the oracle's
+// own rounding). An accepted trial must leave no touched edge above +kConcaveGuard eps.
+constexpr double kCoplanarBand = 0.75;
+constexpr double kConcaveGuard = 0.9;
+// The strict convexity oracle's error band (centre above -eps/2), with a margin; see count_edges.
+constexpr double kStrictBand = 0.55;
+constexpr int32_t kStrictWeight = 1 << 16;
+// ... and no touched polygon with a corner reflex by more than this (see min_turn).
+constexpr double kReflexGuard = 1.0;
+constexpr int kMaxTrials = 256;
+// Work bound of the rollbacks. A trial saves the whole used state (~250 bytes per hull vertex,
+// plus the conflict records), so the pass runs only while one save is at most kSnapshotMax bytes
+// (hulls up to ~30k vertices; a 1e5 sphere's 28 MB save would double its build time) and stops
+// after kSnapshotBudget bytes over all its trials.
+constexpr size_t kSnapshotMax = size_t(1) << 23;
+constexpr size_t kSnapshotBudget = size_t(1) << 26;
+
+// Rollback of the persistent build state: the State struct itself (scalars, counters, free-list
+// heads, pointers) and the used prefix of each array it points to. Scratch arrays (orphans,
+// horizon, work list, v_mark) are not saved: a trial starts them afresh. Stamps stay monotonic
+// across a restore so that marks written during a trial never collide with later ones.
+template <class T>
+class StateSnapshot {
+ public:
+  size_t bytes() const { return buf_.size(); }
+  // What save(S) would copy, without copying.
+  static size_t bytes_for(const State<T>& S) {
+    using Rec = typename State<T>::Rec;
+    using HeapEntry = typename State<T>::HeapEntry;
+    const size_t E = size_t(S.efree.bump), F = size_t(S.ffree.bump);
+    return E * (5 * sizeof(int32_t) + 1) + size_t(S.efree.top) * sizeof(int32_t) +
+           F * (11 * sizeof(int32_t) + 2 * sizeof(Vec3<T>) + 2 * sizeof(T) + 1) +
+           size_t(S.ffree.top) * sizeof(int32_t) + size_t(S.segbump) * sizeof(Rec) +
+           size_t(S.nheap) * sizeof(HeapEntry) + size_t(S.n);
+  }
+  void save(const State<T>& S) {
+    saved_ = S;
+    buf_.clear();
+    spans_.clear();
+    const int32_t E = S.efree.bump, F = S.ffree.bump;
+    add(S.e_head, E); add(S.e_twin, E); add(S.e_next, E); add(S.e_prev, E); add(S.e_face, E);
+    add(S.e_alive, E); add(S.efree.stack, S.efree.top);
+    add(S.f_edge, F); add(S.f_seg, F); add(S.f_cnt, F); add(S.f_far, F); add(S.f_visit, F);
+    add(S.f_nvis, F); add(S.f_work, F); add(S.f_tri, 3 * int64_t(F)); add(S.f_n, F); add(S.f_c, F);
+    add(S.f_area, F); add(S.f_fardist, F); add(S.f_alive, F); add(S.ffree.stack, S.ffree.top);
+    add(S.f_ver, F); add(S.seg, S.segbump); add(S.heap, S.nheap); add(S.v_readded, S.n);
+  }
+  void restore(State<T>& S) {
+    const int32_t stamp = std::max(S.stamp, saved_.stamp), wstamp = std::max(S.wstamp, saved_.wstamp);
+    S = saved_;
+    S.stamp = stamp;
+    S.wstamp = wstamp;
+    size_t at = 0;
+    for (const auto& s : spans_) {
+      std::memcpy(s.first, buf_.data() + at, s.second);
+      at += s.second;
+    }
+  }
+
+ private:
+  template <class U>
+  void add(U* p, int64_t count) {
+    if (!p || count <= 0) return;
+    const size_t bytes = size_t(count) * sizeof(U);
+    const size_t at = buf_.size();
+    buf_.resize(at + bytes);
+    std::memcpy(buf_.data() + at, p, bytes);
+    spans_.emplace_back(reinterpret_cast<unsigned char*>(p), bytes);
+  }
+  State<T> saved_;
+  std::vector<unsigned char> buf_;
+  std::vector<std::pair<unsigned char*, size_t>> spans_;
+};
+
+// Unit eigenvector of the smallest eigenvalue of the symmetric 3x3 matrix a (cyclic Jacobi,
+// Golub & Van Loan §8.5; converges quadratically, a few sweeps reach double precision).
+inline Vec3<double> smallest_eigenvector(double a[3][3]) {
+  double v[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  for (int sweep = 0; sweep < 32; ++sweep) {
+    const double off = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
+    const double diag = a[0][0] * a[0][0] + a[1][1] * a[1][1] + a[2][2] * a[2][2];
+    if (!(off > 1e-36 * diag)) break;
+    for (int p = 0; p < 2; ++p)
+      for (int q = p + 1; q < 3; ++q) {
+        if (a[p][q] == 0) continue;
+        const double th = (a[q][q] - a[p][p]) / (2 * a[p][q]);
+        const double t = (th >= 0 ? 1.0 : -1.0) / (std::fabs(th) + std::sqrt(th * th + 1));
+        const double c = 1 / std::sqrt(t * t + 1), s = t * c;
+        for (int k = 0; k < 3; ++k) {  // a <- J^T a J, v <- v J
+          const double akp = a[k][p], akq = a[k][q];
+          a[k][p] = c * akp - s * akq;
+          a[k][q] = s * akp + c * akq;
+        }
+        for (int k = 0; k < 3; ++k) {
+          const double apk = a[p][k], aqk = a[q][k];
+          a[p][k] = c * apk - s * aqk;
+          a[q][k] = s * apk + c * aqk;
+        }
+        for (int k = 0; k < 3; ++k) {
+          const double vkp = v[k][p], vkq = v[k][q];
+          v[k][p] = c * vkp - s * vkq;
+          v[k][q] = s * vkp + c * vkq;
+        }
+      }
+  }
+  int m = 0;
+  for (int k = 1; k < 3; ++k)
+    if (a[k][k] < a[m][m]) m = k;
+  return {v[0][m], v[1][m], v[2][m]};
+}
+
+// Face f's plane in double as the oracles fit it (oracles/geometry.py): the Newell plane through
+// the centroid, or, for a polygon bent more than eps off it, its least-squares plane when that one
+// is flatter (Newell's normal is ill-conditioned on needles). Unit normal n, centroid c; false for
+// a zero-area face.
+template <class T>
+bool double_plane(const State<T>& S, int32_t f, Vec3<double>& n, Vec3<double>& c) {
+  const int32_t k = loop_plane<double>(S, f, n, c);
+  if (k == 0) return false;
+  const double l = length(n);
+  if (!(l > 0)) return false;
+  n = n * (1.0 / l);
+  if (k <= 3) return true;
+  const double eps = double(S.eps);
+  double dev = 0, a[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  const int32_t e0 = S.f_edge[f];
+  int32_t e = e0;
+  do {
+    const Vec3<double> r = convert<double>(S.p[S.e_head[e]]) - c;
+    dev = std::max(dev, std::fabs(dot(n, r)));
+    const double x[3] = {r.x, r.y, r.z};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) a[i][j] += x[i] * x[j];
+    e = S.e_next[e];
+  } while (e != e0);
+  if (!(dev > eps)) return true;
+  Vec3<double> m = smallest_eigenvector(a);
+  if (dot(m, n) < 0) m = m * -1.0;
+  double dm = 0;
+  e = e0;
+  do { dm = std::max(dm, std::fabs(dot(m, convert<double>(S.p[S.e_head[e]]) - c))); e = S.e_next[e]; } while (e != e0);
+  if (dm < dev) n = m * (1.0 / length(m));
+  return true;
+}
+
+// max(n_f . (c_g - c_f), n_g . (c_f - c_g)) for the edge between f and g: the strict convexity
+// oracle's measure (its planes are those of double_plane, through the centroids).
+template <class T>
+bool edge_measure(const State<T>& S, int32_t f, int32_t g, double& s) {
+  Vec3<double> nf, cf, ng, cg;
+  if (!double_plane(S, f, nf, cf) || !double_plane(S, g, ng, cg)) return false;
+  s = std::max(dot(nf, cg - cf), dot(ng, cf - cg));
+  return true;
+}
+
+// A hull whose every vertex lies within eps of one plane is flat: the talk's "all points
+// coplanar within epsilon" (initial.h tests it against the plane of its first three extreme
+// points only, so a slab up to ~2 eps thick can pass as 3-D; every edge of such a hull is
+// coplanar and no merge can fix it). Tried with the normals of the largest faces (a slab's two
+// sides) and the least-squares normal of the vertices, as the degenerate_status oracle measures
+// thickness; gives the mid-plane (a, n).
+// Only called when coplanar edges remain, so a proper hull pays nothing.
+template <class T>
+bool flat_hull(State<T>& S, Vec3<double>& a, Vec3<double>& n) {
+  std::vector<std::pair<double, int32_t>> big;
+  for (int32_t f = 0; f < S.ffree.bump; ++f)
+    if (S.f_alive[f]) big.emplace_back(-double(S.f_area[f]), f);
+  const size_t m = std::min<size_t>(big.size(), 16);
+  std::partial_sort(big.begin(), big.begin() + m, big.end());
+  const int32_t st = ++S.stamp;
+  std::vector<int32_t> verts;
+  for (int32_t e = 0; e < S.efree.bump; ++e)
+    if (S.e_alive[e] && S.v_mark[S.e_head[e]] != st) { S.v_mark[S.e_head[e]] = st; verts.push_back(S.e_head[e]); }
+  const double eps = double(S.eps);
+  // the least-squares normal of the vertices first (a slab's mid-plane), then the big faces'
+  Vec3<double> c0{0, 0, 0};
+  for (int32_t v : verts) c0 = c0 + convert<double>(S.p[v]);
+  c0 = c0 * (1.0 / double(verts.size()));
+  double cov[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  for (int32_t v : verts) {
+    const Vec3<double> r = convert<double>(S.p[v]) - c0;
+    const double x[3] = {r.x, r.y, r.z};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) cov[i][j] += x[i] * x[j];
+  }
+  const Vec3<double> lsq = smallest_eigenvector(cov);
+  for (size_t k = 0; k <= m; ++k) {
+    Vec3<double> nn = lsq, c = c0;
+    if (k > 0 && !double_plane(S, big[k - 1].second, nn, c)) continue;
+    double lo = INFINITY, hi = -INFINITY;
+    for (int32_t v : verts) {
+      const double d = dot(nn, convert<double>(S.p[v]) - c);
+      lo = std::min(lo, d);
+      hi = std::max(hi, d);
+    }
+    if (hi - lo <= 2 * eps) {
+      n = nn;
+      a = c + nn * (0.5 * (lo + hi));
+      return true;
+    }
+  }
+  return false;
+}
+
+template <class T>
+class CoplanarPass {
+ public:
+  // absorbed / absorbed_ids: the points thick faces absorbed so far (outside their planes by at
+  // most kThickOutside eps; flags per input point, empty until the first, and their list). They
+  // persist across passes: every later trial must keep them within the bound too, and the final
+  // containment pass leaves them where they are.
+  CoplanarPass(State<T>& s, std::vector<uint8_t>& absorbed, std::vector<int32_t>& absorbed_ids)
+      : S(s), absorbed_(absorbed), ids_(absorbed_ids) {}
+
+  // True when run() ran (the hull was small enough) and left coplanar edges.
+  bool left() {
+    if (!ran_) return false;
+    if (!fresh_) collect_candidates();
+    return !cand_.empty();
+  }
+
+  // Runs the pass; returns the number of merges accepted.
+  int run() {
+    if (S.exact || !S.safety_nets || S.error) return 0;
+    // conflict segments are bump allocated: compacting first keeps dead records out of the saves
+    if (StateSnapshot<T>::bytes_for(S) > kSnapshotMax) S.compact_segments();
+    if (StateSnapshot<T>::bytes_for(S) > kSnapshotMax) return 0;
+    ran_ = true;
+    int accepted = 0;
+    for (int round = 0; round < 8 && within_budget(); ++round) {
+      collect_candidates();
+      if (cand_.empty()) break;
+      int here = 0;
+      for (const auto& c : cand_) {
+        if (!within_budget()) break;
+        const int32_t e = c.second;
+        // earlier trials of this round may have changed or freed the edge
+        if (!S.e_alive[e] || !S.f_alive[S.e_face[e]]) continue;
+        const int32_t f = S.e_face[e], g = S.opposite_face(e);
+        double s;
+        if (f == g || !edge_measure(S, f, g, s) || s < -kCoplanarBand * double(S.eps)) continue;
+        if (try_merge(e)) { ++accepted; ++here; fresh_ = false; }
+        if (S.error) return accepted;
+      }
+      if (here == 0) break;
+    }
+    return accepted;
+  }
+
+ private:
+  State<T>& S;
+  std::vector<uint8_t>& absorbed_;
+  std::vector<int32_t>& ids_;
+  StateSnapshot<T> snap_;
+  int trials_ = 0;
+  bool ran_ = false;
+  bool fresh_ = false;  // cand_ describes the current hull
+  size_t saved_bytes_ = 0;
+  bool within_budget() const { return trials_ < kMaxTrials && saved_bytes_ <= kSnapshotBudget; }
+  std::vector<std::pair<double, int32_t>> cand_;
+  std::vector<Vec3<double>> pn_, pc_;  // collect_candidates: plane of each face slot
+  std::vector<uint8_t> pok_;
+  std::vector<int32_t> ring_, verts_, drop_f_, drop_i_;
+
+  // Every coplanar edge of the hull (one half-edge each), worst first.
+  void collect_candidates() {
+    cand_.clear();
+    fresh_ = true;
+    const double eps = double(S.eps), band = -kCoplanarBand * eps;
+    // A float prefilter with the hull's own planes (normals rounded once from double), 3 eps
+    // wide: the oracles' planes differ from them by rounding and, for a bent polygon, by its
+    // bend (< 2 eps). Each face's double plane is fitted once, when first needed.
+    const int32_t F = S.ffree.bump;
+    pn_.resize(size_t(F));
+    pc_.resize(size_t(F));
+    pok_.assign(size_t(F), 2);  // 2: not fitted yet
+    auto plane = [&](size_t f) {
+      if (pok_[f] == 2) pok_[f] = double_plane(S, int32_t(f), pn_[f], pc_[f]) ? 1 : 0;
+      return pok_[f] == 1;
+    };
+    const T pre = T(-3.0 * eps);
+    for (int32_t e = 0; e < S.efree.bump; ++e) {
+      if (!S.e_alive[e]) continue;
+      const int32_t t = S.e_twin[e];
+      if (t < e) continue;
+      const size_t f = size_t(S.e_face[e]), g = size_t(S.e_face[t]);
+      if (f == g) continue;
+      const bool near = !(S.dist_point(int32_t(f), S.f_c[g]) < pre) || !(S.dist_point(int32_t(g), S.f_c[f]) < pre);
+      if (!near || !plane(f) || !plane(g)) continue;
+      const double s = std::max(dot(pn_[f], pc_[g] - pc_[f]), dot(pn_[g], pc_[f] - pc_[g]));
+      if (s >= band) cand_.emplace_back(s, e);
+    }
+    std::sort(cand_.begin(), cand_.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  }
+
+  // Coplanar (and near-concave) edges among the edges of the faces in `faces`, each edge once;
+  // an edge in the strict oracle's error band counts kStrictWeight times (so a merge that turns
+  // two edges near -0.75 eps into one near 0 is not "fewer").
+  void count_edges(const int32_t* faces, int32_t nf, int32_t& coplanar, bool& concave) {
+    coplanar = 0;
+    concave = false;
+    const double band = -kCoplanarBand * double(S.eps), guard = kConcaveGuard * double(S.eps),
+                 strict = -kStrictBand * double(S.eps);
+    const int32_t st = ++S.wstamp;  // f_work marks: faces already counted
+    for (int32_t k = 0; k < nf; ++k) {
+      const int32_t f = faces[k];
+      if (!S.f_alive[f] || S.f_work[f] == st) continue;
+      S.f_work[f] = st;
+      const int32_t e0 = S.f_edge[f];
+      int32_t e = e0, steps = 0;
+      do {
+        const int32_t g = S.opposite_face(e);
+        double s;
+        if (S.f_work[g] != st && g != f && edge_measure(S, f, g, s)) {
+          if (s >= band) coplanar += s >= strict ? kStrictWeight : 1;
+          if (s > guard) concave = true;
+        }
+        e = S.e_next[e];
+      } while (e != e0 && ++steps <= S.ecap);
+    }
+  }
+
+  // f, g and every face sharing an edge with either: the faces a merge and its repairs can change.
+  void collect_ring(int32_t f, int32_t g) {
+    ring_.clear();
+    ring_.push_back(f);
+    ring_.push_back(g);
+    for (int32_t h : {f, g}) {
+      const int32_t e0 = S.f_edge[h];
+      int32_t e = e0, steps = 0;
+      do { ring_.push_back(S.opposite_face(e)); e = S.e_next[e]; } while (e != e0 && ++steps <= S.ecap);
+    }
+    std::sort(ring_.begin(), ring_.end());
+    ring_.erase(std::unique(ring_.begin(), ring_.end()), ring_.end());
+  }
+
+  // Appends the distinct vertices of the live faces in faces[0..nf) to out (marks: v_mark).
+  void face_vertices(const int32_t* faces, int32_t nf, std::vector<int32_t>* out, int32_t st) {
+    for (int32_t k = 0; k < nf; ++k) {
+      const int32_t f = faces[k];
+      if (!S.f_alive[f]) continue;
+      const int32_t e0 = S.f_edge[f];
+      int32_t e = e0, steps = 0;
+      do {
+        const int32_t v = S.e_head[e];
+        if (S.v_mark[v] != st) { S.v_mark[v] = st; if (out) out->push_back(v); }
+        e = S.e_next[e];
+      } while (e != e0 && ++steps <= S.ecap);
+    }
+  }
+
+  // Most reflex corner of face f, as tests/test_hull_impl_checks.py measures polygon convexity:
+  // min over corners of (e_i x e_i+1) . n / (|e_i| + |e_i+1|) (negative when reflex). The
+  // oracles do not judge it (validate.h kReflexTol), but merging two of four nearly coplanar
+  // faces around a vertex makes a reflex polygon whose dihedral test alone looks fine.
+  double min_turn(int32_t f) {
+    Vec3<double> n, c;
+    if (!double_plane(S, f, n, c)) return 0;
+    double m = INFINITY;
+    const int32_t e0 = S.f_edge[f];
+    int32_t e = e0, steps = 0;
+    do {
+      const Vec3<double> a = convert<double>(S.p[S.tail(e)]), v = convert<double>(S.p[S.e_head[e]]),
+                         b = convert<double>(S.p[S.e_head[S.e_next[e]]]);
+      const double l = length(v - a) + length(b - v);
+      if (l > 0) m = std::min(m, dot(cross(v - a, b - v), n) / l);
+      e = S.e_next[e];
+    } while (e != e0 && ++steps <= S.ecap);
+    return m;
+  }
+
+  // Largest distance of q above the supporting planes of the live faces in faces[0..nf).
+  double height_above(Vec3<double> q, const int32_t* faces, int32_t nf) {
+    double best = -INFINITY;
+    for (int32_t k = 0; k < nf; ++k) {
+      const int32_t f = faces[k];
+      if (!S.f_alive[f]) continue;
+      double o[4];
+      output_plane(S, f, o);
+      best = std::max(best, o[0] * q.x + o[1] * q.y + o[2] * q.z - o[3]);
+    }
+    return best;
+  }
+
+  bool try_merge(int32_t e) {
+    ++trials_;
+    const int32_t f = S.e_face[e], g = S.opposite_face(e);
+    const double eps = double(S.eps);
+    collect_ring(f, g);
+    int32_t before = 0;
+    bool concave_before = false;  // not used: a trial may never leave a near-concave edge
+    count_edges(ring_.data(), int32_t(ring_.size()), before, concave_before);
+    verts_.clear();
+    face_vertices(ring_.data(), int32_t(ring_.size()), &verts_, ++S.stamp);
+    snap_.save(S);
+    saved_bytes_ += snap_.bytes();
+
+    // the merge as the main loop does it: merge, settle the touched faces, repartition
+    S.norph = 0;
+    ++S.wstamp;
+    S.nwork = 0;
+    merge_adjacent(S, f, e);
+    if (!S.error) merge_faces(S);
+    bool ok = !S.error;
+    if (ok) {
+      const int32_t nprimary = S.nwork;
+      for (int32_t r : ring_)
+        if (S.f_alive[r]) S.add_work(r);
+      resolve_orphans(S, S.work, S.nwork, nprimary);
+      ok = !S.error;
+    }
+    std::string msg;
+    for (int32_t k = 0; ok && k < S.nwork; ++k)
+      ok = face_shape_ok(S, S.work[k], msg, kThickPlanar) && !(min_turn(S.work[k]) < -kReflexGuard * eps);
+    // points now outside a touched face: absorbed when within the thick bound
+    drop_f_.clear();
+    drop_i_.clear();
+    for (int32_t k = 0; ok && k < S.nwork; ++k) {
+      const int32_t w = S.work[k];
+      if (!S.f_alive[w] || S.f_far[w] < 0) continue;
+      const auto* r = S.seg + S.f_seg[w];
+      for (int32_t j = 0; ok && j < S.f_cnt[w]; ++j) {
+        T d;
+        if (!outside(S, w, r[j].i, d)) continue;
+        const double h = height_above(convert<double>(S.p[r[j].i]), S.work, S.nwork);
+        if (h > kThickOutside * eps) ok = false;
+        drop_f_.push_back(w);
+        drop_i_.push_back(r[j].i);
+      }
+    }
+    // vertices the merge and its repairs deleted (they are not orphans when deleted before)
+    if (ok) {
+      const int32_t st = ++S.stamp;
+      face_vertices(S.work, S.nwork, nullptr, st);
+      face_vertices(ring_.data(), int32_t(ring_.size()), nullptr, st);
+      for (int32_t v : verts_) {
+        if (S.v_mark[v] == st) continue;
+        if (height_above(convert<double>(S.p[v]), S.work, S.nwork) > kThickOutside * eps) { ok = false; break; }
+        drop_i_.push_back(v);  // absorbed (drop_f_ is shorter: no conflict record to drop)
+      }
+    }
+    // points absorbed by earlier merges must stay within the bound of the faces that moved
+    for (size_t k = 0; ok && k < ids_.size(); ++k)
+      if (height_above(convert<double>(S.p[ids_[k]]), S.work, S.nwork) > kThickOutside * eps) ok = false;
+    if (ok) {
+      int32_t after = 0;
+      bool concave_after = false;
+      count_edges(S.work, S.nwork, after, concave_after);
+      // no touched edge near concave, even where one was before: merging around a concave edge
+      // can fold a face over (seen: an inward face whose corners stuck out 250 eps)
+      ok = after < before && !concave_after;
+      for (int32_t k = 0; ok && k < S.nwork; ++k)
+        if (S.f_alive[S.work[k]] && !(S.dist_point(S.work[k], S.interior) < T(0))) ok = false;
+    }
+    if (!ok) {
+      snap_.restore(S);
+      return false;
+    }
+    if (absorbed_.empty()) absorbed_.assign(size_t(S.n), 0);
+    for (size_t k = 0; k < drop_f_.size(); ++k)
+      S.drop_point(drop_f_[k], drop_i_[k], [this](int32_t ff, int32_t i, T& d) { return outside(S, ff, i, d); });
+    for (int32_t i : drop_i_)
+      if (!absorbed_[size_t(i)]) { absorbed_[size_t(i)] = 1; ids_.push_back(i); }
+    return true;
+  }
+};
+
+}  // namespace qh
