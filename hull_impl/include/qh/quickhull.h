@@ -289,17 +289,32 @@ class Quickhull {
       const Vec3<double> d = convert<double>(S.p[v]) - convert<double>(q);
       return length2(d) <= e2;
     };
+    // Rings of neighbouring corners share faces and faces share vertices: each face and each
+    // vertex is looked at once (fresh stamps in f_visit and v_mark; the answer is the same).
+    const int32_t st = ++S.stamp;
+    auto seen = [&](int32_t v) {
+      if (S.v_mark[v] == st) return true;
+      S.v_mark[v] = st;
+      return false;
+    };
     const int32_t e0 = S.f_edge[f0];
     int32_t e = e0, guard = 0;
     do {
-      if (near(S.e_head[e])) return true;
+      if (!seen(S.e_head[e]) && near(S.e_head[e])) return true;
       // the ring of faces around this corner
       int32_t x = e, g2 = 0;
       do {
         const int32_t g = S.e_face[x];
-        const int32_t ge0 = S.f_edge[g];
-        int32_t y = ge0, g3 = 0;
-        do { if (near(S.e_head[y])) return true; y = S.e_next[y]; } while (y != ge0 && ++g3 <= S.ecap);
+        if (S.f_visit[g] != st) {
+          S.f_visit[g] = st;
+          const int32_t ge0 = S.f_edge[g];
+          int32_t y = ge0, g3 = 0;
+          do {
+            const int32_t v = S.e_head[y];
+            if (!seen(v) && near(v)) return true;
+            y = S.e_next[y];
+          } while (y != ge0 && ++g3 <= S.ecap);
+        }
         x = S.e_twin[S.e_next[x]];
       } while (x != e && ++g2 <= S.ecap);
       e = S.e_next[e];
