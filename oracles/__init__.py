@@ -15,7 +15,7 @@ from typing import Iterable
 import numpy as np
 
 from .containment import check_containment, check_interior_vertex, check_lost_vertex, output_planes
-from .convexity import check_convexity
+from .convexity import check_convexity, check_reflex_corners
 from .degenerate import STATUSES, check_degenerate_status
 from .epsilon import check_epsilon
 from .findings import ORACLES, SEVERITIES, Finding
@@ -118,6 +118,7 @@ def check(points, faces=None, *, epsilon, hull=None, convexity: str = "strict", 
         out += check_orientation(p, polys, fp, eps)
     if "convexity" in wanted:
         out += check_convexity(polys, fp, n, eps, convexity, k, resolved=eps_given >= eps)
+        out += check_reflex_corners(p, polys, fp, eps, k)
     if "planarity" in wanted:
         out += check_planarity(p, polys, fp, eps, k)
     planes = (output_planes(p, polys, fp, k * eps)

@@ -17,6 +17,18 @@ concave if s > ε; coplanar if −ε ≤ s ≤ ε.
   are warnings, never errors.
 - ``weak`` (for libraries that triangulate): only concave edges.
 Edges not shared by exactly two faces are left to ``integrity``.
+
+Polygon convexity (``check_reflex_corners``, both modes): the edge test above compares face
+*centres*, and planarity measures flatness only, so neither sees a merged polygon that is flat but
+L-shaped or notched. Every face of a convex polytope is a convex polygon, whatever the library (an
+exact or triangulating peer merely has nothing to fail: its facets are convex by construction, a
+triangle cannot be reflex), so this runs in ``weak`` mode too. Per corner, in the face's own plane
+(the FacePlanes normal; corners off the plane by their bend are projected out), depth = how far the
+corner lies on the inner side of the line through its two neighbours (``corner_reflex_depth``).
+Per polygon the worst corner: depth > k·ε is an error ("reflex polygon corner"), ε < depth ≤ k·ε a
+warning (a fat-plane hull's merged polygon may legitimately have corners within its thickness of
+straight, and nearly collinear corners jitter by ε either way), ≤ ε nothing. measure = depth/ε.
+Triangles and zero-area faces are skipped.
 """
 from __future__ import annotations
 
@@ -72,4 +84,53 @@ def check_convexity(polys: Polygons, fp: FacePlanes, n_points: int, eps: float,
                 out.append(Finding("convexity", sev,
                                    f"{int(mask.sum())} coplanar (unmerged) edge(s): centre {what} the "
                                    f"neighbour plane; faces {preview(faces)}", (worst + eps) / eps, faces))
+    return out
+
+
+def corner_reflex_depth(points: np.ndarray, polys: Polygons, fp: FacePlanes) -> np.ndarray:
+    """Per corner (slot of ``polys.flat``): how far it lies on the inner side of the line through
+    its two neighbours, in the face's own plane (``fp.normal``); ≤ 0 for a convex or straight
+    corner, 0 for triangles and zero-area faces.
+
+    With a, b, c the previous, this and the next corner and n the face normal, the turn
+    t = ((b − a) × (c − b))·n is twice the signed area of triangle abc, positive for a left
+    (convex) turn of a polygon that is CCW seen from outside. depth = −t / L with L the longest side
+    of abc: for an ordinary corner L = |c − a| and depth is the distance of b from line ac; where
+    a side at b is longer (a spike, a ≈ c) it is the smallest height of abc instead, which never
+    overstates the distance of b from the line and stays ≤ |c − a| when the neighbours nearly
+    coincide (b is then on the polygon's convex hull, not inside it). Differences are taken before
+    the products, so float64 rounding is a few DBL_EPSILON·L, below the ε floor.
+    """
+    if polys.n_faces == 0:
+        return np.zeros(0)
+    prv = np.empty_like(polys.nxt)
+    prv[polys.nxt] = np.arange(len(polys.nxt))
+    b = points[polys.flat]
+    u = b - b[prv]           # a → b
+    w = b[polys.nxt] - b     # b → c
+    fo = polys.face_of
+    turn = np.einsum("ij,ij->i", np.cross(u, w), fp.normal[fo])
+    side = np.sqrt(np.maximum.reduce([np.einsum("ij,ij->i", x, x) for x in (u, w, u + w)]))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        depth = np.where(side > 0, -turn / side, 0.0)
+    depth[(polys.sizes <= 3)[fo] | (fp.area[fo] <= 0)] = 0.0
+    return depth
+
+
+def check_reflex_corners(points: np.ndarray, polys: Polygons, fp: FacePlanes, eps: float,
+                         k: float = 2.0) -> list[Finding]:
+    """``convexity`` findings for polygons with a reflex corner (both modes; module docstring)."""
+    if polys.n_faces == 0 or (polys.sizes <= 3).all():
+        return []
+    worst = np.maximum.reduceat(corner_reflex_depth(points, polys, fp), polys.offsets[:-1])
+    bad = worst > k * eps
+    warn = (worst > eps) & ~bad
+    out = []
+    for mask, sev, what in ((bad, "error", f"more than {k:g}ε"), (warn, "warning", f"between ε and {k:g}ε")):
+        ids = np.flatnonzero(mask)
+        if len(ids):
+            out.append(Finding("convexity", sev,
+                               f"{len(ids)} polygon(s) with a reflex polygon corner {what} inside the "
+                               f"line through its neighbours (worst {worst[ids].max() / eps:.3g}ε): "
+                               f"faces {preview(ids)}", float(worst[ids].max() / eps), ids))
     return out
