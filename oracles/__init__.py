@@ -59,9 +59,9 @@ def check(points, faces=None, *, epsilon, hull=None, convexity: str = "strict", 
     values below 3·S·DBL_EPSILON are raised to it (float64 judging resolution; ``exact`` → 0).
     hull: our ``Hull``; adds the half-edge checks of ``hull.mesh``, supplies status/dimension, and
     (when it has ``strategy``/``precision``) the ``epsilon`` oracle on the ε reported.
-    convexity: "strict" (concave and coplanar-unmerged edges) or "weak" (concave only; for
-    triangulating libraries). k: slack factor for containment, lost/interior vertex, planarity
-    errors and degenerate_status (default 2). status: "ok" | "degenerate" | "failed" (default
+    convexity: "strict" (concave and coplanar-unmerged edges, polygons with a reflex corner) or
+    "weak" (concave edges only; for triangulating libraries). k: slack factor for containment,
+    lost/interior vertex, planarity and reflex-corner errors and degenerate_status (default 2). status: "ok" | "degenerate" | "failed" (default
     ``hull.status`` or "ok"); for "degenerate" only ``degenerate_status`` runs, judged with
     ``dimension`` (0, 1, 2); for "failed" nothing does. reference: "auto" (CGAL when built), True,
     False, or an ``ExactHull``. oracles: restrict to these names (default all).
@@ -118,7 +118,8 @@ def check(points, faces=None, *, epsilon, hull=None, convexity: str = "strict", 
         out += check_orientation(p, polys, fp, eps)
     if "convexity" in wanted:
         out += check_convexity(polys, fp, n, eps, convexity, k, resolved=eps_given >= eps)
-        out += check_reflex_corners(p, polys, fp, eps, k)
+        if convexity == "strict":
+            out += check_reflex_corners(p, polys, fp, eps, k)
     if "planarity" in wanted:
         out += check_planarity(p, polys, fp, eps, k)
     planes = (output_planes(p, polys, fp, k * eps)

@@ -18,16 +18,21 @@ concave if s > ε; coplanar if −ε ≤ s ≤ ε.
 - ``weak`` (for libraries that triangulate): only concave edges.
 Edges not shared by exactly two faces are left to ``integrity``.
 
-Polygon convexity (``check_reflex_corners``, both modes): the edge test above compares face
-*centres*, and planarity measures flatness only, so neither sees a merged polygon that is flat but
-L-shaped or notched. Every face of a convex polytope is a convex polygon, whatever the library (an
-exact or triangulating peer merely has nothing to fail: its facets are convex by construction, a
-triangle cannot be reflex), so this runs in ``weak`` mode too. Per corner, in the face's own plane
-(the FacePlanes normal; corners off the plane by their bend are projected out), depth = how far the
-corner lies on the inner side of the line through its two neighbours (``corner_reflex_depth``).
-Per polygon the worst corner: depth > k·ε is an error ("reflex polygon corner"), ε < depth ≤ k·ε a
-warning (a fat-plane hull's merged polygon may legitimately have corners within its thickness of
-straight, and nearly collinear corners jitter by ε either way), ≤ ε nothing. measure = depth/ε.
+Polygon convexity (``check_reflex_corners``, ``strict`` mode only): the edge test above compares
+face *centres*, and planarity measures flatness only, so neither sees a merged polygon that is
+flat but L-shaped or notched. Per corner, in the face's own plane (the FacePlanes normal; corners
+off the plane by their bend are projected out), depth = how far the corner lies on the inner side
+of the line through its two neighbours (``corner_reflex_depth``). Per polygon the worst corner:
+depth > k·ε is an error ("reflex polygon corner"), ε < depth ≤ k·ε a warning (a fat-plane hull's
+merged polygon may legitimately have corners within its thickness of straight, and nearly
+collinear corners jitter by ε either way), ≤ ε nothing. measure = depth/ε.
+Reported under ``convexity`` because it is the polygon half of the same invariant (faces of a
+convex polytope are convex polygons; ``polygon`` is about indices). Strict only, for the reason
+``weak`` exists: weak mode accepts faces that are *pieces* of a polytope face (triangles, exact
+facets a few ulps from coplanar), and a notched piece whose notch is filled by a coplanar piece is
+the same surface, as correct as the triangles (e.g. Qhull's Qt fold: a facet keeps a vertex lying
+inside it, its outline rebuilt from Qt triangles is an arrowhead, the notch is a coplanar facet).
+In strict mode every face must be a whole face, hence convex.
 Triangles and zero-area faces are skipped.
 """
 from __future__ import annotations
@@ -119,7 +124,8 @@ def corner_reflex_depth(points: np.ndarray, polys: Polygons, fp: FacePlanes) -> 
 
 def check_reflex_corners(points: np.ndarray, polys: Polygons, fp: FacePlanes, eps: float,
                          k: float = 2.0) -> list[Finding]:
-    """``convexity`` findings for polygons with a reflex corner (both modes; module docstring)."""
+    """``convexity`` findings for polygons with a reflex corner (module docstring; ``check`` calls
+    it in strict mode only, the function itself judges any polygons)."""
     if polys.n_faces == 0 or (polys.sizes <= 3).all():
         return []
     worst = np.maximum.reduceat(corner_reflex_depth(points, polys, fp), polys.offsets[:-1])

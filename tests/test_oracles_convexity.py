@@ -1,6 +1,6 @@
-"""Oracle ``convexity``, polygon part: a merged face with a reflex corner is found, in the face's
-own plane, with its depth in units of ε; correct hulls (Qhull facets, the exact CGAL hull, our hull
-on regular shapes) stay quiet, and so do corners within ε of straight."""
+"""Oracle ``convexity``, polygon part (strict mode): a merged face with a reflex corner is found,
+in the face's own plane, with its depth in units of ε; correct hulls (Qhull facets, the exact CGAL
+hull, our hull on regular shapes) stay quiet, and so do corners within ε of straight."""
 from __future__ import annotations
 
 import numpy as np
@@ -51,18 +51,19 @@ def eps_of(p):
 
 def test_notched_box_is_a_closed_flat_surface_apart_from_the_notch():
     p, faces = notched_box(0.1)
-    got = check(p, faces, epsilon=None, convexity="weak")
+    got = check(p, faces, epsilon=None)
     assert {f.oracle for f in got} == {"convexity", "vertex_degree"}
-    (f,) = [f for f in got if f.oracle == "convexity"]
+    (f,) = reflex(got)
     assert f.severity == "error" and "reflex polygon corner" in f.message
     assert f.elements == [1]
     assert f.measure == pytest.approx(0.1 / eps_of(p), rel=1e-9)
 
 
-@pytest.mark.parametrize("mode", ["strict", "weak"])
-def test_fires_in_both_modes(mode):
+def test_strict_mode_only():
+    # weak mode accepts pieces of faces (module docstring): the notch is a coplanar piece
     p, faces = notched_box(1e-3)
-    assert [f.elements for f in reflex(check(p, faces, epsilon=None, convexity=mode), "error")] == [[1]]
+    assert [f.elements for f in reflex(check(p, faces, epsilon=None), "error")] == [[1]]
+    assert reflex(check(p, faces, epsilon=None, convexity="weak")) == []
 
 
 @pytest.mark.parametrize("units, severity", [(0.5, None), (0.99, None), (1.5, "warning"),
@@ -70,7 +71,7 @@ def test_fires_in_both_modes(mode):
 def test_thresholds_in_units_of_epsilon(units, severity):
     eps = 1e-6  # a fat-plane thickness, well above the coordinates' resolution
     p, faces = notched_box(units * eps)
-    got = reflex(check(p, faces, epsilon=eps, convexity="weak"))
+    got = reflex(check(p, faces, epsilon=eps, ))
     if severity is None:
         assert got == []
     else:
@@ -81,7 +82,7 @@ def test_thresholds_in_units_of_epsilon(units, severity):
 def test_default_epsilon_is_the_unit():
     p0, _ = notched_box(0.0)
     p, faces = notched_box(8.0 * eps_of(p0))
-    (f,) = reflex(check(p, faces, epsilon=None, convexity="weak"))
+    (f,) = reflex(check(p, faces, epsilon=None))
     assert f.severity == "error" and f.measure == pytest.approx(8.0, rel=0.05)
 
 
@@ -94,8 +95,8 @@ def test_k_moves_the_error_threshold():
 
 def test_epsilon_given_is_the_unit():
     p, faces = notched_box(1e-3)
-    assert reflex(check(p, faces, epsilon=1e-2, convexity="weak")) == []
-    (f,) = reflex(check(p, faces, epsilon=4e-4, convexity="weak"))
+    assert reflex(check(p, faces, epsilon=1e-2)) == []
+    (f,) = reflex(check(p, faces, epsilon=4e-4))
     assert f.severity == "error" and f.measure == pytest.approx(2.5, rel=1e-9)
 
 
@@ -147,6 +148,13 @@ def test_triangles_and_empty_input_are_never_reflex():
 
 
 # --- quiet on correct hulls -------------------------------------------------------------------
+# Peers are judged in weak mode, where this check does not run; their polygons are judged here
+# directly, to show the measure itself is quiet on convex facets.
+
+def reflex_direct(points, faces, eps):
+    polys = as_polygons(faces)
+    return check_reflex_corners(points, polys, face_planes(points, polys), eps)
+
 
 @pytest.mark.parametrize("source", sorted(SOURCES))
 @pytest.mark.parametrize("shape", sorted(SHAPES))
@@ -154,7 +162,7 @@ def test_quiet_on_qhull_and_cgal_polygons(shape, source):
     p = SHAPES[shape]()
     faces = SOURCES[source](p)
     assert max(len(f) for f in faces) >= 3
-    assert reflex(check(p, faces, epsilon=None, convexity="weak")) == []
+    assert reflex_direct(p, faces, eps_of(p)) == []
 
 
 @pytest.mark.parametrize("name", ["qhull", "cgal", "manifold3d"])
@@ -176,8 +184,7 @@ def test_quiet_on_peer_adapters_over_campaign_cases(name):
         eps = talk_epsilon(case.points)
         if np.isfinite(r.epsilon):
             eps = max(eps, float(r.epsilon))
-        got = reflex(check(case.points, r.faces, epsilon=eps, convexity=ad.convexity,
-                           oracles=["convexity"]))
+        got = reflex_direct(case.points, r.faces, eps)
         assert got == [], (name, case.generator, [f.message for f in got])
 
 
@@ -190,13 +197,36 @@ def test_quiet_on_our_hull_of_regular_shapes(shape, precision):
 
 
 def test_quiet_on_box_face_with_corners_within_eps_of_straight():
-    # many points jittered by < ε/2 across the top edges of a box: the merged faces may keep some
-    # of them as corners, each within ε of straight; none is a reflex finding
+    # the top/back edge of the box carries 30 corners jittered by up to ε/2 across it (so each is
+    # within ε of the line through its neighbours), shared by
+    # the top face and the y = +1 face: a fat hull's straight run, not a reflex corner
+    eps = 1e-6
     rng = np.random.default_rng(5)
-    p0 = cube(0)
-    eps = eps_of(p0)
-    t = rng.uniform(-0.9, 0.9, 40)
-    edge = np.column_stack([t, np.ones(40) + rng.uniform(-0.4, 0.4, 40) * eps, np.ones(40)])
-    p = np.vstack([p0, edge])
-    faces = SOURCES["qhull"](p)
-    assert reflex(check(p, faces, epsilon=None, convexity="weak")) == []
+    x = np.sort(rng.uniform(-0.9, 0.9, 30))[::-1]
+    run = np.column_stack([x, 1.0 + rng.uniform(-0.45, 0.45, 30) * eps, np.ones(30)])
+    p = np.vstack([BOX, run])
+    ids = list(range(8, 38))
+    faces = [[0, 2, 3, 1], [4, 5, 7, *ids, 6], [0, 1, 5, 4], [2, 6, *ids[::-1], 7, 3],
+             [0, 4, 6, 2], [1, 3, 7, 5]]
+    got = check(p, faces, epsilon=eps, oracles=["convexity", "planarity", "integrity"])
+    assert [f for f in got if f.severity == "error"] == [] and reflex(got) == []
+    polys = as_polygons(faces)
+    depth = corner_reflex_depth(p, polys, face_planes(p, polys))
+    assert 0.2 * eps < depth.max() <= 0.9 * eps  # some corners are reflex, all within ε
+
+
+def test_qt_fold_is_a_notched_facet_that_weak_mode_accepts():
+    # Qhull keeps a vertex lying inside a facet (tests/test_harness_adapters.py QT_FOLD); the facet
+    # rebuilt from its Qt triangles is an arrowhead whose notch is a coplanar facet: a correct
+    # surface in weak mode, a reflex corner as a polygon
+    try:
+        from .test_harness_adapters import QT_FOLD
+    except ImportError:
+        from test_harness_adapters import QT_FOLD
+    from qhlab.harness.adapters import get_adapter
+
+    ad = get_adapter("qhull")
+    r = ad.build(QT_FOLD)
+    (f,) = reflex_direct(QT_FOLD, r.faces, r.epsilon)
+    assert f.severity == "error" and len(r.faces[f.elements[0]]) == 4
+    assert reflex(check(QT_FOLD, r.faces, epsilon=r.epsilon, convexity=ad.convexity)) == []
