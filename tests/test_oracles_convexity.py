@@ -71,7 +71,7 @@ def test_strict_mode_only():
 def test_thresholds_in_units_of_epsilon(units, severity):
     eps = 1e-6  # a fat-plane thickness, well above the coordinates' resolution
     p, faces = notched_box(units * eps)
-    got = reflex(check(p, faces, epsilon=eps, ))
+    got = reflex(check(p, faces, epsilon=eps))
     if severity is None:
         assert got == []
     else:
