@@ -60,8 +60,9 @@ def check(points, faces=None, *, epsilon, hull=None, convexity: str = "strict", 
     hull: our ``Hull``; adds the half-edge checks of ``hull.mesh``, supplies status/dimension, and
     (when it has ``strategy``/``precision``) the ``epsilon`` oracle on the ε reported.
     convexity: "strict" (concave and coplanar-unmerged edges, polygons with a reflex corner) or
-    "weak" (concave edges only; for triangulating libraries). k: slack factor for containment,
-    lost/interior vertex, planarity and reflex-corner errors and degenerate_status (default 2). status: "ok" | "degenerate" | "failed" (default
+    "weak" (concave edges only; for triangulating libraries and exact facets).
+    k: slack factor for containment, lost/interior vertex, planarity and reflex-corner errors and
+    degenerate_status (default 2). status: "ok" | "degenerate" | "failed" (default
     ``hull.status`` or "ok"); for "degenerate" only ``degenerate_status`` runs, judged with
     ``dimension`` (0, 1, 2); for "failed" nothing does. reference: "auto" (CGAL when built), True,
     False, or an ``ExactHull``. oracles: restrict to these names (default all).

@@ -2,10 +2,11 @@
 
 Severity:
 - ``"error"``: an invariant of a convex hull is violated at the stated tolerance (the hull is wrong:
-  broken topology, a concave or unmerged coplanar edge, a point outside, a vertex missing or inside,
-  a wrong degenerate/ok status). Campaigns count these as failures.
+  broken topology, a concave or unmerged coplanar edge, a reflex polygon corner, a point outside, a
+  vertex missing or inside, a wrong degenerate/ok status). Campaigns count these as failures.
 - ``"warning"``: a quality issue that a correct hull may legitimately have (a polygon bent by more
-  than ε but within k·ε, a face thinner than ε). Reported, never a failure by itself.
+  than ε but within k·ε, a polygon corner reflex by more than ε but within k·ε, a face thinner
+  than ε). Reported, never a failure by itself.
 
 ``measure`` is the worst violation of the finding: in units of ε for geometric oracles (how far past
 the tolerance threshold the worst element lies, divided by ε), and a plain count for topological

@@ -230,3 +230,25 @@ def test_qt_fold_is_a_notched_facet_that_weak_mode_accepts():
     (f,) = reflex_direct(QT_FOLD, r.faces, r.epsilon)
     assert f.severity == "error" and len(r.faces[f.elements[0]]) == 4
     assert reflex(check(QT_FOLD, r.faces, epsilon=r.epsilon, convexity=ad.convexity)) == []
+
+
+# Our float64 hull of 6 points (draw_case(7, 271) lattice, shrunk): a slab about ε thick whose face
+# 3 0 1 5 is notched at 5 by 0.2 units, every vertex within 1.01ε of every face plane, so no edge
+# or containment test sees it. Faces as the hull returned them (kept here so the oracle's verdict
+# does not depend on hull_impl).
+SLAB = np.array([[2.333333333333346, -6.333333333333341, 5.333333333333301],
+                 [4.999999999999975, -5.0000000000000115, 7.999999999999975],
+                 [1.6666666666666734, -8.666666666666629, 2.6666666666666714],
+                 [5.666666666666648, -6.6666666666666305, 6.6666666666666305],
+                 [4.999999999999972, -7.999999999999991, 5.000000000000031],
+                 [7.0000000000000115, -7.000000000000015, 6.999999999999971]])
+SLAB_FACES = [[1, 0, 2, 4], [5, 1, 4], [3, 0, 1, 5], [2, 3, 5, 4], [3, 2, 0]]
+SLAB_EPS = 1.5765166949677188e-14
+
+
+def test_fires_on_a_notched_merged_face_of_a_thin_slab():
+    got = check(SLAB, SLAB_FACES, epsilon=SLAB_EPS)
+    assert [f for f in got if f.severity == "error" and not reflex([f])] == []
+    (f,) = reflex(got)
+    assert f.severity == "error" and f.elements == [2] and f.measure > 1e12
+    assert reflex(check(SLAB, SLAB_FACES, epsilon=SLAB_EPS, convexity="weak")) == []
