@@ -15,7 +15,7 @@ from typing import Iterable
 import numpy as np
 
 from .containment import check_containment, check_interior_vertex, check_lost_vertex, output_planes
-from .convexity import check_convexity
+from .convexity import check_convexity, check_reflex_corners
 from .degenerate import STATUSES, check_degenerate_status
 from .epsilon import check_epsilon
 from .findings import ORACLES, SEVERITIES, Finding
@@ -59,9 +59,10 @@ def check(points, faces=None, *, epsilon, hull=None, convexity: str = "strict", 
     values below 3·S·DBL_EPSILON are raised to it (float64 judging resolution; ``exact`` → 0).
     hull: our ``Hull``; adds the half-edge checks of ``hull.mesh``, supplies status/dimension, and
     (when it has ``strategy``/``precision``) the ``epsilon`` oracle on the ε reported.
-    convexity: "strict" (concave and coplanar-unmerged edges) or "weak" (concave only; for
-    triangulating libraries). k: slack factor for containment, lost/interior vertex, planarity
-    errors and degenerate_status (default 2). status: "ok" | "degenerate" | "failed" (default
+    convexity: "strict" (concave and coplanar-unmerged edges, polygons with a reflex corner) or
+    "weak" (concave edges only; for triangulating libraries and exact facets).
+    k: slack factor for containment, lost/interior vertex, planarity and reflex-corner errors and
+    degenerate_status (default 2). status: "ok" | "degenerate" | "failed" (default
     ``hull.status`` or "ok"); for "degenerate" only ``degenerate_status`` runs, judged with
     ``dimension`` (0, 1, 2); for "failed" nothing does. reference: "auto" (CGAL when built), True,
     False, or an ``ExactHull``. oracles: restrict to these names (default all).
@@ -118,6 +119,8 @@ def check(points, faces=None, *, epsilon, hull=None, convexity: str = "strict", 
         out += check_orientation(p, polys, fp, eps)
     if "convexity" in wanted:
         out += check_convexity(polys, fp, n, eps, convexity, k, resolved=eps_given >= eps)
+        if convexity == "strict":
+            out += check_reflex_corners(p, polys, fp, eps, k)
     if "planarity" in wanted:
         out += check_planarity(p, polys, fp, eps, k)
     planes = (output_planes(p, polys, fp, k * eps)
