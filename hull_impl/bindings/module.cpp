@@ -100,6 +100,7 @@ py::dict build(py::array_t<double, py::array::c_style | py::array::forcecast> pt
   st["orphans"] = R.count.orphans;
   st["plane_tests"] = R.count.plane_tests;
   st["exact_tests"] = R.count.exact_tests;
+  st["merges_refused"] = R.count.merges_refused;
   st["pool_bytes"] = R.pool_bytes;
   st["scale_exponent"] = R.scale_exponent;
   st["seconds"] = R.seconds;

@@ -20,6 +20,7 @@
 // planes has the smaller maximum distance to the other face's vertices instead of a rebuilt one.
 #pragma once
 #include <cmath>
+#include <cstdio>
 #include <utility>
 
 #include "classify.h"
@@ -27,6 +28,25 @@
 #include "newell.h"
 
 namespace qh {
+
+#ifdef QH_DEBUG
+template <class T>
+void dbg_dump(State<T>& S, const char* what) {
+  fprintf(stderr, "-- %s\n", what);
+  for (int32_t f = 0; f < S.ffree.bump; ++f) {
+    if (!S.f_alive[f]) continue;
+    fprintf(stderr, "  face %d:", f);
+    int32_t e = S.f_edge[f], k = 0;
+    do { fprintf(stderr, " e%d(%d->%d|f%d)", e, S.tail(e), S.e_head[e], S.opposite_face(e)); e = S.e_next[e]; } while (e != S.f_edge[f] && ++k < 40);
+    fprintf(stderr, "\n");
+  }
+}
+#define QH_DBG(...) fprintf(stderr, __VA_ARGS__)
+#else
+template <class T>
+void dbg_dump(State<T>&, const char*) {}
+#define QH_DBG(...) (void)0
+#endif
 
 enum class MergeTest { LargerFace, Either };
 
@@ -93,29 +113,158 @@ void pick_reference(State<T>& S, int32_t f) {
   if (tri_area2d(S, cand) > tri_area2d(S, ft)) { ft[0] = cand[0]; ft[1] = cand[1]; ft[2] = cand[2]; }
 }
 
+// ---- undo log of a tentative merge (a choice beyond the talk)
+// A coplanar merge (and, with `exact`, an exactly coplanar one) is optional: the edge it removes
+// is convex within the plane thickness, so leaving it is a valid hull. Its topological repairs
+// can still chain into a dead end on nearly flat input -- every face around the merged one
+// collapses, a face ends as a 2-gon, two faces end sharing two separate runs (fuzz: triangle_fan
+// 11 points, float32 talk, all of whose faces folded into a two-triangle "pillow"). Such a merge
+// is undone and refused: journal_edge/journal_face record each edge/face before merge_adjacent
+// and connect_edges write to it, journal_undo restores them in reverse order. The conflict points
+// the merge moved to the orphans stay there (they are repartitioned with the others; every face
+// the undo revived is put on the work list so they can go back to it). A concave merge is not
+// optional and never undone: its dead end still ends the build as "failed".
+template <class T>
+void journal_begin(State<T>& S) {
+  S.j_on = true;
+  S.j_overflow = false;
+  S.nj_edge = S.nj_face = S.nj_vert = 0;
+  S.j_etop = S.efree.top;
+  S.j_ftop = S.ffree.top;
+  S.j_count = S.count;
+}
+template <class T>
+void journal_edge(State<T>& S, int32_t e) {
+  if (!S.j_on) return;
+  if (S.nj_edge >= State<T>::kJournalEdges) { S.j_overflow = true; return; }
+  S.j_edge[S.nj_edge++] = {e, S.e_twin[e], S.e_next[e], S.e_prev[e], S.e_face[e], S.e_alive[e]};
+}
+template <class T>
+void journal_face(State<T>& S, int32_t f) {
+  if (!S.j_on) return;
+  if (S.nj_face >= State<T>::kJournalFaces) { S.j_overflow = true; return; }
+  typename State<T>::JFace& r = S.j_face[S.nj_face++];
+  r.f = f; r.edge = S.f_edge[f];
+  for (int k = 0; k < 3; ++k) r.tri[k] = S.f_tri[3 * size_t(f) + k];
+  r.n = S.f_n[f]; r.c = S.f_c[f]; r.area = S.f_area[f]; r.alive = S.f_alive[f];
+}
+// A vertex a repair deletes; `pushed`: it goes to the orphans (at slot norph).
+template <class T>
+void journal_vertex(State<T>& S, int32_t v, bool pushed) {
+  if (!S.j_on) return;
+  if (S.nj_vert + 2 > State<T>::kJournalVerts) { S.j_overflow = true; return; }
+  S.j_vert[S.nj_vert++] = v;
+  S.j_vert[S.nj_vert++] = pushed ? S.norph : -1;
+}
+// True when the merge since journal_begin could be undone (and was).
+template <class T>
+bool journal_undo(State<T>& S) {
+  S.j_on = false;
+  if (S.j_overflow) return false;
+  for (int32_t k = S.nj_edge - 1; k >= 0; --k) {
+    const auto& r = S.j_edge[k];
+    S.e_twin[r.e] = r.twin; S.e_next[r.e] = r.next; S.e_prev[r.e] = r.prev; S.e_face[r.e] = r.face; S.e_alive[r.e] = r.alive;
+  }
+  for (int32_t k = S.nj_face - 1; k >= 0; --k) {
+    const auto& r = S.j_face[k];
+    S.f_edge[r.f] = r.edge;
+    for (int q = 0; q < 3; ++q) S.f_tri[3 * size_t(r.f) + q] = r.tri[q];
+    S.f_n[r.f] = r.n; S.f_c[r.f] = r.c; S.f_area[r.f] = r.area; S.f_alive[r.f] = r.alive;
+  }
+  // the repaired vertices are vertices again: out of the orphans (newest first, so a swap with
+  // the last record never moves another of them) and free to be repaired once more
+  for (int32_t k = S.nj_vert - 2; k >= 0; k -= 2) {
+    const int32_t o = S.j_vert[k + 1];
+    if (o < 0 || o >= S.norph || S.orph[o].i != S.j_vert[k]) continue;  // not pushed (or the push failed)
+    S.v_readded[S.j_vert[k]] = 0;
+    S.orph[o] = S.orph[--S.norph];
+  }
+  // only releases happened since journal_begin: the stacks below the saved tops are untouched
+  S.efree.top = S.j_etop;
+  S.ffree.top = S.j_ftop;
+  const int64_t orphans = S.count.orphans, exact_tests = S.count.exact_tests;
+  S.count = S.j_count;
+  S.count.orphans = orphans;
+  S.count.exact_tests = exact_tests;
+  ++S.count.merges_refused;
+  S.error = nullptr;
+  for (int32_t k = 0; k < S.nj_face; ++k)
+    if (S.f_alive[S.j_face[k].f]) S.add_work(S.j_face[k].f);
+  return true;
+}
+template <class T>
+void journal_end(State<T>& S) { S.j_on = false; }
+
+// After a tentative merge: does a vertex its repairs deleted stick out of a face the merge
+// changed (more than eps above it; exactly above with `exact`)? Such a vertex is a hull corner
+// the coplanar merge would cut off; the containment pass would put it back, the same merge
+// would delete it again, and the build looped until its iteration limit (fuzz: cylinder, 124
+// points, float32 talk). Refusing the merge keeps the corner.
+template <class T>
+bool journal_cut_corner(State<T>& S) {
+  for (int32_t k = 0; k < S.nj_vert; k += 2) {
+    const int32_t v = S.j_vert[k];
+    for (int32_t q = 0; q < S.nj_face; ++q) {
+      const int32_t f = S.j_face[q].f;
+      if (!S.f_alive[f]) continue;
+      if (S.exact ? exact_side(S, f, v) > 0 : S.dist(f, v) > S.eps) return true;
+    }
+  }
+  return false;
+}
+
 // Links hp -> h at their shared vertex v, repairing v when it is left with two faces.
 template <class T>
 void connect_edges(State<T>& S, int32_t hp, int32_t h) {
   const int32_t O = S.opposite_face(h);
   if (S.opposite_face(hp) != O || S.mutant == kSkipRepair) {
+    journal_edge(S, hp); journal_edge(S, h);
     S.e_next[hp] = h;
     S.e_prev[h] = hp;
     return;
   }
   const int32_t f = S.e_face[h];
+  QH_DBG("repair at v%d: f%d O%d (size %d) hp e%d h e%d\n", S.e_head[hp], f, O, S.face_size(O), hp, h);
+  if (O == f && S.e_twin[hp] == h) {
+    // Beyond the talk: every face around v was merged into f (a chain of triangle repairs
+    // around a vertex of degree >= 4, fuzz: cylinder, 124 points, float32 talk), so f's loop
+    // runs out to v and straight back (a slit): hp = a -> v, h = v -> a, twins of each other.
+    // v is inside f: drop both edges and v; the merge loop then looks at a, which may now be a
+    // two-face vertex or the tip of a shorter slit in turn.
+    const int32_t pp = S.e_prev[hp], nn = S.e_next[h];
+    if (pp == h || nn == hp || pp == nn) { S.set_error("repair: a slit spans its whole face"); return; }
+    journal_face(S, f);
+    journal_edge(S, pp); journal_edge(S, nn); journal_edge(S, hp); journal_edge(S, h);
+    if (S.f_edge[f] == hp || S.f_edge[f] == h) S.f_edge[f] = nn;
+    S.e_next[pp] = nn;
+    S.e_prev[nn] = pp;
+    S.free_edge(hp);
+    S.free_edge(h);
+    const int32_t v = S.e_head[hp];
+    const bool readd = !S.v_readded[v];
+    journal_vertex(S, v, readd);
+    if (readd) { S.v_readded[v] = 1; S.push_orphan(v); }
+    ++S.count.repairs_edge;
+    return;
+  }
   if (!S.f_alive[O] || O == f) { S.set_error("topological repair found a dead or self-adjacent face"); return; }
+  journal_face(S, f);
   if (S.f_edge[f] == hp) S.f_edge[f] = h;
   const int32_t th = S.e_twin[h], thp = S.e_twin[hp];
   // v leaves the hull; it is an input point that may stick out up to ~eps beyond the repaired
   // faces, so it is repartitioned with the orphans instead of being forgotten -- once: if the same
   // configuration deletes it again it is dropped (re-adding it forever would livelock).
   const int32_t v = S.e_head[hp];
-  if (!S.v_readded[v]) { S.v_readded[v] = 1; S.push_orphan(v); }
+  const bool readd = !S.v_readded[v];
+  journal_vertex(S, v, readd);
+  if (readd) { S.v_readded[v] = 1; S.push_orphan(v); }
   int32_t hopp;
   if (S.face_size(O) == 3) {
     // case 1: O = (twin h, twin hp, third); h takes over the third edge's twin.
     const int32_t third = S.e_prev[th];
     hopp = S.e_twin[third];
+    journal_face(S, O);
+    journal_edge(S, th); journal_edge(S, thp); journal_edge(S, third);
     S.kill_face(O);
     S.free_edge(th); S.free_edge(thp); S.free_edge(third);
     ++S.count.repairs_triangle;
@@ -123,8 +272,10 @@ void connect_edges(State<T>& S, int32_t hp, int32_t h) {
     if (S.error) return;
     // case 2: extend twin(hp) backwards over v, dropping twin(h) from O.
     hopp = thp;  // == next(th)
+    journal_face(S, O);
     if (S.f_edge[O] == th) S.f_edge[O] = hopp;
     const int32_t pp = S.e_prev[th];
+    journal_edge(S, hopp); journal_edge(S, pp); journal_edge(S, th);
     S.e_prev[hopp] = pp;
     S.e_next[pp] = hopp;
     S.free_edge(th);
@@ -135,6 +286,7 @@ void connect_edges(State<T>& S, int32_t hp, int32_t h) {
   }
   // h now starts where hp started.
   const int32_t pp = S.e_prev[hp];
+  journal_edge(S, h); journal_edge(S, pp); journal_edge(S, hopp); journal_edge(S, hp);
   S.e_prev[h] = pp;
   S.e_next[pp] = h;
   S.e_twin[h] = hopp;
@@ -148,6 +300,7 @@ void merge_adjacent(State<T>& S, int32_t f, int32_t hadj) {  // f may end as ano
   const int32_t g = S.opposite_face(hadj);
   const int32_t hopp = S.e_twin[hadj];
   const int32_t f_in = f;
+  QH_DBG("merge f%d <- g%d across e%d\n", f, g, hadj); dbg_dump(S, "before merge");
   // keep_plane: choose the plane before the topology changes
   bool take_g_plane = false;
   if (S.keep_plane && !S.exact) take_g_plane = max_offset(S, g, f) < max_offset(S, f, g);
@@ -176,9 +329,12 @@ void merge_adjacent(State<T>& S, int32_t f, int32_t hadj) {  // f may end as ano
     S.shared[ns++] = e;
     S.shared[ns++] = S.e_twin[e];
   }
+  journal_face(S, f);
+  journal_face(S, g);
   guard = 0;
   for (int32_t e = opp_next; e != S.e_next[opp_prev]; e = S.e_next[e]) {
     if (++guard > S.ecap) { S.set_error("merge: absorbed face loop does not close"); return; }
+    journal_edge(S, e);
     S.e_face[e] = f;
   }
   S.f_edge[f] = adj_next;
@@ -191,7 +347,7 @@ void merge_adjacent(State<T>& S, int32_t f, int32_t hadj) {  // f may end as ano
   if (S.error) return;
   connect_edges(S, adj_prev, opp_next);
   if (S.error) return;
-  for (int32_t k = 0; k < ns; ++k) S.free_edge(S.shared[k]);
+  for (int32_t k = 0; k < ns; ++k) { journal_edge(S, S.shared[k]); S.free_edge(S.shared[k]); }
   ++S.count.merges;
   // A triangle repair can leave a neighbouring vertex of f with two faces in turn (it had f, the
   // deleted triangle and one more): repair until no vertex of f has two faces, as every repair
@@ -224,6 +380,7 @@ void merge_adjacent(State<T>& S, int32_t f, int32_t hadj) {  // f may end as ano
   }
   if (S.face_size(f) < 3) { S.set_error("merge left a face with fewer than 3 edges"); return; }
 
+  journal_face(S, f);  // f may be another face now (a repair carried on with its neighbour)
   Vec3<T> fn = S.f_n[f];
   compute_plane(S, f);
   if (S.keep_plane && !S.exact && f == f_in) S.f_n[f] = take_g_plane ? gn : fn;  // centroid is the merged one
@@ -323,11 +480,14 @@ bool merge_one(State<T>& S, int32_t f, MergeTest test) {
   do {
     if (++guard > S.ecap) { S.set_error("merge test: face loop does not close"); return false; }
     const int32_t g = S.opposite_face(e);
-    bool merge = false;
+    bool merge = false, optional = false;  // optional: coplanar, may be refused (journal_*)
     if (S.exact) {
       // exactly coplanar or concave; also a sliver whose plane is not representable in double
       // (zero Newell normal), which no later plane test could use
-      merge = exact_nonconvex(S, e) || !(S.f_area[f] > T(0)) || !(S.f_area[g] > T(0));
+      const bool sliver = !(S.f_area[f] > T(0)) || !(S.f_area[g] > T(0));
+      const int s1 = exact_face_side(S, f, g), s2 = s1 > 0 ? 1 : exact_face_side(S, g, f);
+      merge = s1 >= 0 || s2 >= 0 || sliver;
+      optional = merge && !sliver && s1 <= 0 && s2 <= 0;
     } else {
       const bool vtx = S.mutant == kVertexNotCentroid;
       const T d1 = S.dist_point(f, vtx ? S.p[S.e_head[S.e_next[S.e_twin[e]]]] : S.f_c[g]);  // g's centroid vs f's plane
@@ -339,9 +499,21 @@ bool merge_one(State<T>& S, int32_t f, MergeTest test) {
       }
       // coplanar (not concave) edges merge only when the merged face stays within the fat plane
       if (merge && S.safety_nets && !(d1 > S.eps || d2 > S.eps) && !merge_is_flat(S, f, g)) merge = false;
+      optional = merge && !(d1 > S.eps || d2 > S.eps);
     }
     if (merge) {
+      if (!S.exact) QH_DBG("merge test f%d g%d: d1 %g d2 %g eps\n", f, g, double(S.dist_point(f, S.f_c[g]) / S.eps), double(S.dist_point(g, S.f_c[f]) / S.eps));
+      const bool undoable = optional && S.mutant == 0;  // mutants keep their planted failures visible
+      if (undoable) journal_begin(S);
       merge_adjacent(S, f, e);
+      if (undoable) {
+        if ((S.error || journal_cut_corner(S)) && journal_undo(S)) {
+          QH_DBG("merge refused and undone\n");
+          e = S.e_next[e];
+          continue;
+        }
+        journal_end(S);
+      }
       return true;
     }
     e = S.e_next[e];

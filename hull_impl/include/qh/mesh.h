@@ -19,7 +19,8 @@ namespace qh {
 
 struct Counters {
   int64_t iterations = 0, merges = 0, repairs_triangle = 0, repairs_edge = 0, horizon_edges = 0,
-          max_horizon = 0, orphans = 0, plane_tests = 0, exact_tests = 0;
+          max_horizon = 0, orphans = 0, plane_tests = 0, exact_tests = 0,
+          merges_refused = 0;  // coplanar merges undone because their repairs reached a dead end (merge.h)
 };
 
 template <class T>
@@ -96,6 +97,27 @@ struct State {
   int32_t *shared = nullptr;
   int32_t stamp = 0, wstamp = 0;
 
+  // ---- undo log of one tentative merge (merge.h: journal_*). Each record is an edge's or a
+  // face's topology/plane before a write, restored in reverse order. Fixed capacity: a merge
+  // whose log overflows cannot be undone and keeps the old behaviour (its error stands).
+  static constexpr int32_t kJournalEdges = 4096, kJournalFaces = 1024, kJournalVerts = 256;
+  struct JEdge {
+    int32_t e, twin, next, prev, face;
+    uint8_t alive;
+  };
+  struct JFace {
+    int32_t f, edge, tri[3];
+    Vec3<T> n, c;
+    T area;
+    uint8_t alive;
+  };
+  JEdge* j_edge = nullptr;
+  JFace* j_face = nullptr;
+  int32_t* j_vert = nullptr;  // orphan slots of the vertices the merge's repairs deleted
+  int32_t nj_edge = 0, nj_face = 0, nj_vert = 0, j_etop = 0, j_ftop = 0;
+  bool j_on = false, j_overflow = false;
+  Counters j_count;
+
   Counters count;
   bool exhausted = false;
   // First broken-topology condition met inside an operation (a loop that does not close, a face
@@ -130,6 +152,7 @@ struct State {
     hz = a.take<int32_t>(ecap); hz_a = a.take<int32_t>(ecap); hz_b = a.take<int32_t>(ecap); hz_t = a.take<int32_t>(ecap);
     work = a.take<int32_t>(fcap);
     shared = a.take<int32_t>(ecap);
+    j_edge = a.take<JEdge>(kJournalEdges); j_face = a.take<JFace>(kJournalFaces); j_vert = a.take<int32_t>(kJournalVerts);
   }
 
   // ---- topology helpers

@@ -12,6 +12,8 @@
 // for points near the face even far from the origin.
 #pragma once
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 #include "mesh.h"
 #include "predicates.h"
@@ -66,7 +68,11 @@ int32_t loop_plane(const State<T>& S, int32_t f, Vec3<U>& nn, Vec3<U>& c) {
 // up several eps outside the final face. Rounding the double result to float leaves a normal
 // error of one float ulp; the hot loops (distances over conflict lists) stay in T.
 template <class T>
+void compute_plane_exact(State<T>& S, int32_t f);
+
+template <class T>
 void compute_plane(State<T>& S, int32_t f) {
+  if (S.pd) { compute_plane_exact(S, f); return; }
   Vec3<double> nn, c;
   if (S.mutant == kNoCentroidShift) {  // planted: unshifted Newell in working precision
     Vec3<T> nt, ct;
@@ -80,6 +86,55 @@ void compute_plane(State<T>& S, int32_t f) {
   const double len = length(nn);
   S.f_area[f] = T(0.5 * len);
   S.f_n[f] = len > 0 ? convert<T>(nn * (1.0 / len)) : Vec3<T>{0, 0, 0};
+  S.f_c[f] = convert<T>(c);
+}
+
+// `exact`: the plane from the original doubles (S.pd), not from the float-rounded S.p. Under
+// float32 points an ulp apart in double round to one float, so a float plane gives such a sliver
+// zero area and a zero normal; the merge pass then merges it as "not representable" although the
+// exact predicates call its edges convex, and those forced merges of convex faces build the
+// non-planar polygons whose repairs collapsed faces to 2-gons (fuzz seed 7 case 154, 8 points).
+// Triangles take the exactly rounded cross product (zero exactly when collinear), polygons a
+// double Newell sum about the centroid; both are pre-scaled so tiny slivers do not underflow. The
+// area is zero only when the double normal is exactly zero (a positive area too small for T is
+// kept as T's smallest positive value), so "zero area" means an exactly degenerate face.
+template <class T>
+void compute_plane_exact(State<T>& S, int32_t f) {
+  auto P = [&](int32_t v) { return Vec3<double>{S.pd[3 * size_t(v)], S.pd[3 * size_t(v) + 1], S.pd[3 * size_t(v) + 2]}; };
+  const int32_t e0 = S.f_edge[f];
+  Vec3<double> c{0, 0, 0}, nn{0, 0, 0};
+  int32_t k = 0, e = e0;
+  do { c = c + P(S.e_head[e]); ++k; e = S.e_next[e]; } while (e != e0 && k <= S.ecap);
+  if (k > S.ecap) { S.set_error("a face loop does not close (plane)"); return; }
+  c = c * (1.0 / double(k));
+  if (k == 3) {
+    double x[3];
+    exact::cross_rounded(S.pd + 3 * size_t(S.e_head[S.e_prev[e0]]), S.pd + 3 * size_t(S.e_head[e0]),
+                         S.pd + 3 * size_t(S.e_head[S.e_next[e0]]), x);
+    nn = {x[0], x[1], x[2]};
+  } else {
+    Vec3<double> a = P(S.e_head[S.e_prev[e0]]) - c;
+    e = e0;
+    do {
+      const Vec3<double> b = P(S.e_head[e]) - c;
+      nn.x += (a.y - b.y) * (a.z + b.z);
+      nn.y += (a.z - b.z) * (a.x + b.x);
+      nn.z += (a.x - b.x) * (a.y + b.y);
+      a = b;
+      e = S.e_next[e];
+    } while (e != e0);
+  }
+  const double m = std::max(std::fabs(nn.x), std::max(std::fabs(nn.y), std::fabs(nn.z)));
+  double area = 0;
+  if (m > 0) {
+    nn = {nn.x / m, nn.y / m, nn.z / m};  // divide: 1/m overflows for a subnormal m
+    const double len = length(nn);
+    nn = nn * (1.0 / len);
+    area = 0.5 * len * m;
+    if (!(T(area) > T(0))) area = double(std::numeric_limits<T>::denorm_min());
+  }
+  S.f_area[f] = T(area);
+  S.f_n[f] = m > 0 ? convert<T>(nn) : Vec3<T>{0, 0, 0};
   S.f_c[f] = convert<T>(c);
 }
 
