@@ -471,6 +471,22 @@ bool merge_is_flat(State<T>& S, int32_t f, int32_t g) {
   return true;
 }
 
+// Do both faces have the interior strictly below their planes (validate()'s outward test)? A fan
+// triangle whose eye is nearly in the plane of its horizon neighbour can come out inverted; the
+// coplanar merge is what removes it, so such a merge is never refused.
+template <class T>
+bool faces_outward(State<T>& S, int32_t f, int32_t g) {
+  for (int32_t h : {f, g}) {
+    if (S.exact) {
+      const int32_t* t = S.f_tri + 3 * size_t(h);
+      if (exact::orient3d(S.pd + 3 * size_t(t[0]), S.pd + 3 * size_t(t[1]), S.pd + 3 * size_t(t[2]), S.interior_d) >= 0) return false;
+    } else if (!(S.dist_point(h, S.interior) < T(0))) {
+      return false;
+    }
+  }
+  return true;
+}
+
 // Checks the edges of f and merges across the first non-convex one; true if it merged.
 // (Lloyd's doAdjacentMerge.)
 template <class T>
@@ -487,7 +503,7 @@ bool merge_one(State<T>& S, int32_t f, MergeTest test) {
       const bool sliver = !(S.f_area[f] > T(0)) || !(S.f_area[g] > T(0));
       const int s1 = exact_face_side(S, f, g), s2 = s1 > 0 ? 1 : exact_face_side(S, g, f);
       merge = s1 >= 0 || s2 >= 0 || sliver;
-      optional = merge && !sliver && s1 <= 0 && s2 <= 0;
+      optional = merge && !sliver && s1 <= 0 && s2 <= 0 && faces_outward(S, f, g);
     } else {
       const bool vtx = S.mutant == kVertexNotCentroid;
       const T d1 = S.dist_point(f, vtx ? S.p[S.e_head[S.e_next[S.e_twin[e]]]] : S.f_c[g]);  // g's centroid vs f's plane
@@ -499,7 +515,7 @@ bool merge_one(State<T>& S, int32_t f, MergeTest test) {
       }
       // coplanar (not concave) edges merge only when the merged face stays within the fat plane
       if (merge && S.safety_nets && !(d1 > S.eps || d2 > S.eps) && !merge_is_flat(S, f, g)) merge = false;
-      optional = merge && !(d1 > S.eps || d2 > S.eps);
+      optional = merge && !(d1 > S.eps || d2 > S.eps) && faces_outward(S, f, g);
     }
     if (merge) {
       if (!S.exact) QH_DBG("merge test f%d g%d: d1 %g d2 %g eps\n", f, g, double(S.dist_point(f, S.f_c[g]) / S.eps), double(S.dist_point(g, S.f_c[f]) / S.eps));
