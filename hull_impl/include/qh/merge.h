@@ -20,7 +20,6 @@
 // planes has the smaller maximum distance to the other face's vertices instead of a rebuilt one.
 #pragma once
 #include <cmath>
-#include <cstdio>
 #include <utility>
 
 #include "classify.h"
@@ -28,25 +27,6 @@
 #include "newell.h"
 
 namespace qh {
-
-#ifdef QH_DEBUG
-template <class T>
-void dbg_dump(State<T>& S, const char* what) {
-  fprintf(stderr, "-- %s\n", what);
-  for (int32_t f = 0; f < S.ffree.bump; ++f) {
-    if (!S.f_alive[f]) continue;
-    fprintf(stderr, "  face %d:", f);
-    int32_t e = S.f_edge[f], k = 0;
-    do { fprintf(stderr, " e%d(%d->%d|f%d)", e, S.tail(e), S.e_head[e], S.opposite_face(e)); e = S.e_next[e]; } while (e != S.f_edge[f] && ++k < 40);
-    fprintf(stderr, "\n");
-  }
-}
-#define QH_DBG(...) fprintf(stderr, __VA_ARGS__)
-#else
-template <class T>
-void dbg_dump(State<T>&, const char*) {}
-#define QH_DBG(...) (void)0
-#endif
 
 enum class MergeTest { LargerFace, Either };
 
@@ -224,7 +204,6 @@ void connect_edges(State<T>& S, int32_t hp, int32_t h) {
     return;
   }
   const int32_t f = S.e_face[h];
-  QH_DBG("repair at v%d: f%d O%d (size %d) hp e%d h e%d\n", S.e_head[hp], f, O, S.face_size(O), hp, h);
   if (O == f && S.e_twin[hp] == h) {
     // Beyond the talk: every face around v was merged into f (a chain of triangle repairs
     // around a vertex of degree >= 4, fuzz: cylinder, 124 points, float32 talk), so f's loop
@@ -268,6 +247,11 @@ void connect_edges(State<T>& S, int32_t hp, int32_t h) {
     S.kill_face(O);
     S.free_edge(th); S.free_edge(thp); S.free_edge(third);
     ++S.count.repairs_triangle;
+    // O's conflict points are orphans now and O's area is f's and its neighbour's across the
+    // third edge; that neighbour may be an old face outside this iteration's work list, and a
+    // point above it but above no work face was dropped as inside (fuzz: clustered icosahedron,
+    // 120 points, exact/float64 lost a whole corner cluster). Let it compete for them.
+    S.add_work(S.e_face[hopp]);
   } else {
     if (S.error) return;
     // case 2: extend twin(hp) backwards over v, dropping twin(h) from O.
@@ -300,7 +284,6 @@ void merge_adjacent(State<T>& S, int32_t f, int32_t hadj) {  // f may end as ano
   const int32_t g = S.opposite_face(hadj);
   const int32_t hopp = S.e_twin[hadj];
   const int32_t f_in = f;
-  QH_DBG("merge f%d <- g%d across e%d\n", f, g, hadj); dbg_dump(S, "before merge");
   // keep_plane: choose the plane before the topology changes
   bool take_g_plane = false;
   if (S.keep_plane && !S.exact) take_g_plane = max_offset(S, g, f) < max_offset(S, f, g);
@@ -518,13 +501,11 @@ bool merge_one(State<T>& S, int32_t f, MergeTest test) {
       optional = merge && !(d1 > S.eps || d2 > S.eps) && faces_outward(S, f, g);
     }
     if (merge) {
-      if (!S.exact) QH_DBG("merge test f%d g%d: d1 %g d2 %g eps\n", f, g, double(S.dist_point(f, S.f_c[g]) / S.eps), double(S.dist_point(g, S.f_c[f]) / S.eps));
       const bool undoable = optional && S.mutant == 0;  // mutants keep their planted failures visible
       if (undoable) journal_begin(S);
       merge_adjacent(S, f, e);
       if (undoable) {
         if ((S.error || journal_cut_corner(S)) && journal_undo(S)) {
-          QH_DBG("merge refused and undone\n");
           e = S.e_next[e];
           continue;
         }

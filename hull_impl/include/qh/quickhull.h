@@ -381,7 +381,6 @@ class Quickhull {
   // One Quickhull iteration (the talk's AddVertex: BuildHorizon, BuildNewFaces, MergeFaces,
   // ResolveOrphans).
   bool add_point(int32_t eye, int32_t f0, std::string& msg) {
-    QH_DBG("ITER eye %d f0 %d\n", eye, f0);
     if (!build_horizon(S, eye, f0, msg)) return false;
     // orphans: the visible faces' conflict points (not the eye, it becomes a vertex)
     S.norph = 0;
