@@ -175,24 +175,6 @@ bool journal_undo(State<T>& S) {
 template <class T>
 void journal_end(State<T>& S) { S.j_on = false; }
 
-// After a tentative merge: does a vertex its repairs deleted stick out of a face the merge
-// changed (more than eps above it; exactly above with `exact`)? Such a vertex is a hull corner
-// the coplanar merge would cut off; the containment pass would put it back, the same merge
-// would delete it again, and the build looped until its iteration limit (fuzz: cylinder, 124
-// points, float32 talk). Refusing the merge keeps the corner.
-template <class T>
-bool journal_cut_corner(State<T>& S) {
-  for (int32_t k = 0; k < S.nj_vert; k += 2) {
-    const int32_t v = S.j_vert[k];
-    for (int32_t q = 0; q < S.nj_face; ++q) {
-      const int32_t f = S.j_face[q].f;
-      if (!S.f_alive[f]) continue;
-      if (S.exact ? exact_side(S, f, v) > 0 : S.dist(f, v) > S.eps) return true;
-    }
-  }
-  return false;
-}
-
 // Links hp -> h at their shared vertex v, repairing v when it is left with two faces.
 template <class T>
 void connect_edges(State<T>& S, int32_t hp, int32_t h) {
@@ -454,18 +436,16 @@ bool merge_is_flat(State<T>& S, int32_t f, int32_t g) {
   return true;
 }
 
-// Do both faces have the interior strictly below their planes (validate()'s outward test)? A fan
-// triangle whose eye is nearly in the plane of its horizon neighbour can come out inverted; the
-// coplanar merge is what removes it, so such a merge is never refused.
+// `exact`: do both faces have the interior strictly below their reference planes (validate()'s
+// outward test)? An inverted face is only removed by merging it away, so that merge is never
+// refused. (Under fat planes the interior point of a hull a few eps thick says little, and
+// refusing is measured to be the better choice there: a refused merge that leaves an inverted
+// face ends as an honest "failed" at the final check.)
 template <class T>
-bool faces_outward(State<T>& S, int32_t f, int32_t g) {
+bool faces_outward_exact(State<T>& S, int32_t f, int32_t g) {
   for (int32_t h : {f, g}) {
-    if (S.exact) {
-      const int32_t* t = S.f_tri + 3 * size_t(h);
-      if (exact::orient3d(S.pd + 3 * size_t(t[0]), S.pd + 3 * size_t(t[1]), S.pd + 3 * size_t(t[2]), S.interior_d) >= 0) return false;
-    } else if (!(S.dist_point(h, S.interior) < T(0))) {
-      return false;
-    }
+    const int32_t* t = S.f_tri + 3 * size_t(h);
+    if (exact::orient3d(S.pd + 3 * size_t(t[0]), S.pd + 3 * size_t(t[1]), S.pd + 3 * size_t(t[2]), S.interior_d) >= 0) return false;
   }
   return true;
 }
@@ -486,7 +466,7 @@ bool merge_one(State<T>& S, int32_t f, MergeTest test) {
       const bool sliver = !(S.f_area[f] > T(0)) || !(S.f_area[g] > T(0));
       const int s1 = exact_face_side(S, f, g), s2 = s1 > 0 ? 1 : exact_face_side(S, g, f);
       merge = s1 >= 0 || s2 >= 0 || sliver;
-      optional = merge && !sliver && s1 <= 0 && s2 <= 0 && faces_outward(S, f, g);
+      optional = merge && !sliver && s1 <= 0 && s2 <= 0 && faces_outward_exact(S, f, g);
     } else {
       const bool vtx = S.mutant == kVertexNotCentroid;
       const T d1 = S.dist_point(f, vtx ? S.p[S.e_head[S.e_next[S.e_twin[e]]]] : S.f_c[g]);  // g's centroid vs f's plane
@@ -498,14 +478,16 @@ bool merge_one(State<T>& S, int32_t f, MergeTest test) {
       }
       // coplanar (not concave) edges merge only when the merged face stays within the fat plane
       if (merge && S.safety_nets && !(d1 > S.eps || d2 > S.eps) && !merge_is_flat(S, f, g)) merge = false;
-      optional = merge && !(d1 > S.eps || d2 > S.eps) && faces_outward(S, f, g);
+      optional = merge && !(d1 > S.eps || d2 > S.eps);
     }
     if (merge) {
-      const bool undoable = optional && S.mutant == 0;  // mutants keep their planted failures visible
+      // Like the other safety nets, off under a mutant and in its baseline build (the two must
+      // differ by the planted bug alone)
+      const bool undoable = optional && S.safety_nets;
       if (undoable) journal_begin(S);
       merge_adjacent(S, f, e);
       if (undoable) {
-        if ((S.error || journal_cut_corner(S)) && journal_undo(S)) {
+        if (S.error && journal_undo(S)) {
           e = S.e_next[e];
           continue;
         }
