@@ -103,8 +103,10 @@ def quickhull(points, *, epsilon: str = "talk", precision: str = "float32",
         maximum distance to the other face's vertices instead of a rebuilt Newell plane.
     mutant: name of a planted bug from :data:`MUTANTS` (detection-power runs only; two of them
         crash or hang on purpose, run those in a subprocess).
-    safety_nets: the two guards beyond the talk: a coplanar merge is refused when it would put
-        a vertex more than 1.5ε off the merged plane or delete one more than ε above it, and a
+    safety_nets: the three guards beyond the talk: a coplanar merge is refused when it would put
+        a vertex more than 1.5ε off the merged plane or delete one more than ε above it; a
+        coplanar merge whose topological repairs reach a dead end (a face collapsing to a 2-gon,
+        a face adjacent to itself) is undone and refused (``stats["merges_refused"]``); and a
         final double-precision containment pass re-inserts any input point more than ε outside
         the output planes (ending as "failed" past 2ε). Always off with a mutant, so no net hides
         the planted bug; ``safety_nets=False`` builds the matching baseline of a detection-power
