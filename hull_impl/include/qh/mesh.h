@@ -100,7 +100,7 @@ struct State {
   // ---- undo log of one tentative merge (merge.h: journal_*). Each record is an edge's or a
   // face's topology/plane before a write, restored in reverse order. Fixed capacity: a merge
   // whose log overflows cannot be undone and keeps the old behaviour (its error stands).
-  static constexpr int32_t kJournalEdges = 4096, kJournalFaces = 1024, kJournalVerts = 256;
+  static constexpr int32_t kJournalEdges = 1024, kJournalFaces = 256, kJournalVerts = 128;  // ~40 kB
   struct JEdge {
     int32_t e, twin, next, prev, face;
     uint8_t alive;
