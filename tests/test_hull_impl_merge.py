@@ -54,27 +54,20 @@ def test_exact_float32_sliver_of_float_equal_points_is_not_force_merged(trace):
     assert len(h.vertex_ids) >= 5
 
 
-SUBNORMAL = pytest.mark.xfail(strict=True, reason="known: orient3d's expansions underflow on "
-                              "subnormal differences (see hull_impl/README.md)")
-
-
-@SUBNORMAL
 @pytest.mark.parametrize("name", ["exact-float32-subnormal-orientation-clustered",
                                   "exact-float64-subnormal-orientation-polytope_edges"])
 @pytest.mark.parametrize("precision", ["float32", "float64"])
 @pytest.mark.parametrize("trace", [False, True])
 def test_exact_orientation_with_subnormal_coordinates(name, precision, trace):
-    """Coordinates jittered by a few subnormals: products of the differences underflow and the
-    floating-point expansions give wrong signs (a tetrahedron with a "concave" edge, repairs to
-    a 2-gon); the build ends "failed". A big-integer fallback fixes these but made the filtered
-    orient3d 30-45 % slower on coplanar-heavy exact inputs, so it is not in yet."""
+    """Coordinates jittered by a few subnormals: products of the differences underflow, the
+    floating-point expansions gave wrong signs (a tetrahedron with a "concave" edge, repairs to
+    a 2-gon). orient3d falls back to big integers for such inputs."""
     p = repro(name)
     assert np.any((p != 0) & (np.abs(p) < 1e-300))
     h = quickhull(p, epsilon="exact", precision=precision, trace=trace)
     assert_exact_ok(p, h)
 
 
-@SUBNORMAL
 def test_subnormal_octahedron_has_six_vertices():
     p = repro("exact-float32-subnormal-orientation-clustered")
     assert len(p) == 6

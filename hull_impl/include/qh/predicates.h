@@ -15,7 +15,9 @@
 //     underflow; the caller rescales inputs to max|coord| in [0.5, 1) so this needs differences
 //     below 2^-500, which no fat-plane decision depends on.
 #pragma once
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace qh {
 namespace exact {
@@ -166,6 +168,138 @@ inline void cross_rounded(const double* a, const double* b, const double* c, dou
   }
 }
 
+// ---- underflow-proof fallback (beyond Shewchuk's paper, whose expansions assume no underflow)
+// Every double is an integer multiple of 2^-1074, so with coordinates read as such integers the
+// determinant is an integer polynomial evaluated exactly in fixed-width big integers (32-bit
+// limbs; |x| < 2^1024 gives at most 2098 bits per coordinate, 3 x 2100 + 2 bits per product
+// sum). Slow, so only used when some input is tiny enough for an expansion product to underflow:
+// fuzz inputs with subnormal jitter on an octahedron (clustered, 6 points) got a wrong sign from
+// the expansions and a tetrahedron with a "concave" edge.
+struct BigInt {
+  static constexpr int kLimbs = 204;
+  uint32_t m[kLimbs];
+  int n = 0;     // limbs in use (m[n-1] != 0), 0 for zero
+  int sign = 0;  // -1, 0, +1
+};
+inline void big_from_double(double x, BigInt& r) {
+  r.n = 0;
+  r.sign = (x > 0) - (x < 0);
+  for (int k = 0; k < BigInt::kLimbs; ++k) r.m[k] = 0;
+  if (x == 0) return;
+  int e;
+  const double fr = std::frexp(std::fabs(x), &e);  // |x| = fr 2^e, fr in [0.5, 1)
+  const uint64_t mant = uint64_t(std::ldexp(fr, 53));  // |x| = mant 2^(e-53), exact
+  const int shift = e - 53 + 1074;                     // >= 0 for every double
+  const int limb = shift / 32, bit = shift % 32;
+  const unsigned __int128 v = (unsigned __int128)mant << bit;
+  for (int k = 0; k < 4; ++k) r.m[limb + k] = uint32_t(v >> (32 * k));
+  r.n = limb + 4;
+  while (r.n > 0 && r.m[r.n - 1] == 0) --r.n;
+}
+inline int big_cmp_mag(const BigInt& a, const BigInt& b) {
+  if (a.n != b.n) return a.n < b.n ? -1 : 1;
+  for (int k = a.n - 1; k >= 0; --k)
+    if (a.m[k] != b.m[k]) return a.m[k] < b.m[k] ? -1 : 1;
+  return 0;
+}
+// r = a + sb * b (sb = +1 or -1); r may not alias a or b.
+inline void big_add(const BigInt& a, const BigInt& b, int sb, BigInt& r) {
+  const int bs = b.sign * sb;
+  for (int k = 0; k < BigInt::kLimbs; ++k) r.m[k] = 0;
+  if (bs == 0) { r = a; return; }
+  if (a.sign == 0) { r = b; r.sign = bs; return; }
+  const int n = std::max(a.n, b.n);
+  if (a.sign == bs) {
+    uint64_t carry = 0;
+    for (int k = 0; k < n; ++k) {
+      const uint64_t t = uint64_t(k < a.n ? a.m[k] : 0) + (k < b.n ? b.m[k] : 0) + carry;
+      r.m[k] = uint32_t(t);
+      carry = t >> 32;
+    }
+    r.n = n;
+    if (carry && n < BigInt::kLimbs) r.m[r.n++] = uint32_t(carry);
+    r.sign = a.sign;
+    return;
+  }
+  const int c = big_cmp_mag(a, b);
+  if (c == 0) { r.n = 0; r.sign = 0; return; }
+  const BigInt& hi = c > 0 ? a : b;
+  const BigInt& lo = c > 0 ? b : a;
+  int64_t borrow = 0;
+  for (int k = 0; k < hi.n; ++k) {
+    int64_t t = int64_t(hi.m[k]) - (k < lo.n ? lo.m[k] : 0) - borrow;
+    borrow = t < 0;
+    if (t < 0) t += int64_t(1) << 32;
+    r.m[k] = uint32_t(t);
+  }
+  r.n = hi.n;
+  while (r.n > 0 && r.m[r.n - 1] == 0) --r.n;
+  r.sign = c > 0 ? a.sign : bs;
+}
+inline void big_mul(const BigInt& a, const BigInt& b, BigInt& r) {
+  for (int k = 0; k < BigInt::kLimbs; ++k) r.m[k] = 0;
+  r.sign = a.sign * b.sign;
+  r.n = 0;
+  if (r.sign == 0) return;
+  for (int i = 0; i < a.n; ++i) {
+    uint64_t carry = 0;
+    for (int j = 0; j < b.n && i + j < BigInt::kLimbs; ++j) {
+      const uint64_t t = uint64_t(a.m[i]) * b.m[j] + r.m[i + j] + carry;
+      r.m[i + j] = uint32_t(t);
+      carry = t >> 32;
+    }
+    if (i + b.n < BigInt::kLimbs) r.m[i + b.n] = uint32_t(carry);
+  }
+  r.n = std::min(a.n + b.n, BigInt::kLimbs);
+  while (r.n > 0 && r.m[r.n - 1] == 0) --r.n;
+}
+// Kept out of line: its 13 kB of big integers must not enlarge the frame of the filtered
+// orient3d, which runs on every exact plane test.
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
+inline int orient3d_bigint(const double* a, const double* b, const double* c, const double* d) {
+  BigInt A[3], u[3], v[3], w[3], t0, t1, t2;
+  for (int k = 0; k < 3; ++k) {
+    big_from_double(a[k], A[k]);
+    big_from_double(b[k], t0); big_add(t0, A[k], -1, u[k]);
+    big_from_double(c[k], t0); big_add(t0, A[k], -1, v[k]);
+    big_from_double(d[k], t0); big_add(t0, A[k], -1, w[k]);
+  }
+  BigInt det, acc;
+  det.n = 0; det.sign = 0;
+  for (int k = 0; k < BigInt::kLimbs; ++k) det.m[k] = 0;
+  for (int i = 0; i < 3; ++i) {
+    const int j = (i + 1) % 3, k = (i + 2) % 3;
+    big_mul(u[j], v[k], t0);
+    big_mul(u[k], v[j], t1);
+    big_add(t0, t1, -1, t2);  // cross component i
+    big_mul(t2, w[i], t0);
+    big_add(det, t0, 1, acc);
+    det = acc;
+  }
+  return det.sign;
+}
+// Could an expansion product in orient3d_exact underflow? Not when every nonzero coordinate is
+// at least 2^-200 in magnitude: every difference and its rounding error is then a multiple of
+// 2^-253, so every product of three is a multiple of 2^-759, far above the subnormal range.
+inline bool may_underflow(const double* a, const double* b, const double* c, const double* d) {
+  const double tiny = 6.223015277861142e-61;  // 2^-200
+  for (const double* p : {a, b, c, d})
+    for (int k = 0; k < 3; ++k)
+      if (p[k] != 0.0 && std::fabs(p[k]) < tiny) return true;
+  return false;
+}
+
+// The exact stages, out of line so the filtered orient3d stays small enough to inline.
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
+inline int orient3d_slow(const double* a, const double* b, const double* c, const double* d) {
+  if (may_underflow(a, b, c, d)) return orient3d_bigint(a, b, c, d);
+  return orient3d_exact(a, b, c, d);
+}
+
 // Filtered orient3d: the double evaluation decides whenever its error bound allows.
 inline int orient3d(const double* a, const double* b, const double* c, const double* d) {
   const double ux = b[0] - a[0], uy = b[1] - a[1], uz = b[2] - a[2];
@@ -177,10 +311,13 @@ inline int orient3d(const double* a, const double* b, const double* c, const dou
                       std::fabs(wy) * (std::fabs(uz * vx) + std::fabs(ux * vz)) +
                       std::fabs(wz) * (std::fabs(ux * vy) + std::fabs(uy * vx));
   const double u = 1.1102230246251565e-16;  // 2^-53
-  const double bound = (7.0 + 56.0 * u) * u * perm;
+  // Shewchuk's relative bound, plus an absolute 2^-1000 for the products that may have rounded
+  // in the subnormal range (each off by at most 2^-1075, a few of them, times factors < 2^11):
+  // the relative bound assumes no underflow
+  const double bound = (7.0 + 56.0 * u) * u * perm + 9.332636185032189e-302;
   if (det > bound) return 1;
   if (-det > bound) return -1;
-  return orient3d_exact(a, b, c, d);
+  return orient3d_slow(a, b, c, d);
 }
 
 }  // namespace exact
