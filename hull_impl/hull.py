@@ -108,7 +108,8 @@ def quickhull(points, *, epsilon: str = "talk", precision: str = "float32",
         coplanar merge whose topological repairs reach a dead end (a face collapsing to a 2-gon,
         a face adjacent to itself) is undone and refused (``stats["merges_refused"]``); and a
         final double-precision containment pass re-inserts any input point more than ε outside
-        the output planes (ending as "failed" past 2ε). Always off with a mutant, so no net hides
+        the output planes (ending as "failed" past 2ε; with ``exact``, any point strictly
+        outside by exact orientation). Always off with a mutant, so no net hides
         the planted bug; ``safety_nets=False`` builds the matching baseline of a detection-power
         run, which then differs from the mutant by its bug alone.
 

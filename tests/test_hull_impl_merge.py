@@ -119,3 +119,16 @@ def test_undo_leaves_no_trace_in_a_hull_that_needed_none():
     assert a.stats["merges_refused"] == 0
     assert a.status == b.status == "ok"
     assert sorted(map(tuple, map(sorted, a.faces))) == sorted(map(tuple, map(sorted, b.faces)))
+
+
+@pytest.mark.parametrize("precision", ["float32", "float64"])
+def test_exact_final_containment_pass(precision):
+    """A duplicated lattice (1004 points) came out ``ok`` under ``exact`` with 80-100 points
+    outside: the exact strategy had no final containment check. Points strictly above a face
+    plane now go back into the loop."""
+    p = repro("exact-float32-containment-lattice")
+    h = quickhull(p, epsilon="exact", precision=precision)
+    assert h.status == "ok", h.message
+    out = p @ h.planes[:, :3].T - h.planes[:, 3]
+    assert out.max() <= 1e-14 * np.abs(p).max()
+    assert not oracle_errors(p, h)

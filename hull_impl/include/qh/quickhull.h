@@ -284,7 +284,8 @@ class Quickhull {
   int32_t containment_pass(bool reinsert, std::string& msg) {
     // planted bugs must stay observable by the oracles (and their baselines are built without
     // the pass too, Options::safety_nets); `exact` decides containment by orient3d
-    if (!S.safety_nets || S.exact) return 0;
+    if (!S.safety_nets) return 0;
+    if (S.exact) return exact_containment_pass(reinsert, msg);
     std::vector<int32_t> faces;
     std::vector<double> pl;
     for (int32_t f = 0; f < S.ffree.bump; ++f) {
@@ -330,6 +331,41 @@ class Quickhull {
       }
       if (!S.force_conflict(faces[bf], i, T(best))) { msg = "conflict buffer full"; return -1; }
       S.v_mark[i] = st;  // once per pass
+      ++added;
+    }
+    return added;
+  }
+
+  // `exact`: a point strictly above the plane of some face (exact orient3d against its reference
+  // triangle) is outside the convex hull. The loop can still lose one when its repairs move
+  // conflict points to faces outside the work list (fuzz: lattice and clustered inputs came out
+  // ok with whole clusters outside); such a point goes back as a conflict point of that face and
+  // the loop resumes, as in the fat-plane pass above, and if it is still outside after the last
+  // round the build fails. Same work bound (2^24 plane tests, most decided by the filter).
+  int32_t exact_containment_pass(bool reinsert, std::string& msg) {
+    std::vector<int32_t> faces;
+    for (int32_t f = 0; f < S.ffree.bump; ++f)
+      if (S.f_alive[f]) faces.push_back(f);
+    const int64_t budget = int64_t(1) << 24;
+    if (int64_t(S.n) * int64_t(faces.size()) > budget) return 0;
+    const int32_t st = ++S.stamp;
+    for (int32_t e = 0; e < S.efree.bump; ++e)
+      if (S.e_alive[e]) S.v_mark[S.e_head[e]] = st;
+    int32_t added = 0;
+    for (int32_t i = 0; i < S.n; ++i) {
+      if (S.v_mark[i] == st) continue;
+      int32_t bf = -1;
+      for (int32_t f : faces)
+        if (exact_side(S, f, i) > 0) { bf = f; break; }
+      if (bf < 0) continue;
+      if (!reinsert) {
+        msg = "point " + std::to_string(i) + " lies outside face " + std::to_string(bf) + " (exact)";
+        return -1;
+      }
+      T d = S.dist(bf, i);
+      if (!(d > T(0))) d = T(0);
+      if (!S.force_conflict(bf, i, d)) { msg = "conflict buffer full"; return -1; }
+      S.v_mark[i] = st;
       ++added;
     }
     return added;
