@@ -80,20 +80,29 @@ def test_subnormal_octahedron_has_six_vertices():
 def test_coplanar_merge_whose_repairs_collapse_the_hull_is_refused():
     """11 points 2.6 eps thick: a chain of coplanar merges and triangle repairs folded every
     face into a two-triangle "pillow" and then a 2-gon. The merge is undone and refused, which
-    leaves a valid hull (its edge is convex within eps)."""
+    leaves a valid hull (its edge is convex within eps); the coplanar edges left then make the
+    flat-hull verdict call the input coplanar, which the oracles accept as honest."""
     p = repro("talk-float32-repairs-collapse-to-pillow-triangle_fan")
     assert len(p) == 11
     h = quickhull(p, epsilon="talk", precision="float32")
-    check_ok_hull(p, h)
     assert h.stats["merges_refused"] > 0
+    if h.status == "degenerate":
+        assert h.dimension == 2
+        assert not check(p, [], epsilon=h.epsilon, status=h.status, dimension=h.dimension)
+    else:
+        check_ok_hull(p, h)
 
 
 def test_repair_chain_ends_in_a_valid_hull():
     """A repair chain that ended at "topological repair found a dead or self-adjacent face"."""
     p = repro("talk-float32-repair-chain-coplanar_cloud")
     h = quickhull(p, epsilon="talk", precision="float32")
-    check_ok_hull(p, h)
-    assert not oracle_errors(p, h)
+    if h.status == "degenerate":  # the flat-hull verdict on this thin cloud: must be honest
+        assert h.dimension == 2
+        assert not check(p, [], epsilon=h.epsilon, status=h.status, dimension=h.dimension)
+    else:
+        check_ok_hull(p, h)
+        assert not oracle_errors(p, h)
 
 
 def test_triangle_repair_does_not_drop_the_orphans_of_its_neighbour():

@@ -58,6 +58,8 @@ constexpr int32_t kStrictWeight = 1 << 16;
 // ... and no touched polygon with a corner reflex by more than this (see min_turn).
 constexpr double kReflexGuard = 1.0;
 constexpr int kMaxTrials = 256;
+// Width (eps) of the slab every input point must lie in for the flat-hull verdict.
+constexpr double kFlatInput = 1.75;
 // Work bound of the rollbacks. A trial saves the whole used state (~250 bytes per hull vertex,
 // plus the conflict records), so the pass runs only while one save is at most kSnapshotMax bytes
 // (hulls up to ~30k vertices; a 1e5 sphere's 28 MB save would double its build time) and stops
@@ -243,7 +245,17 @@ bool flat_hull(State<T>& S, Vec3<double>& a, Vec3<double>& n) {
       lo = std::min(lo, d);
       hi = std::max(hi, d);
     }
-    if (hi - lo <= 2 * eps) {
+    if (!(hi - lo <= 2 * eps)) continue;
+    // The verdict is about the input, not the hull: every input point (up to 2 eps outside the
+    // hull) must lie in the slab, and the slab must stay under 2 eps with room for the rounding
+    // of the working coordinates (~0.1 eps each in float32 under talk) -- the degenerate_status
+    // oracle measures the exact input's width against 2 eps.
+    for (int32_t i = 0; i < S.n; ++i) {
+      const double d = dot(nn, convert<double>(S.p[i]) - c);
+      lo = std::min(lo, d);
+      hi = std::max(hi, d);
+    }
+    if (hi - lo <= kFlatInput * eps) {
       n = nn;
       a = c + nn * (0.5 * (lo + hi));
       return true;

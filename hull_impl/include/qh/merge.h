@@ -155,9 +155,10 @@ bool journal_undo(State<T>& S) {
   // the last record never moves another of them) and free to be repaired once more
   for (int32_t k = S.nj_vert - 2; k >= 0; k -= 2) {
     const int32_t o = S.j_vert[k + 1];
-    if (o < 0 || o >= S.norph || S.orph[o].i != S.j_vert[k]) continue;  // not pushed (or the push failed)
+    if (o < 0 || o >= S.norph || S.o_i[o] != S.j_vert[k]) continue;  // not pushed (or the push failed)
     S.v_readded[S.j_vert[k]] = 0;
-    S.orph[o] = S.orph[--S.norph];
+    --S.norph;
+    S.set_orphan(o, S.orphan_q(S.norph), S.o_i[S.norph]);
   }
   // only releases happened since journal_begin: the stacks below the saved tops are untouched
   S.efree.top = S.j_etop;
