@@ -166,38 +166,84 @@ InitialResult initial_hull(State<T>& S, const Prefilter* pre = nullptr) {
   // the kept points gives the same extremes and the same degenerate verdicts.
   collect_candidates(S, pre);
   const int32_t nc = S.norph;  // candidates: the orphan arrays
-  // farthest pair among them
-  int32_t a = ext[0], b = ext[0];
-  double best = -1;
-  for (int s = 0; s < 6; ++s)
-    for (int t = s + 1; t < 6; ++t) {
-      double d2 = length2(convert<double>(S.p[ext[s]]) - convert<double>(S.p[ext[t]]));
-      if (d2 > best) { best = d2; a = ext[s]; b = ext[t]; }
+  // Coordinates of the searches: the working points. With `exact`, points an ulp apart in double
+  // may be one float, so a float verdict "coincident" or "collinear" is checked again on the
+  // original doubles (searching them from the start), with exact tests instead of eps.
+  bool use_pd = false;
+  auto X = [&](int32_t i) -> Vec3<double> {
+    if (use_pd) return {S.pd[3 * size_t(i)], S.pd[3 * size_t(i) + 1], S.pd[3 * size_t(i) + 2]};
+    return convert<double>(S.p[i]);
+  };
+  int32_t a = -1, b = -1, c = -1;
+  double best = -1, dl2 = 0;
+  Vec3<double> A{0, 0, 0}, dir{0, 0, 0};
+  int dim = 3;
+  for (;;) {
+    // farthest pair among the axis extremes
+    a = b = ext[0];
+    best = -1;
+    for (int s = 0; s < 6; ++s)
+      for (int t = s + 1; t < 6; ++t) {
+        double d2 = length2(X(ext[s]) - X(ext[t]));
+        if (d2 > best) { best = d2; a = ext[s]; b = ext[t]; }
+      }
+    if (use_pd && !(best > 0)) {  // exactly coincident only if every point equals a
+      for (int32_t k = 0; k < nc && !(best > 0); ++k) {
+        const double d2 = length2(X(S.o_i[k]) - X(a));
+        if (d2 > 0) { best = d2; b = S.o_i[k]; }
+      }
     }
-  if (!(std::sqrt(best) > eps)) { R.dimension = 0; R.ids = {std::min(a, b)}; return R; }
-  // farthest from the line
-  const Vec3<double> A = convert<double>(S.p[a]), B = convert<double>(S.p[b]);
-  const Vec3<double> dir = B - A;
-  const double dl2 = length2(dir);
-  int32_t c = -1;
-  best = -1;
-  for (int32_t k = 0; k < nc; ++k) {
-    double d2 = length2(cross(convert<double>(S.orphan_q(k)) - A, dir));
-    if (d2 > best) { best = d2; c = S.o_i[k]; }
+    dim = std::sqrt(best) > eps ? 3 : 0;
+    if (dim == 3) {
+      // farthest from the line
+      A = X(a);
+      dir = X(b) - A;
+      dl2 = length2(dir);
+      c = -1;
+      best = -1;
+      for (int32_t k = 0; k < nc; ++k) {
+        double d2 = length2(cross((use_pd ? X(S.o_i[k]) : convert<double>(S.orphan_q(k))) - A, dir));
+        if (d2 > best) { best = d2; c = S.o_i[k]; }
+      }
+      bool on_line = !(std::sqrt(best / dl2) > eps);
+      if (use_pd) {
+        // exactly collinear: the exactly rounded cross product is zero for every point
+        auto off_line = [&](int32_t i) {
+          double x[3];
+          exact::cross_rounded(S.pd + 3 * size_t(a), S.pd + 3 * size_t(b), S.pd + 3 * size_t(i), x);
+          return x[0] != 0 || x[1] != 0 || x[2] != 0;
+        };
+        on_line = !off_line(c);
+        for (int32_t k = 0; k < nc && on_line; ++k)
+          if (off_line(S.o_i[k])) { c = S.o_i[k]; on_line = false; }
+        if (on_line) {  // the segment's true ends along the line
+          double lo = INFINITY, hi = -INFINITY;
+          for (int32_t k = 0; k < nc; ++k) {
+            const double t = dot(X(S.o_i[k]) - A, dir);
+            if (t < lo) { lo = t; a = S.o_i[k]; }
+            if (t > hi) { hi = t; b = S.o_i[k]; }
+          }
+        }
+      }
+      if (on_line) dim = 1;
+    }
+    if (dim == 3 || !S.exact || use_pd) break;
+    use_pd = true;
   }
-  if (!(std::sqrt(best / dl2) > eps)) {
+  if (dim == 0) { R.dimension = 0; R.ids = {std::min(a, b)}; return R; }
+  if (dim == 1) {
     R.dimension = 1;
     R.ids = {std::min(a, b), std::max(a, b)};
     return R;
   }
   // farthest from the plane
-  const Vec3<double> C = convert<double>(S.p[c]);
+  const Vec3<double> C = X(c);
   Vec3<double> nn = cross(dir, C - A);
   nn = nn * (1.0 / length(nn));
   int32_t d = -1;
   best = -1;
   for (int32_t k = 0; k < nc; ++k) {
-    double h = std::fabs(dot(nn, convert<double>(S.orphan_q(k)) - A));
+    double h = std::fabs(dot(nn, (use_pd ? X(S.o_i[k]) : convert<double>(S.orphan_q(k))) - A));
     if (h > best) { best = h; d = S.o_i[k]; }
   }
   bool flat = !(best > eps);
