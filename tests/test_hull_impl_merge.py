@@ -141,3 +141,19 @@ def test_exact_final_containment_pass(precision):
     out = p @ h.planes[:, :3].T - h.planes[:, 3]
     assert out.max() <= 1e-14 * np.abs(p).max()
     assert not oracle_errors(p, h)
+
+
+@pytest.mark.parametrize("name", [
+    "exact-float32-collinear-verdict-coincident_pairs",
+    pytest.param("exact-float32-coincident-verdict-coincident_pairs", marks=pytest.mark.xfail(
+        reason="hull_impl: a sliver tetrahedron a few ulps thick has no rounded centroid strictly "
+               "inside it, so the exact orientation check ends the build as failed (honest, not ok)")),
+])
+def test_exact_float32_degenerate_verdicts_use_the_original_doubles(name):
+    """Points an ulp apart in double are one float: the initial hull called these 3-D inputs
+    collinear / coincident from their float32 coordinates (degenerate_status fired, the exact
+    input being many eps thick). ``exact`` now decides those verdicts on the doubles."""
+    p = repro(name)
+    h = quickhull(p, epsilon="exact", precision="float32")
+    assert h.status == "ok", h.message
+    assert not oracle_errors(p, h)
