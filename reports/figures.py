@@ -135,6 +135,20 @@ def points_3d(points: np.ndarray, faces: list[list[int]] | None, hot_points: lis
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
     p = np.asarray(points, float).reshape(-1, 3)
+    # Drawn relative to the box centre, in units of its largest side: inputs at 1e300 or 1e20
+    # from the origin with a 1e-3 extent would give matplotlib infinite or coincident axis limits.
+    frame = ""
+    if len(p):
+        lo, hi = p.min(axis=0), p.max(axis=0)
+        centre = lo / 2 + hi / 2  # halves first: no overflow near the double range
+        half = float(np.max(hi / 2 - lo / 2))  # half the largest side, always finite
+        if not half > 0:
+            half = 1.0
+        with np.errstate(over="ignore", invalid="ignore"):
+            q = p / half - centre / half if half >= 1 else (p - centre) / half
+        if np.isfinite(q).all() and (np.abs(centre).max() > 1e3 * half or half > 1e6 or half < 1e-6):
+            p = q
+            frame = f"\n(x − c) / {half:.3g}, c = ({centre[0]:.4g}, {centre[1]:.4g}, {centre[2]:.4g})"
     fig = plt.figure(figsize=(3.6, 3.4))
     ax = fig.add_subplot(projection="3d")
     n = len(p)
@@ -169,7 +183,7 @@ def points_3d(points: np.ndarray, faces: list[list[int]] | None, hot_points: lis
         ax.set_ylim(lo[1] - pad[1], hi[1] + pad[1])
         ax.set_zlim(lo[2] - pad[2], hi[2] + pad[2])
     ax.tick_params(labelsize=6)
-    ax.set_title(title, fontsize=8)
+    ax.set_title(title + frame, fontsize=8)
     return _encode(fig)
 
 
