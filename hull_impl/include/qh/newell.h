@@ -20,6 +20,14 @@
 
 namespace qh {
 
+// One edge a -> b of Newell's sums (the formula above).
+template <class U>
+inline void newell_step(Vec3<U>& nn, const Vec3<U>& a, const Vec3<U>& b) {
+  nn.x += (a.y - b.y) * (a.z + b.z);
+  nn.y += (a.z - b.z) * (a.x + b.x);
+  nn.z += (a.x - b.x) * (a.y + b.y);
+}
+
 // Plane of face f's vertex loop evaluated in arithmetic U: unnormalised normal nn and centroid c.
 // Returns the vertex count (0 if the loop does not close).
 template <class U, class T>
@@ -50,9 +58,7 @@ int32_t loop_plane(const State<T>& S, int32_t f, Vec3<U>& nn, Vec3<U>& c) {
   e = e0;
   do {
     const Vec3<U> b = convert<U>(S.p[S.e_head[e]]) - shift;
-    nn.x += (a.y - b.y) * (a.z + b.z);
-    nn.y += (a.z - b.z) * (a.x + b.x);
-    nn.z += (a.x - b.x) * (a.y + b.y);
+    newell_step(nn, a, b);
     a = b;
     e = S.e_next[e];
   } while (e != e0);
@@ -117,9 +123,7 @@ void compute_plane_exact(State<T>& S, int32_t f) {
     e = e0;
     do {
       const Vec3<double> b = P(S.e_head[e]) - c;
-      nn.x += (a.y - b.y) * (a.z + b.z);
-      nn.y += (a.z - b.z) * (a.x + b.x);
-      nn.z += (a.x - b.x) * (a.y + b.y);
+      newell_step(nn, a, b);
       a = b;
       e = S.e_next[e];
     } while (e != e0);
