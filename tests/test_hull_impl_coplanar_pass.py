@@ -62,14 +62,12 @@ def test_hull_within_eps_of_a_plane_is_degenerate(name):
 
 
 # (campaign seed, case index, precision): cases of `qhlab fuzz --seed 7` that ended ok with
-# coplanar (unmerged) edges before the pass. Marked: the strict convexity oracle finds a merged
-# polygon with a reflex corner (measured 5.1e3, 1.25e4, 2.0e4, 3.8e13 and 3.5 eps).
-REFLEX = pytest.mark.xfail(reason="hull_impl: merged polygon with a reflex corner (issue 2)")
-CAMPAIGN = [pytest.param(7, 5, "float32", marks=REFLEX), (7, 56, "float32"),
-            pytest.param(7, 78, "float32", marks=REFLEX), (7, 785, "float32"),
-            pytest.param(7, 89, "float32", marks=REFLEX), (7, 161, "float32"), (7, 284, "float32"),
-            pytest.param(7, 271, "float64", marks=REFLEX), (7, 390, "float64"),
-            pytest.param(7, 549, "float64", marks=REFLEX)]
+# coplanar (unmerged) edges before the pass. Five of them (7-5, 7-78, 7-89 float32; 7-271,
+# 7-549 float64) then kept a merged polygon with a reflex corner (5.1e3, 1.25e4, 2.0e4, 3.8e13
+# and 3.5 eps) until coplanar merges leaving one were undone (merge.h kReflexMerge).
+CAMPAIGN = [(7, 5, "float32"), (7, 56, "float32"), (7, 78, "float32"), (7, 785, "float32"),
+            (7, 89, "float32"), (7, 161, "float32"), (7, 284, "float32"),
+            (7, 271, "float64"), (7, 390, "float64"), (7, 549, "float64")]
 
 
 @pytest.mark.parametrize("seed, index, precision", CAMPAIGN)

@@ -104,15 +104,9 @@ FLOAT32_MAY_FAIL = {"slab", "lens"}
 
 
 # (lens, float32) used to merge rim faces into bent polygons and leave points 2-3 eps outside;
-# coplanar merges now keep merged faces within the fat plane (merge.h merge_is_flat), but a merge
-# chain whose last coplanar merge is refused can leave a reflex corner on the rim
-CASES = [
-    pytest.param(fam, prec, marks=pytest.mark.xfail(
-        reason="known: float32 on a 1e-3 lens can leave a reflex corner where a coplanar merge "
-               "was refused", strict=False))
-    if (fam, prec) == ("lens", "float32") else (fam, prec)
-    for fam in sorted(FAMILIES) for prec in ["float32", "float64"]
-]
+# coplanar merges now keep merged faces within the fat plane (merge.h merge_is_flat) and are
+# undone when they leave a reflex corner (the rim's last merge used to)
+CASES = [(fam, prec) for fam in sorted(FAMILIES) for prec in ["float32", "float64"]]
 
 
 @pytest.mark.parametrize("family, precision", CASES)

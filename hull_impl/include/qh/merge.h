@@ -453,6 +453,34 @@ bool faces_outward_exact(State<T>& S, int32_t f, int32_t g) {
   return true;
 }
 
+// Reflex corners a coplanar merge may leave (eps): the oracles fail from 2 (and warn from 1).
+constexpr double kReflexMerge = 2.0;
+
+// Deepest reflex corner of face f in its own (double Newell) plane: how far a corner V lies
+// inside the line through its neighbours A, B, measured as -(V-A)x(B-A).n over the longest side
+// of the triangle A V B (never more than the distance to the line; a spike whose neighbours
+// nearly coincide is not called reflex) -- the convexity oracle's measure.
+template <class T>
+double max_reflex(const State<T>& S, int32_t f) {
+  Vec3<double> nn, c;
+  const int32_t k = loop_plane<double>(S, f, nn, c);
+  if (k <= 3) return 0;
+  const double len = length(nn);
+  if (!(len > 0)) return 0;
+  nn = nn * (1.0 / len);
+  double worst = 0;
+  const int32_t e0 = S.f_edge[f];
+  int32_t e = e0;
+  do {
+    const Vec3<double> A = convert<double>(S.p[S.e_head[S.e_prev[e]]]), V = convert<double>(S.p[S.e_head[e]]),
+                       B = convert<double>(S.p[S.e_head[S.e_next[e]]]);
+    const double side = std::sqrt(std::max(length2(V - A), std::max(length2(B - V), length2(B - A))));
+    if (side > 0) worst = std::max(worst, -dot(cross(V - A, B - A), nn) / side);
+    e = S.e_next[e];
+  } while (e != e0);
+  return worst;
+}
+
 // Checks the edges of f and merges across the first non-convex one; true if it merged.
 // (Lloyd's doAdjacentMerge.)
 template <class T>
@@ -490,7 +518,10 @@ bool merge_one(State<T>& S, int32_t f, MergeTest test) {
       if (undoable) journal_begin(S);
       merge_adjacent(S, f, e);
       if (undoable) {
-        if (S.error && journal_undo(S)) {
+        // also undone: a coplanar merge that leaves the merged polygon with a reflex corner (its
+        // two new corners, where the shared run ended, were never tested for their turn)
+        const bool bad = S.error || (!S.exact && S.f_alive[f] && max_reflex(S, f) > kReflexMerge * double(S.eps));
+        if (bad && journal_undo(S)) {
           e = S.e_next[e];
           continue;
         }
