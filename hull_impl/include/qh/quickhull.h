@@ -289,19 +289,31 @@ class Quickhull {
       const Vec3<double> d = convert<double>(S.p[v]) - convert<double>(q);
       return length2(d) <= e2;
     };
-    // Rings of neighbouring corners share faces and faces share vertices: each face and each
-    // vertex is looked at once (fresh stamps in f_visit and v_mark; the answer is the same).
+    // rings of neighbouring corners share vertices: each is looked at once (a fresh v_mark stamp)
     const int32_t st = ++S.stamp;
-    auto seen = [&](int32_t v) {
-      if (S.v_mark[v] == st) return true;
+    return any_ring_vertex(f0, [&](int32_t v) {
+      if (S.v_mark[v] == st) return false;
       S.v_mark[v] = st;
-      return false;
-    };
-    const int32_t e0 = S.f_edge[f0];
+      return near(v);
+    });
+  }
+
+  // True when q lies within r of a corner of face f or of a face around one of its corners (the
+  // corners a point outside f's extended plane can be close to).
+  bool near_vertex(Vec3<double> q, int32_t f, double r) {
+    const double r2 = r * r;
+    return any_ring_vertex(f, [&](int32_t v) { return length2(convert<double>(S.p[v]) - q) <= r2; });
+  }
+
+  // True when fn(v) holds for a vertex of some face around one of f's corners (f is in every
+  // such ring, so its own corners are among them). Rings of neighbouring corners share faces:
+  // each face is looked at once (a fresh stamp in f_visit, which only the horizon search uses).
+  template <class Fn>
+  bool any_ring_vertex(int32_t f, Fn fn) {
+    const int32_t st = ++S.stamp;
+    const int32_t e0 = S.f_edge[f];
     int32_t e = e0, guard = 0;
     do {
-      if (!seen(S.e_head[e]) && near(S.e_head[e])) return true;
-      // the ring of faces around this corner
       int32_t x = e, g2 = 0;
       do {
         const int32_t g = S.e_face[x];
@@ -310,33 +322,10 @@ class Quickhull {
           const int32_t ge0 = S.f_edge[g];
           int32_t y = ge0, g3 = 0;
           do {
-            const int32_t v = S.e_head[y];
-            if (!seen(v) && near(v)) return true;
+            if (fn(S.e_head[y])) return true;
             y = S.e_next[y];
           } while (y != ge0 && ++g3 <= S.ecap);
         }
-        x = S.e_twin[S.e_next[x]];
-      } while (x != e && ++g2 <= S.ecap);
-      e = S.e_next[e];
-    } while (e != e0 && ++guard <= S.ecap);
-    return false;
-  }
-
-  // True when q lies within r of a corner of face f or of a face around one of its corners (the
-  // corners a point outside f's extended plane can be close to).
-  bool near_vertex(Vec3<double> q, int32_t f, double r) {
-    const double r2 = r * r;
-    const int32_t e0 = S.f_edge[f];
-    int32_t e = e0, guard = 0;
-    do {
-      int32_t x = e, g2 = 0;
-      do {
-        const int32_t g = S.e_face[x], ge0 = S.f_edge[g];
-        int32_t y = ge0, g3 = 0;
-        do {
-          if (length2(convert<double>(S.p[S.e_head[y]]) - q) <= r2) return true;
-          y = S.e_next[y];
-        } while (y != ge0 && ++g3 <= S.ecap);
         x = S.e_twin[S.e_next[x]];
       } while (x != e && ++g2 <= S.ecap);
       e = S.e_next[e];
