@@ -157,3 +157,15 @@ def test_exact_float32_degenerate_verdicts_use_the_original_doubles(name):
     h = quickhull(p, epsilon="exact", precision="float32")
     assert h.status == "ok", h.message
     assert not oracle_errors(p, h)
+
+
+def test_reflex_merge_no_longer_folds_a_face_inward():
+    """``draw_case(5436, 138)`` (capsule, talk/float32) came out ok with a merged hexagon notched
+    so deeply that its own Newell normal pointed inward (orientation 11ε, concave edges 18ε):
+    a coplanar merge that leaves a reflex corner is now undone."""
+    from qhlab.generators.cases import draw_case
+
+    p = np.asarray(draw_case(5436, 138).points, dtype=np.float64)
+    h = quickhull(p, epsilon="talk", precision="float32")
+    check_ok_hull(p, h)
+    assert not oracle_errors(p, h)
