@@ -257,7 +257,10 @@ struct State {
   // ---- eye heap
   void heap_push(int32_t f) {
     if (nheap == heapcap) heap_rebuild();
-    HeapEntry x{f_fardist[f], f, f_ver[f]};
+    heap_insert({f_fardist[f], f, f_ver[f]});
+  }
+  // Appends x and sifts it up (room for it is the caller's concern).
+  void heap_insert(const HeapEntry x) {
     int32_t k = nheap++;
     while (k > 0) {
       const int32_t up = (k - 1) / 2;
@@ -287,18 +290,8 @@ struct State {
     for (int32_t k = 0; k < nheap; ++k)
       if (heap_valid(heap[k])) heap[m++] = heap[k];
     nheap = 0;
-    for (int32_t k = 0; k < m; ++k) {
-      // re-insert (sift up) from the compacted prefix
-      HeapEntry x = heap[k];
-      int32_t j = nheap++;
-      while (j > 0) {
-        const int32_t up = (j - 1) / 2;
-        if (!(heap[up].d < x.d)) break;
-        heap[j] = heap[up];
-        j = up;
-      }
-      heap[j] = x;
-    }
+    // re-insert from the compacted prefix: entry k is read before any write reaches index k
+    for (int32_t k = 0; k < m; ++k) heap_insert(heap[k]);
   }
   // Copies every live segment to the other buffer, densely.
   void compact_segments() {
