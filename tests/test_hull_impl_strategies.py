@@ -60,10 +60,6 @@ def test_tolerance_sets_absolute_and_margin():
     assert quickhull(p, tolerance=5.0).epsilon == quickhull(p).epsilon
 
 
-@pytest.mark.xfail(strict=False, reason=(
-    "hull_impl: with a merge radius ~1e5 times the rounding, refusing coplanar merges that leave a "
-    "reflex corner keeps near-coplanar faces that later merges bend past 4 eps (failed); 2000-point "
-    "spheres at absolute 0.001-0.02: 9 of 18 failed, 4 before (issue 2)"))
 def test_large_absolute_tolerance_merges_more():
     rng = np.random.default_rng(4)
     p = rng.normal(size=(2000, 3))

@@ -174,4 +174,75 @@ void output_plane(const State<T>& S, int32_t f, double out[4]) {
   out[0] = nn.x; out[1] = nn.y; out[2] = nn.z; out[3] = d;
 }
 
+// Unit eigenvector of the smallest eigenvalue of the symmetric 3x3 matrix a (cyclic Jacobi,
+// Golub & Van Loan §8.5; converges quadratically, a few sweeps reach double precision).
+inline Vec3<double> smallest_eigenvector(double a[3][3]) {
+  double v[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  for (int sweep = 0; sweep < 32; ++sweep) {
+    const double off = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
+    const double diag = a[0][0] * a[0][0] + a[1][1] * a[1][1] + a[2][2] * a[2][2];
+    if (!(off > 1e-36 * diag)) break;
+    for (int p = 0; p < 2; ++p)
+      for (int q = p + 1; q < 3; ++q) {
+        if (a[p][q] == 0) continue;
+        const double th = (a[q][q] - a[p][p]) / (2 * a[p][q]);
+        const double t = (th >= 0 ? 1.0 : -1.0) / (std::fabs(th) + std::sqrt(th * th + 1));
+        const double c = 1 / std::sqrt(t * t + 1), s = t * c;
+        for (int k = 0; k < 3; ++k) {  // a <- J^T a J, v <- v J
+          const double akp = a[k][p], akq = a[k][q];
+          a[k][p] = c * akp - s * akq;
+          a[k][q] = s * akp + c * akq;
+        }
+        for (int k = 0; k < 3; ++k) {
+          const double apk = a[p][k], aqk = a[q][k];
+          a[p][k] = c * apk - s * aqk;
+          a[q][k] = s * apk + c * aqk;
+        }
+        for (int k = 0; k < 3; ++k) {
+          const double vkp = v[k][p], vkq = v[k][q];
+          v[k][p] = c * vkp - s * vkq;
+          v[k][q] = s * vkp + c * vkq;
+        }
+      }
+  }
+  int m = 0;
+  for (int k = 1; k < 3; ++k)
+    if (a[k][k] < a[m][m]) m = k;
+  return {v[0][m], v[1][m], v[2][m]};
+}
+
+// Face f's plane in double as the oracles fit it (oracles/geometry.py): the Newell plane through
+// the centroid, or, for a polygon bent more than eps off it, its least-squares plane when that one
+// is flatter (Newell's normal is ill-conditioned on needles). Unit normal n, centroid c; false for
+// a zero-area face.
+template <class T>
+bool double_plane(const State<T>& S, int32_t f, Vec3<double>& n, Vec3<double>& c) {
+  const int32_t k = loop_plane<double>(S, f, n, c);
+  if (k == 0) return false;
+  const double l = length(n);
+  if (!(l > 0)) return false;
+  n = n * (1.0 / l);
+  if (k <= 3) return true;
+  const double eps = double(S.eps);
+  double dev = 0, a[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  const int32_t e0 = S.f_edge[f];
+  int32_t e = e0;
+  do {
+    const Vec3<double> r = convert<double>(S.p[S.e_head[e]]) - c;
+    dev = std::max(dev, std::fabs(dot(n, r)));
+    const double x[3] = {r.x, r.y, r.z};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) a[i][j] += x[i] * x[j];
+    e = S.e_next[e];
+  } while (e != e0);
+  if (!(dev > eps)) return true;
+  Vec3<double> m = smallest_eigenvector(a);
+  if (dot(m, n) < 0) m = m * -1.0;
+  double dm = 0;
+  e = e0;
+  do { dm = std::max(dm, std::fabs(dot(m, convert<double>(S.p[S.e_head[e]]) - c))); e = S.e_next[e]; } while (e != e0);
+  if (dm < dev) n = m * (1.0 / length(m));
+  return true;
+}
+
 }  // namespace qh

@@ -46,13 +46,13 @@ bool face_shape_ok(State<T>& S, int32_t f, std::string& msg, double planar_k) {
   int32_t k = 0, e = e0;
   do { ++k; e = S.e_next[e]; } while (e != e0 && k <= S.ecap);
   if (k <= 3) return true;  // a triangle's own vertices define its plane
-  // measured in double from the double Newell plane (the float normal's rounding would count as
-  // bending; the oracles refit in double too)
+  // measured in double against the plane the planarity oracle fits (newell.h double_plane: the
+  // Newell plane, or the least-squares one when that is flatter). The float normal's rounding
+  // would count as bending, and plain Newell is ill-conditioned on a polygon a sliver triangle
+  // was merged into: a 1e5-point float32 sphere failed here at 2.1-2.6 eps on Newell while its
+  // least-squares planes were within 2 eps.
   Vec3<double> n, cen;
-  loop_plane<double>(S, f, n, cen);
-  const double nl = length(n);
-  if (!(nl > 0)) return true;
-  n = n * (1.0 / nl);
+  if (!double_plane(S, f, n, cen)) return true;
   double max_off = 0;
   e = e0;
   do {
