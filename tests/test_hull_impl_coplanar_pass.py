@@ -118,3 +118,19 @@ def test_needle_prism_cap_is_not_left_coplanar():
     h = quickhull(p, epsilon="talk", precision="float32")
     assert h.status == "ok"
     assert errors(p, h) == []
+
+
+def test_pass_runs_on_large_hulls():
+    """A 40k-point float32 sphere (~40k hull vertices): the pass used to be skipped beyond ~30k
+    vertices (its whole-state rollback copy was too dear) and left its coplanar edges; with the
+    undo log it merges them, and the rolled-back trials leave a valid hull (the final self-check
+    and the strict oracles)."""
+    rng = np.random.default_rng(0)
+    p = rng.normal(size=(40000, 3))
+    p /= np.linalg.norm(p, axis=1)[:, None]
+    h = quickhull(p)
+    assert h.status == "ok", h.message
+    assert h.stats["coplanar_merges"] > 0
+    found = check(p, hull=h, epsilon=h.epsilon, oracles=["convexity", "planarity", "euler", "integrity"],
+                  reference=False)
+    assert [f.message for f in found if f.severity == "error"] == []

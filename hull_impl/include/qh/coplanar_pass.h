@@ -25,9 +25,9 @@
 //
 // A merge is tried on the real state and rolled back when it fails these tests: the merge and its
 // repairs change faces beyond the two merged ones, and predicting that outcome is what let the
-// in-loop test be wrong. The rollback copies the used prefix of every persistent array (edges,
-// faces, conflict segments, heap), so a trial costs O(hull size); trials are bounded
-// (kMaxTrials), and every accepted trial removes a face, so the pass always ends.
+// in-loop test be wrong. The rollback replays an undo log of what the trial wrote (TrialUndo),
+// so a trial costs what it touches; trials are bounded (kMaxTrials), and every accepted trial
+// removes a face, so the pass always ends.
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -60,68 +60,76 @@ constexpr double kReflexGuard = 1.0;
 constexpr int kMaxTrials = 256;
 // Width (eps) of the slab every input point must lie in for the flat-hull verdict.
 constexpr double kFlatInput = 1.75;
-// Work bound of the rollbacks. A trial saves the whole used state (~250 bytes per hull vertex,
-// plus the conflict records), so the pass runs only while one save is at most kSnapshotMax bytes
-// (hulls up to ~30k vertices; a 1e5 sphere's 28 MB save would double its build time) and stops
-// after kSnapshotBudget bytes over all its trials.
-constexpr size_t kSnapshotMax = size_t(1) << 23;
-constexpr size_t kSnapshotBudget = size_t(1) << 26;
-
-// Rollback of the persistent build state: the State struct itself (scalars, counters, free-list
-// heads, pointers) and the used prefix of each array it points to. Scratch arrays (orphans,
-// horizon, work list, v_mark) are not saved: a trial starts them afresh. Stamps stay monotonic
-// across a restore so that marks written during a trial never collide with later ones.
+// Rollback of one trial: the trial log (mesh.h TrialLog) holds every edge and face record the
+// merge and its repairs wrote, in order, each as it was before the write (the hooks are the
+// main loop's own journal_* calls, so nothing a merge writes escapes them), plus the faces the
+// repartition wrote to (every face on the work list before resolve_orphans). Undo replays it
+// backwards, so each slot ends with its oldest record: its state before the trial. A trial costs
+// what it touches, not the hull's size (the whole-state copy it replaces made the pass too dear
+// to run beyond ~30k vertices: a 1e5-point sphere kept its coplanar edges).
+// What the log does not hold, and why that is enough:
+// - the free lists: a merge only releases slots, so the saved stack tops restore them;
+// - the conflict segments: resolve_orphans only appends (old records stay where they were)
+//   unless it compacts, which begin() rules out by leaving room for every live record;
+// - the eye heap: empty when the main loop ends, so its saved size restores it;
+// - stamps and marks (f_work, f_visit, v_mark, f_ver): monotonic, never restored;
+// - orphans and the work list: scratch of the trial.
 template <class T>
-class StateSnapshot {
+class TrialUndo {
  public:
-  size_t bytes() const { return buf_.size(); }
-  // What save(S) would copy, without copying.
-  static size_t bytes_for(const State<T>& S) {
-    using Rec = typename State<T>::Rec;
-    using HeapEntry = typename State<T>::HeapEntry;
-    const size_t E = size_t(S.efree.bump), F = size_t(S.ffree.bump);
-    return E * (5 * sizeof(int32_t) + 1) + size_t(S.efree.top) * sizeof(int32_t) +
-           F * (11 * sizeof(int32_t) + 2 * sizeof(Vec3<T>) + 2 * sizeof(T) + 1) +
-           size_t(S.ffree.top) * sizeof(int32_t) + size_t(S.segbump) * sizeof(Rec) +
-           size_t(S.nheap) * sizeof(HeapEntry) + size_t(S.n);
+  void begin(State<T>& S) {
+    // room for every live record (<= n) without compacting, which would move every segment
+    if (S.segbump + int64_t(S.n) + 64 > S.segcap) S.compact_segments();
+    log_.edges.clear();
+    log_.faces.clear();
+    log_.verts.clear();
+    etop_ = S.efree.top;
+    ftop_ = S.ffree.top;
+    segbump_ = S.segbump;
+    seglimit_ = S.seglimit;
+    nheap_ = S.nheap;
+    count_ = S.count;
+    S.seglimit = S.segcap;
+    S.tlog = &log_;
   }
-  void save(const State<T>& S) {
-    saved_ = S;
-    buf_.clear();
-    spans_.clear();
-    const int32_t E = S.efree.bump, F = S.ffree.bump;
-    add(S.e_head, E); add(S.e_twin, E); add(S.e_next, E); add(S.e_prev, E); add(S.e_face, E);
-    add(S.e_alive, E); add(S.efree.stack, S.efree.top);
-    add(S.f_edge, F); add(S.f_seg, F); add(S.f_cnt, F); add(S.f_far, F); add(S.f_visit, F);
-    add(S.f_nvis, F); add(S.f_work, F); add(S.f_tri, 3 * int64_t(F)); add(S.f_n, F); add(S.f_c, F);
-    add(S.f_area, F); add(S.f_fardist, F); add(S.f_alive, F); add(S.ffree.stack, S.ffree.top);
-    add(S.f_ver, F); add(S.seg, S.segbump); add(S.heap, S.nheap); add(S.v_readded, S.n);
+  // The faces resolve_orphans may write to: call right before it.
+  void log_work(State<T>& S) {
+    for (int32_t k = 0; k < S.nwork; ++k) S.tlog_face(S.work[k]);
   }
-  void restore(State<T>& S) {
-    const int32_t stamp = std::max(S.stamp, saved_.stamp), wstamp = std::max(S.wstamp, saved_.wstamp);
-    S = saved_;
-    S.stamp = stamp;
-    S.wstamp = wstamp;
-    size_t at = 0;
-    for (const auto& s : spans_) {
-      std::memcpy(s.first, buf_.data() + at, s.second);
-      at += s.second;
+  void keep(State<T>& S) {
+    S.tlog = nullptr;
+    S.seglimit = seglimit_;
+  }
+  void undo(State<T>& S) {
+    S.tlog = nullptr;
+    for (size_t k = log_.edges.size(); k-- > 0;) {
+      const auto& r = log_.edges[k];
+      S.e_twin[r.e] = r.twin; S.e_next[r.e] = r.next; S.e_prev[r.e] = r.prev; S.e_face[r.e] = r.face; S.e_alive[r.e] = r.alive;
     }
+    for (size_t k = log_.faces.size(); k-- > 0;) {
+      const auto& r = log_.faces[k];
+      S.f_edge[r.f] = r.edge;
+      for (int q = 0; q < 3; ++q) S.f_tri[3 * size_t(r.f) + q] = r.tri[q];
+      S.f_seg[r.f] = r.seg; S.f_cnt[r.f] = r.cnt; S.f_far[r.f] = r.far; S.f_fardist[r.f] = r.fardist;
+      S.f_n[r.f] = r.n; S.f_c[r.f] = r.c; S.f_area[r.f] = r.area; S.f_alive[r.f] = r.alive;
+    }
+    for (size_t k = log_.verts.size(); k-- > 0;) S.v_readded[log_.verts[k].first] = log_.verts[k].second;
+    S.efree.top = etop_;
+    S.ffree.top = ftop_;
+    S.segbump = segbump_;
+    S.seglimit = seglimit_;
+    S.nheap = nheap_;
+    S.count = count_;
+    S.norph = 0;
+    S.nwork = 0;
+    S.error = nullptr;
   }
 
  private:
-  template <class U>
-  void add(U* p, int64_t count) {
-    if (!p || count <= 0) return;
-    const size_t bytes = size_t(count) * sizeof(U);
-    const size_t at = buf_.size();
-    buf_.resize(at + bytes);
-    std::memcpy(buf_.data() + at, p, bytes);
-    spans_.emplace_back(reinterpret_cast<unsigned char*>(p), bytes);
-  }
-  State<T> saved_;
-  std::vector<unsigned char> buf_;
-  std::vector<std::pair<unsigned char*, size_t>> spans_;
+  typename State<T>::TrialLog log_;
+  int32_t etop_ = 0, ftop_ = 0, nheap_ = 0;
+  int64_t segbump_ = 0, seglimit_ = 0;
+  Counters count_;
 };
 
 // max(n_f . (c_g - c_f), n_g . (c_f - c_g)) for the edge between f and g: the strict convexity
@@ -213,9 +221,6 @@ class CoplanarPass {
   // Runs the pass; returns the number of merges accepted.
   int run() {
     if (S.exact || !S.safety_nets || S.error) return 0;
-    // conflict segments are bump allocated: compacting first keeps dead records out of the saves
-    if (StateSnapshot<T>::bytes_for(S) > kSnapshotMax) S.compact_segments();
-    if (StateSnapshot<T>::bytes_for(S) > kSnapshotMax) return 0;
     ran_ = true;
     int accepted = 0;
     for (int round = 0; round < 8 && within_budget(); ++round) {
@@ -242,12 +247,11 @@ class CoplanarPass {
   State<T>& S;
   std::vector<uint8_t>& absorbed_;
   std::vector<int32_t>& ids_;
-  StateSnapshot<T> snap_;
+  TrialUndo<T> undo_;
   int trials_ = 0;
   bool ran_ = false;
   bool fresh_ = false;  // cand_ describes the current hull
-  size_t saved_bytes_ = 0;
-  bool within_budget() const { return trials_ < kMaxTrials && saved_bytes_ <= kSnapshotBudget; }
+  bool within_budget() const { return trials_ < kMaxTrials; }
   std::vector<std::pair<double, int32_t>> cand_;
   std::vector<Vec3<double>> pn_, pc_;  // collect_candidates: plane of each face slot
   std::vector<uint8_t> pok_;
@@ -383,8 +387,7 @@ class CoplanarPass {
     count_edges(ring_.data(), int32_t(ring_.size()), before, concave_before);
     verts_.clear();
     face_vertices(ring_.data(), int32_t(ring_.size()), &verts_, ++S.stamp);
-    snap_.save(S);
-    saved_bytes_ += snap_.bytes();
+    undo_.begin(S);
 
     // the merge as the main loop does it: merge, settle the touched faces, repartition
     S.norph = 0;
@@ -397,6 +400,7 @@ class CoplanarPass {
       const int32_t nprimary = S.nwork;
       for (int32_t r : ring_)
         if (S.f_alive[r]) S.add_work(r);
+      undo_.log_work(S);
       resolve_orphans(S, S.work, S.nwork, nprimary);
       ok = !S.error;
     }
@@ -444,9 +448,11 @@ class CoplanarPass {
         if (S.f_alive[S.work[k]] && !(S.dist_point(S.work[k], S.interior) < T(0))) ok = false;
     }
     if (!ok) {
-      snap_.restore(S);
+      undo_.undo(S);
       return false;
     }
+    undo_.keep(S);
+    ++S.count.coplanar_merges;
     if (absorbed_.empty()) absorbed_.assign(size_t(S.n), 0);
     for (size_t k = 0; k < drop_f_.size(); ++k)
       S.drop_point(drop_f_[k], drop_i_[k], [this](int32_t ff, int32_t i, T& d) { return outside(S, ff, i, d); });

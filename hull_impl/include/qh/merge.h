@@ -115,12 +115,14 @@ void journal_begin(State<T>& S) {
 }
 template <class T>
 void journal_edge(State<T>& S, int32_t e) {
+  if (S.tlog) S.tlog->edges.push_back({e, S.e_twin[e], S.e_next[e], S.e_prev[e], S.e_face[e], S.e_alive[e]});
   if (!S.j_on) return;
   if (S.nj_edge >= State<T>::kJournalEdges) { S.j_overflow = true; return; }
   S.j_edge[S.nj_edge++] = {e, S.e_twin[e], S.e_next[e], S.e_prev[e], S.e_face[e], S.e_alive[e]};
 }
 template <class T>
 void journal_face(State<T>& S, int32_t f) {
+  if (S.tlog) S.tlog_face(f);
   if (!S.j_on) return;
   if (S.nj_face >= State<T>::kJournalFaces) { S.j_overflow = true; return; }
   typename State<T>::JFace& r = S.j_face[S.nj_face++];
@@ -131,6 +133,7 @@ void journal_face(State<T>& S, int32_t f) {
 // A vertex a repair deletes; `pushed`: it goes to the orphans (at slot norph).
 template <class T>
 void journal_vertex(State<T>& S, int32_t v, bool pushed) {
+  if (S.tlog) S.tlog->verts.emplace_back(v, S.v_readded[v]);
   if (!S.j_on) return;
   if (S.nj_vert + 2 > State<T>::kJournalVerts) { S.j_overflow = true; return; }
   S.j_vert[S.nj_vert++] = v;

@@ -11,6 +11,8 @@
 #include <algorithm>
 #include <cstdint>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include "mutants.h"
 #include "pool.h"
@@ -22,7 +24,8 @@ struct Counters {
   int64_t iterations = 0, merges = 0, repairs_triangle = 0, repairs_edge = 0, horizon_edges = 0,
           max_horizon = 0, orphans = 0, plane_tests = 0, exact_tests = 0,
           prefiltered = 0,     // points the Akl-Toussaint throw-away kept out of the conflict lists
-          merges_refused = 0;  // coplanar merges undone because their repairs reached a dead end (merge.h)
+          merges_refused = 0,  // coplanar merges undone because their repairs reached a dead end (merge.h)
+          coplanar_merges = 0;  // merges the coplanar pass kept (coplanar_pass.h)
 };
 
 template <class T>
@@ -126,6 +129,28 @@ struct State {
   int32_t nj_edge = 0, nj_face = 0, nj_vert = 0, j_etop = 0, j_ftop = 0;
   bool j_on = false, j_overflow = false;
   Counters j_count;
+
+  // ---- undo log of one trial of the coplanar pass (coplanar_pass.h TrialUndo). While tlog is
+  // set, the journal hooks (merge.h journal_*) also append here, without a capacity limit: the
+  // pass runs after the main loop, where growing a vector is no per-iteration allocation. A face
+  // record also keeps the face's conflict segment (the coplanar points it holds after the loop),
+  // which dump_conflicts and resolve_orphans rewrite.
+  struct TFace {
+    int32_t f, edge, tri[3], seg, cnt, far;
+    Vec3<T> n, c;
+    T area, fardist;
+    uint8_t alive;
+  };
+  struct TrialLog {
+    std::vector<JEdge> edges;
+    std::vector<TFace> faces;
+    std::vector<std::pair<int32_t, uint8_t>> verts;  // vertex, its v_readded before the trial
+  };
+  TrialLog* tlog = nullptr;
+  void tlog_face(int32_t f) {
+    const int32_t* t = f_tri + 3 * size_t(f);
+    tlog->faces.push_back({f, f_edge[f], {t[0], t[1], t[2]}, f_seg[f], f_cnt[f], f_far[f], f_n[f], f_c[f], f_area[f], f_fardist[f], f_alive[f]});
+  }
 
   Counters count;
   bool exhausted = false;
