@@ -54,13 +54,34 @@ def _check_families(families: list[str] | None) -> list[str]:
 def draw_case(seed: int, index: int, families: list[str] | None = None,
               transforms: bool = True) -> Case:
     """Case ``index`` of campaign ``seed``: a pure function of its arguments."""
+    return _draw(seed, index, families, transforms, None)
+
+
+LARGE_N: tuple[int, int] = (2_000, 100_000)
+
+
+def draw_large_case(seed: int, index: int, families: list[str] | None = None,
+                    transforms: bool = True) -> Case:
+    """Case ``index`` of campaign ``seed`` at scale: the family, parameters, case seed and
+    transforms of ``draw_case(seed, index)``, with ``n`` log-uniform in ``LARGE_N`` instead of the
+    family's modest ``n_range``. For nightly runs (``qhlab fuzz --case-source
+    qhlab.generators.cases:draw_large_case``): what only large hulls do (10^4–10^5 hull
+    vertices: the coplanar and containment passes at size, long merge chains on dense curved
+    surfaces) is never drawn by ``draw_case``. A few hundred cases per minute become a few per
+    second, most of it the exact reference hull."""
+    return _draw(seed, index, families, transforms, LARGE_N)
+
+
+def _draw(seed: int, index: int, families: list[str] | None, transforms: bool,
+          n_range: tuple[int, int] | None) -> Case:
     for nm, v in (("seed", seed), ("index", index)):
         if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 0:
             raise ValueError(f"{nm} must be a non-negative integer, got {v!r}")
     names = _check_families(families)
     rng = np.random.default_rng(np.random.SeedSequence([int(seed), int(index)]))
     fam = get_family(names[int(rng.integers(0, len(names)))])
-    lo, hi = fam.n_range
+    lo, hi = n_range if n_range is not None else fam.n_range
+    lo = max(lo, fam.n_range[0])
     n = int(min(hi, max(lo, round(np.exp(rng.uniform(np.log(lo), np.log(hi + 1)))))))
     params = {}
     for pn, p in fam.params.items():

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from qhlab.generators import get_family
-from qhlab.generators.cases import Case, draw_case, draw_cases, make_points
+from qhlab.generators.cases import LARGE_N, Case, draw_case, draw_cases, draw_large_case, make_points
 
 
 def test_draw_case_is_pure_and_replays():
@@ -50,3 +50,17 @@ def test_make_points_validates():
     with pytest.raises(ValueError, match="segments"):
         make_points("cylinder", 10, {"segments": 1}, [], 0)
     assert isinstance(draw_case(0, 0), Case)
+
+
+def test_large_cases_scale_n_and_replay():
+    """draw_large_case: the recipe of draw_case with n in LARGE_N, rebuilt by make_points (what
+    corpus replay calls), pure in (seed, index)."""
+    for i in range(12):
+        small, big = draw_case(7, i), draw_large_case(7, i)
+        assert (big.generator, big.params, big.case_seed) == (small.generator, small.params, small.case_seed)
+        assert LARGE_N[0] <= big.n <= LARGE_N[1]
+        r = big.recipe()
+        assert make_points(r["generator"], r["n"], r["params"], r["transforms"], r["case_seed"]).tobytes() \
+            == big.points.tobytes() == draw_large_case(7, i).points.tobytes()
+    with pytest.raises(ValueError):
+        draw_large_case(-1, 0)

@@ -28,6 +28,10 @@ struct Counters {
           coplanar_merges = 0;  // merges the coplanar pass kept (coplanar_pass.h)
 };
 
+// A visible face holding more records than this has its coplanar points dropped when it is
+// deleted, not re-tested (State::dump_visible: a work bound).
+constexpr int32_t kKeepCoplanar = 256;
+
 template <class T>
 struct State {
   // ---- input, rescaled by a power of two and rounded to T
@@ -240,6 +244,34 @@ struct State {
       set_orphan(norph++, r[k].q, r[k].i);
     }
     count.orphans += c;
+    f_cnt[f] = 0; f_far[f] = -1; f_fardist[f] = T(0);
+    ++f_ver[f];
+  }
+  // A big visible face's records when it is deleted (more than kKeepCoplanar; smaller ones are
+  // dumped whole, as before): its conflict points (more than eps above it) go to the orphans, its
+  // coplanar points (within eps of its plane) are dropped. The faces that replace it (the eye's
+  // cone) lie on or above every point of it, so such a point stays within eps of the new faces'
+  // planes (its height above a plane of the cone is at most its height above the face the cone
+  // covers); later merges can tilt them, which the final containment pass re-checks in double.
+  // Re-testing them made each iteration cost O(N) once a few big merged faces held most points
+  // as coplanar (a 147k-point needle capsule far off the origin: 26k iterations, 1.1e9 orphans,
+  // 17 s; Qhull 0.05 s). Dropping them for every face was measured worse on campaign inputs
+  // (talk/float32, 6950 cases: failed 169 -> 156 but error cases 134 -> 148); with the bound,
+  // 12 of the 6950 outcomes change (failed 169, error cases 135).
+  void dump_visible(int32_t f, int32_t except) {
+    const Rec* r = seg + f_seg[f];
+    const int32_t c = f_cnt[f];
+    if (norph + int64_t(c) > orphcap) { set_error("orphan buffer full"); return; }
+    const T nx = f_n[f].x, ny = f_n[f].y, nz = f_n[f].z, cx = f_c[f].x, cy = f_c[f].y, cz = f_c[f].z;
+    int32_t moved = 0;
+    for (int32_t k = 0; k < c; ++k) {
+      if (r[k].i == except) continue;
+      const T d = nx * (r[k].q.x - cx) + ny * (r[k].q.y - cy) + nz * (r[k].q.z - cz);
+      if (!(d > eps)) continue;
+      set_orphan(norph++, r[k].q, r[k].i);
+      ++moved;
+    }
+    count.orphans += moved;
     f_cnt[f] = 0; f_far[f] = -1; f_fardist[f] = T(0);
     ++f_ver[f];
   }

@@ -515,7 +515,10 @@ class Quickhull {
     if (!build_horizon(S, eye, f0, msg)) return false;
     // orphans: the visible faces' conflict points (not the eye, it becomes a vertex)
     S.norph = 0;
-    for (int32_t k = 0; k < S.nvis; ++k) S.dump_conflicts(S.vis[k], eye);
+    for (int32_t k = 0; k < S.nvis; ++k) {
+      if (S.exact || !S.safety_nets || S.f_cnt[S.vis[k]] <= kKeepCoplanar) S.dump_conflicts(S.vis[k], eye);
+      else S.dump_visible(S.vis[k], eye);
+    }
     // delete visible faces and their edges (horizon edges were recorded by their endpoints/twins)
     for (int32_t k = 0; k < S.nvis; ++k) {
       const int32_t f = S.vis[k];
