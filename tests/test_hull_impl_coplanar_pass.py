@@ -44,20 +44,27 @@ def test_refused_coplanar_merges_are_resolved(name, precision, trace):
     assert errors(p, h) == []
 
 
-@pytest.mark.parametrize("name", ["talk-float32-flat-slab-coincident_pairs",
-                                  "talk-float32-flat-slab-polygon_ring"])
-def test_hull_within_eps_of_a_plane_is_degenerate(name):
+@pytest.mark.parametrize("name, dimension", [("talk-float32-flat-slab-coincident_pairs", 2),
+                                             ("talk-float32-flat-slab-polygon_ring", 1)])
+def test_hull_within_eps_of_a_plane_is_degenerate(name, dimension):
     """A tetrahedron all of whose edges are coplanar (initial.h saw its fourth point > eps from
-    the first three's plane, yet all lie within eps of another plane) is flat input."""
+    the first three's plane, yet all lie within the thick bound of another plane) is flat input;
+    the polygon_ring one (4 points, 5.9 x 2.1 x 1.4 eps) is even a needle: collinear."""
     p = np.load(REPROS / f"{name}.npy")
     h = quickhull(p, epsilon="talk", precision="float32")
-    assert h.status == "degenerate" and h.dimension == 2, h.message
+    assert h.status == "degenerate" and h.dimension == dimension, h.message
     assert h.faces == [] and h.mesh is None
-    outline = h.stats["outline"]
-    assert sorted(outline) == h.vertex_ids.tolist() and len(outline) >= 3
     c = p - p.mean(axis=0)
-    half_width = np.abs(c @ np.linalg.svd(c)[2][-1]).max()
-    assert half_width <= 2 * h.epsilon
+    axes = np.linalg.svd(c)[2]
+    if dimension == 2:
+        outline = h.stats["outline"]
+        assert sorted(outline) == h.vertex_ids.tolist() and len(outline) >= 3
+        half_width = np.abs(c @ axes[-1]).max()
+        assert half_width <= 2 * h.epsilon
+    else:
+        assert len(h.vertex_ids) == 2
+        off_line = np.linalg.norm(c - np.outer(c @ axes[0], axes[0]), axis=1).max()
+        assert off_line <= 2 * h.epsilon
     assert errors(p, h) == []
 
 
@@ -117,4 +124,19 @@ def test_needle_prism_cap_is_not_left_coplanar():
     p = np.load(REPROS / "talk-float32-gray-zone-needle-cap-prism.npy")
     h = quickhull(p, epsilon="talk", precision="float32")
     assert h.status == "ok"
+    assert errors(p, h) == []
+
+
+# (case index of `qhlab fuzz --seed 7`, dimension): clusters a few eps across in float32 (talk)
+# that ended `ok` as a tetrahedron all of whose edges were coplanar; the thin-hull verdict
+# (coplanar_pass.h kThinVerdict) calls them coincident, collinear or coplanar.
+THIN_BLOBS = [(529, 0), (2869, 0), (450, 1), (4769, 1), (668, 2), (503, 2)]
+
+
+@pytest.mark.parametrize("index, dimension", THIN_BLOBS)
+def test_blob_a_few_eps_across_is_degenerate(index, dimension):
+    p = draw_case(7, index).points
+    h = quickhull(p, epsilon="talk", precision="float32")
+    assert h.status == "degenerate" and h.dimension == dimension, (h.status, h.message)
+    assert len(h.vertex_ids) == max(1, dimension) or (dimension == 2 and len(h.vertex_ids) >= 3)
     assert errors(p, h) == []

@@ -58,8 +58,6 @@ constexpr int32_t kStrictWeight = 1 << 16;
 // ... and no touched polygon with a corner reflex by more than this (see min_turn).
 constexpr double kReflexGuard = 1.0;
 constexpr int kMaxTrials = 256;
-// Width (eps) of the slab every input point must lie in for the flat-hull verdict.
-constexpr double kFlatInput = 1.75;
 // Work bound of the rollbacks. A trial saves the whole used state (~250 bytes per hull vertex,
 // plus the conflict records), so the pass runs only while one save is at most kSnapshotMax bytes
 // (hulls up to ~30k vertices; a 1e5 sphere's 28 MB save would double its build time) and stops
@@ -134,13 +132,82 @@ bool edge_measure(const State<T>& S, int32_t f, int32_t g, double& s) {
   return true;
 }
 
-// A hull whose every vertex lies within eps of one plane is flat: the talk's "all points
-// coplanar within epsilon" (initial.h tests it against the plane of its first three extreme
-// points only, so a slab up to ~2 eps thick can pass as 3-D; every edge of such a hull is
-// coplanar and no merge can fix it). Tried with the normals of the largest faces (a slab's two
-// sides) and the least-squares normal of the vertices, as the degenerate_status oracle measures
-// thickness; gives the mid-plane (a, n).
-// Only called when coplanar edges remain, so a proper hull pays nothing.
+// Thin-hull verdict, only asked when coplanar edges remain after the pass (a proper hull pays
+// nothing). A hull whose every input point lies within kThinVerdict eps of one point, one line or
+// one plane is degenerate input of that dimension (the talk's "all points coincident / collinear /
+// coplanar within epsilon"): initial.h judges that from its first extreme points only (a point
+// pair, the farthest point from their line, from their plane), so a blob a couple of eps across
+// passes as 3-D, and no merge can fix its hull -- every edge of a tetrahedron 2 eps wide is
+// coplanar (fuzz, talk/float32: 15 of 132 error cases were such 4-vertex hulls of clusters 2-9 eps
+// long). The bound is the thick faces' (kThickPlanar; Qhull's maxoutside): a thick face may hold
+// points that far off its plane, so input that thin in some dimension is that flat in the same
+// sense; the degenerate_status oracle refutes a verdict only beyond 2 eps (for a plane: half
+// the width), which leaves room for the rounding of the working coordinates.
+constexpr double kThinVerdict = 1.5;
+
+// Largest distance of the input points from the line (a, u), u a unit vector; the points'
+// extremes along it in lo_i, hi_i.
+template <class T>
+double line_deviation(const State<T>& S, Vec3<double> a, Vec3<double> u, int32_t& lo_i, int32_t& hi_i) {
+  double dev = 0, lo = INFINITY, hi = -INFINITY;
+  for (int32_t i = 0; i < S.n; ++i) {
+    const Vec3<double> r = convert<double>(S.p[i]) - a;
+    const double t = dot(r, u);
+    dev = std::max(dev, length(r - u * t));
+    if (t < lo) { lo = t; lo_i = i; }
+    if (t > hi) { hi = t; hi_i = i; }
+  }
+  return dev;
+}
+
+// Dimension 0 or 1 of thin input (see kThinVerdict), -1 when it is not that thin: ids = the
+// point nearest the bounding box centre (0), the two extremes along the principal line (1).
+template <class T>
+int thin_point_or_line(const State<T>& S, std::vector<int32_t>& ids) {
+  const double bound = kThinVerdict * double(S.eps);
+  Vec3<double> lo = convert<double>(S.p[0]), hi = lo;
+  for (int32_t i = 1; i < S.n; ++i) {
+    const Vec3<double> q = convert<double>(S.p[i]);
+    lo = {std::min(lo.x, q.x), std::min(lo.y, q.y), std::min(lo.z, q.z)};
+    hi = {std::max(hi.x, q.x), std::max(hi.y, q.y), std::max(hi.z, q.z)};
+  }
+  const Vec3<double> mid = (lo + hi) * 0.5;
+  double far = 0, near = INFINITY;
+  int32_t best = 0;
+  for (int32_t i = 0; i < S.n; ++i) {
+    const double d = length(convert<double>(S.p[i]) - mid);
+    far = std::max(far, d);
+    if (d < near) { near = d; best = i; }
+  }
+  if (far <= bound) { ids = {best}; return 0; }
+  // principal line through the centroid: the largest eigenvector of the scatter matrix a is the
+  // smallest one of tr(a) I - a (same eigenvectors, eigenvalues reversed)
+  Vec3<double> c0{0, 0, 0};
+  for (int32_t i = 0; i < S.n; ++i) c0 = c0 + convert<double>(S.p[i]);
+  c0 = c0 * (1.0 / double(S.n));
+  double a[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  for (int32_t i = 0; i < S.n; ++i) {
+    const Vec3<double> r = convert<double>(S.p[i]) - c0;
+    const double x[3] = {r.x, r.y, r.z};
+    for (int p = 0; p < 3; ++p)
+      for (int q = 0; q < 3; ++q) a[p][q] += x[p] * x[q];
+  }
+  const double tr = a[0][0] + a[1][1] + a[2][2];
+  for (int p = 0; p < 3; ++p)
+    for (int q = 0; q < 3; ++q) a[p][q] = (p == q ? tr : 0.0) - a[p][q];
+  Vec3<double> u = smallest_eigenvector(a);
+  const double l = length(u);
+  if (!(l > 0)) return -1;
+  u = u * (1.0 / l);
+  int32_t i0 = 0, i1 = 0;
+  if (line_deviation(S, c0, u, i0, i1) <= bound && i0 != i1) { ids = {std::min(i0, i1), std::max(i0, i1)}; return 1; }
+  return -1;
+}
+
+// Dimension 2 of thin input: every input point within kThinVerdict eps of one plane. Tried with
+// the least-squares normal of the hull vertices (a slab's mid-plane) and the normals of the 16
+// largest faces (a slab's two sides), as the degenerate_status oracle measures thickness; gives
+// the mid-plane (a, n).
 template <class T>
 bool flat_hull(State<T>& S, Vec3<double>& a, Vec3<double>& n) {
   std::vector<std::pair<double, int32_t>> big;
@@ -152,7 +219,7 @@ bool flat_hull(State<T>& S, Vec3<double>& a, Vec3<double>& n) {
   std::vector<int32_t> verts;
   for (int32_t e = 0; e < S.efree.bump; ++e)
     if (S.e_alive[e] && S.v_mark[S.e_head[e]] != st) { S.v_mark[S.e_head[e]] = st; verts.push_back(S.e_head[e]); }
-  const double eps = double(S.eps);
+  const double width = 2 * kThinVerdict * double(S.eps);
   // the least-squares normal of the vertices first (a slab's mid-plane), then the big faces'
   Vec3<double> c0{0, 0, 0};
   for (int32_t v : verts) c0 = c0 + convert<double>(S.p[v]);
@@ -174,17 +241,15 @@ bool flat_hull(State<T>& S, Vec3<double>& a, Vec3<double>& n) {
       lo = std::min(lo, d);
       hi = std::max(hi, d);
     }
-    if (!(hi - lo <= 2 * eps)) continue;
+    if (!(hi - lo <= width)) continue;
     // The verdict is about the input, not the hull: every input point (up to 2 eps outside the
-    // hull) must lie in the slab, and the slab must stay under 2 eps with room for the rounding
-    // of the working coordinates (~0.1 eps each in float32 under talk) -- the degenerate_status
-    // oracle measures the exact input's width against 2 eps.
+    // hull) must lie in the slab.
     for (int32_t i = 0; i < S.n; ++i) {
       const double d = dot(nn, convert<double>(S.p[i]) - c);
       lo = std::min(lo, d);
       hi = std::max(hi, d);
     }
-    if (hi - lo <= kFlatInput * eps) {
+    if (hi - lo <= width) {
       n = nn;
       a = c + nn * (0.5 * (lo + hi));
       return true;

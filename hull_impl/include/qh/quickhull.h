@@ -256,9 +256,21 @@ class Quickhull {
     CoplanarPass<T> pass(S, absorbed_, absorbed_ids_);
     pass.run();
     if (S.error) { R.message = std::string("coplanar pass: ") + S.error; return false; }
-    // a hull left with coplanar edges may be a slab within eps of a plane: the input is flat
+    // a hull left with coplanar edges may be thin input: a blob, a needle or a slab within the
+    // thick bound of a point, a line or a plane (coplanar_pass.h kThinVerdict)
     Vec3<double> a, nrm;
-    if (S.safety_nets && !S.exact && pass.left() && flat_hull(S, a, nrm)) {
+    const bool thin = S.safety_nets && !S.exact && pass.left();
+    std::vector<int32_t> ids;
+    const int low = thin ? thin_point_or_line(S, ids) : -1;
+    if (low >= 0) {
+      const char* what[2] = {"coincident", "collinear"};
+      R.status = Status::Degenerate;
+      R.dimension = low;
+      R.message = std::string("all points are ") + what[low] + " within epsilon";
+      R.vertex_ids = ids;
+      return false;
+    }
+    if (thin && flat_hull(S, a, nrm)) {
       Vec3<double> u = std::fabs(nrm.x) < 0.6 ? Vec3<double>{1, 0, 0} : Vec3<double>{0, 1, 0};
       u = cross(nrm, u);
       u = u * (1.0 / length(u));
