@@ -130,7 +130,7 @@ def test_needle_prism_cap_is_not_left_coplanar():
 # (case index of `qhlab fuzz --seed 7`, dimension): clusters a few eps across in float32 (talk)
 # that ended `ok` as a tetrahedron all of whose edges were coplanar; the thin-hull verdict
 # (coplanar_pass.h kThinVerdict) calls them coincident, collinear or coplanar.
-THIN_BLOBS = [(529, 0), (2869, 0), (450, 1), (4769, 1), (668, 2), (503, 2)]
+THIN_BLOBS = [(529, 0), (2869, 0), (450, 1), (2243, 1), (503, 1), (4769, 2), (668, 2)]
 
 
 @pytest.mark.parametrize("index, dimension", THIN_BLOBS)
@@ -138,5 +138,5 @@ def test_blob_a_few_eps_across_is_degenerate(index, dimension):
     p = draw_case(7, index).points
     h = quickhull(p, epsilon="talk", precision="float32")
     assert h.status == "degenerate" and h.dimension == dimension, (h.status, h.message)
-    assert len(h.vertex_ids) == max(1, dimension) or (dimension == 2 and len(h.vertex_ids) >= 3)
+    assert len(h.vertex_ids) == {0: 1, 1: 2}.get(dimension, len(h.vertex_ids)) >= max(1, dimension)
     assert errors(p, h) == []

@@ -144,6 +144,7 @@ bool edge_measure(const State<T>& S, int32_t f, int32_t g, double& s) {
 // sense; the degenerate_status oracle refutes a verdict only beyond 2 eps (for a plane: half
 // the width), which leaves room for the rounding of the working coordinates.
 constexpr double kThinVerdict = 1.5;
+constexpr double kFlatFace = 1.75;
 
 // Largest distance of the input points from the line (a, u), u a unit vector; the points'
 // extremes along it in lo_i, hi_i.
@@ -160,10 +161,19 @@ double line_deviation(const State<T>& S, Vec3<double> a, Vec3<double> u, int32_t
   return dev;
 }
 
+// The distinct vertices of the hull (marks: v_mark).
+template <class T>
+void hull_vertices(State<T>& S, std::vector<int32_t>& verts) {
+  const int32_t st = ++S.stamp;
+  verts.clear();
+  for (int32_t e = 0; e < S.efree.bump; ++e)
+    if (S.e_alive[e] && S.v_mark[S.e_head[e]] != st) { S.v_mark[S.e_head[e]] = st; verts.push_back(S.e_head[e]); }
+}
+
 // Dimension 0 or 1 of thin input (see kThinVerdict), -1 when it is not that thin: ids = the
 // point nearest the bounding box centre (0), the two extremes along the principal line (1).
 template <class T>
-int thin_point_or_line(const State<T>& S, std::vector<int32_t>& ids) {
+int thin_point_or_line(State<T>& S, std::vector<int32_t>& ids) {
   const double bound = kThinVerdict * double(S.eps);
   Vec3<double> lo = convert<double>(S.p[0]), hi = lo;
   for (int32_t i = 1; i < S.n; ++i) {
@@ -180,14 +190,19 @@ int thin_point_or_line(const State<T>& S, std::vector<int32_t>& ids) {
     if (d < near) { near = d; best = i; }
   }
   if (far <= bound) { ids = {best}; return 0; }
-  // principal line through the centroid: the largest eigenvector of the scatter matrix a is the
-  // smallest one of tr(a) I - a (same eigenvectors, eigenvalues reversed)
+  // principal line through the centroid of the hull vertices (as the degenerate_status oracle
+  // fits it to the exact hull's; interior points would pull it off a fan's axis): the largest
+  // eigenvector of the scatter matrix a is the smallest one of tr(a) I - a (same eigenvectors,
+  // eigenvalues reversed)
+  std::vector<int32_t> verts;
+  hull_vertices(S, verts);
+  if (verts.empty()) return -1;
   Vec3<double> c0{0, 0, 0};
-  for (int32_t i = 0; i < S.n; ++i) c0 = c0 + convert<double>(S.p[i]);
-  c0 = c0 * (1.0 / double(S.n));
+  for (int32_t v : verts) c0 = c0 + convert<double>(S.p[v]);
+  c0 = c0 * (1.0 / double(verts.size()));
   double a[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
-  for (int32_t i = 0; i < S.n; ++i) {
-    const Vec3<double> r = convert<double>(S.p[i]) - c0;
+  for (int32_t v : verts) {
+    const Vec3<double> r = convert<double>(S.p[v]) - c0;
     const double x[3] = {r.x, r.y, r.z};
     for (int p = 0; p < 3; ++p)
       for (int q = 0; q < 3; ++q) a[p][q] += x[p] * x[q];
@@ -215,11 +230,9 @@ bool flat_hull(State<T>& S, Vec3<double>& a, Vec3<double>& n) {
     if (S.f_alive[f]) big.emplace_back(-double(S.f_area[f]), f);
   const size_t m = std::min<size_t>(big.size(), 16);
   std::partial_sort(big.begin(), big.begin() + m, big.end());
-  const int32_t st = ++S.stamp;
   std::vector<int32_t> verts;
-  for (int32_t e = 0; e < S.efree.bump; ++e)
-    if (S.e_alive[e] && S.v_mark[S.e_head[e]] != st) { S.v_mark[S.e_head[e]] = st; verts.push_back(S.e_head[e]); }
-  const double width = 2 * kThinVerdict * double(S.eps);
+  hull_vertices(S, verts);
+  if (verts.empty()) return false;
   // the least-squares normal of the vertices first (a slab's mid-plane), then the big faces'
   Vec3<double> c0{0, 0, 0};
   for (int32_t v : verts) c0 = c0 + convert<double>(S.p[v]);
@@ -233,6 +246,11 @@ bool flat_hull(State<T>& S, Vec3<double>& a, Vec3<double>& n) {
   }
   const Vec3<double> lsq = smallest_eigenvector(cov);
   for (size_t k = 0; k <= m; ++k) {
+    // The slab of the vertices' least-squares normal may be 2 kThinVerdict eps wide; along a big
+    // face's normal only kFlatFace eps: a cone a few eps wide (a ring and its apex) lies within
+    // 1.5 eps of a plane through its axis, but the oracle, searching the normals near the
+    // axis of least spread (here the apex's), measures it 6 eps thick.
+    const double width = (k == 0 ? 2 * kThinVerdict : kFlatFace) * double(S.eps);
     Vec3<double> nn = lsq, c = c0;
     if (k > 0 && !double_plane(S, big[k - 1].second, nn, c)) continue;
     double lo = INFINITY, hi = -INFINITY;
