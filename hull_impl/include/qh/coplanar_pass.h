@@ -32,6 +32,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <cstdio>
+#include <cstdlib>
 #include <utility>
 #include <vector>
 
@@ -57,6 +59,11 @@ constexpr double kStrictBand = 0.55;
 constexpr int32_t kStrictWeight = 1 << 16;
 // ... and no touched polygon with a corner reflex by more than this (see min_turn).
 constexpr double kReflexGuard = 1.0;
+// ... unless its deepest reflex corner, in the convexity oracle's own measure (merge.h
+// max_reflex: depth over the longest side of the corner's triangle; the oracle errs beyond 2 eps)
+// stays within this: min_turn divides by the two sides' sum and calls a corner of a long thin
+// merged cap reflex by 1.7 eps whose depth is a fraction of an eps (fuzz: lens, triangle_fan).
+constexpr double kReflexAccept = 1.5;
 constexpr int kMaxTrials = 256;
 // Work bound of the rollbacks. A trial saves the whole used state (~250 bytes per hull vertex,
 // plus the conflict records), so the pass runs only while one save is at most kSnapshotMax bytes
@@ -313,7 +320,12 @@ class CoplanarPass {
         const int32_t f = S.e_face[e], g = S.opposite_face(e);
         double s;
         if (f == g || !edge_measure(S, f, g, s) || s < -kCoplanarBand * double(S.eps)) continue;
-        if (try_merge(e)) { ++accepted; ++here; fresh_ = false; }
+        // Either face may absorb the other: merge_adjacent keeps the first one's loop start and
+        // its repairs walk from it, so when g-into-f fails the bounds, f-into-g (the twin) is
+        // a different merge and repair chain on the same edge (tried only within the budget)
+        bool merged = try_merge(e);
+        if (!merged && !S.error && within_budget() && S.e_alive[e] && S.e_alive[S.e_twin[e]]) merged = try_merge(S.e_twin[e]);
+        if (merged) { ++accepted; ++here; fresh_ = false; }
         if (S.error) return accepted;
       }
       if (here == 0) break;
@@ -443,6 +455,20 @@ class CoplanarPass {
     return m;
   }
 
+  // The supporting plane the oracles measure containment against: the fitted plane (double_plane:
+  // Newell, or least squares when that is flatter for a bent polygon) moved out to the face's
+  // highest corner. output_plane (the reported plane) keeps Newell's normal, which on a bent
+  // merged face tilts the plane and puts the far corner of a curved cap up to ~eps higher.
+  void support_plane(int32_t f, double o[4]) {
+    Vec3<double> n, c;
+    if (!double_plane(S, f, n, c)) { output_plane(S, f, o); return; }
+    double d = dot(n, c);
+    const int32_t e0 = S.f_edge[f];
+    int32_t e = e0, steps = 0;
+    do { d = std::max(d, dot(n, convert<double>(S.p[S.e_head[e]]))); e = S.e_next[e]; } while (e != e0 && ++steps <= S.ecap);
+    o[0] = n.x; o[1] = n.y; o[2] = n.z; o[3] = d;
+  }
+
   // Largest distance of q above the supporting planes of the live faces in faces[0..nf).
   double height_above(Vec3<double> q, const int32_t* faces, int32_t nf) {
     double best = -INFINITY;
@@ -450,14 +476,16 @@ class CoplanarPass {
       const int32_t f = faces[k];
       if (!S.f_alive[f]) continue;
       double o[4];
-      output_plane(S, f, o);
+      support_plane(f, o);
       best = std::max(best, o[0] * q.x + o[1] * q.y + o[2] * q.z - o[3]);
     }
     return best;
   }
 
+  const char* dbg_ = "";
   bool try_merge(int32_t e) {
     ++trials_;
+    dbg_ = "merge error";
     const int32_t f = S.e_face[e], g = S.opposite_face(e);
     const double eps = double(S.eps);
     collect_ring(f, g);
@@ -485,7 +513,7 @@ class CoplanarPass {
     }
     std::string msg;
     for (int32_t k = 0; ok && k < S.nwork; ++k)
-      ok = face_shape_ok(S, S.work[k], msg, kThickPlanar) && !(min_turn(S.work[k]) < -kReflexGuard * eps);
+      { ok = face_shape_ok(S, S.work[k], msg, kThickPlanar) && !(min_turn(S.work[k]) < -kReflexGuard * eps && max_reflex(S, S.work[k]) > kReflexAccept * eps); if (!ok) { dbg_ = "shape"; if (std::getenv("QHDBG")) std::fprintf(stderr, "  shape %s turn %.3f\n", msg.c_str(), min_turn(S.work[k]) / eps); } }
     // points now outside a touched face: absorbed when within the thick bound
     drop_f_.clear();
     drop_i_.clear();
@@ -497,7 +525,7 @@ class CoplanarPass {
         T d;
         if (!outside(S, w, r[j].i, d)) continue;
         const double h = height_above(convert<double>(S.p[r[j].i]), S.work, S.nwork);
-        if (h > kThickOutside * eps) ok = false;
+        if (h > kThickOutside * eps) { ok = false; dbg_ = "outside"; if (std::getenv("QHDBG")) std::fprintf(stderr, "  pt %d h %.3f nwork %d merges %lld\n", r[j].i, h / eps, S.nwork, (long long)S.count.merges); }
         drop_f_.push_back(w);
         drop_i_.push_back(r[j].i);
       }
@@ -509,13 +537,13 @@ class CoplanarPass {
       face_vertices(ring_.data(), int32_t(ring_.size()), nullptr, st);
       for (int32_t v : verts_) {
         if (S.v_mark[v] == st) continue;
-        if (height_above(convert<double>(S.p[v]), S.work, S.nwork) > kThickOutside * eps) { ok = false; break; }
+        if (height_above(convert<double>(S.p[v]), S.work, S.nwork) > kThickOutside * eps) { ok = false; dbg_ = "deleted vertex"; break; }
         drop_i_.push_back(v);  // absorbed (drop_f_ is shorter: no conflict record to drop)
       }
     }
     // points absorbed by earlier merges must stay within the bound of the faces that moved
     for (size_t k = 0; ok && k < ids_.size(); ++k)
-      if (height_above(convert<double>(S.p[ids_[k]]), S.work, S.nwork) > kThickOutside * eps) ok = false;
+      if (height_above(convert<double>(S.p[ids_[k]]), S.work, S.nwork) > kThickOutside * eps) { ok = false; dbg_ = "absorbed"; }
     if (ok) {
       int32_t after = 0;
       bool concave_after = false;
@@ -523,10 +551,12 @@ class CoplanarPass {
       // no touched edge near concave, even where one was before: merging around a concave edge
       // can fold a face over (seen: an inward face whose corners stuck out 250 eps)
       ok = after < before && !concave_after;
+      if (!ok) dbg_ = concave_after ? "concave after" : "not fewer";
       for (int32_t k = 0; ok && k < S.nwork; ++k)
-        if (S.f_alive[S.work[k]] && !(S.dist_point(S.work[k], S.interior) < T(0))) ok = false;
+        if (S.f_alive[S.work[k]] && !(S.dist_point(S.work[k], S.interior) < T(0))) { ok = false; dbg_ = "inward"; }
     }
     if (!ok) {
+      if (std::getenv("QHDBG")) std::fprintf(stderr, "refused edge %d f=%d g=%d why=%s\n", e, f, g, dbg_);
       snap_.restore(S);
       return false;
     }
