@@ -65,6 +65,9 @@ constexpr double kReflexGuard = 1.0;
 // merged cap reflex by 1.7 eps whose depth is a fraction of an eps (fuzz: lens, triangle_fan).
 constexpr double kReflexAccept = 1.5;
 constexpr int kMaxTrials = 256;
+// Neighbours tried for an edge no merge across it resolves (run_neighbours).
+constexpr double kNeighbourBand = 3.0;
+constexpr int kNeighbourTries = 4;
 // Work bound of the rollbacks. A trial saves the whole used state (~250 bytes per hull vertex,
 // plus the conflict records), so the pass runs only while one save is at most kSnapshotMax bytes
 // (hulls up to ~30k vertices; a 1e5 sphere's 28 MB save would double its build time) and stops
@@ -330,6 +333,7 @@ class CoplanarPass {
       }
       if (here == 0) break;
     }
+    accepted += run_neighbours();
     return accepted;
   }
 
@@ -346,7 +350,66 @@ class CoplanarPass {
   std::vector<std::pair<double, int32_t>> cand_;
   std::vector<Vec3<double>> pn_, pc_;  // collect_candidates: plane of each face slot
   std::vector<uint8_t> pok_;
-  std::vector<int32_t> ring_, verts_, drop_f_, drop_i_;
+  std::vector<int32_t> ring_, verts_, drop_f_, drop_i_, pending_;
+
+  // Second phase, for coplanar edges no merge across them resolves (a gently curved cap: merging
+  // f and g deletes a vertex 2-3 eps above the merged plane, or bends it past the bound): merge
+  // f or g with another neighbour instead. The merged face's centroid moves away from the edge
+  // f-g, so its measure can leave the strict band while each face stays thick-but-flat -- the
+  // surface is cut into different flat pieces, not into fewer across the same edge. Neighbours
+  // within kNeighbourBand eps of coplanar are tried, most coplanar first, at most
+  // kNeighbourTries per face; try_merge's acceptance is unchanged (it counts the edge f-g among
+  // the ring's edges, so a trial is kept only when the coplanar edges around it get fewer).
+  int run_neighbours() {
+    int accepted = 0;
+    for (int round = 0; round < 4 && within_budget(); ++round) {
+      collect_candidates();
+      if (cand_.empty()) break;
+      pending_.clear();
+      for (const auto& c : cand_) pending_.push_back(c.second);
+      int here = 0;
+      for (const int32_t e : pending_) {
+        if (!within_budget()) break;
+        if (!S.e_alive[e] || !S.f_alive[S.e_face[e]]) continue;
+        const int32_t f = S.e_face[e], g = S.opposite_face(e);
+        double s;
+        if (f == g || !edge_measure(S, f, g, s) || s < -kCoplanarBand * double(S.eps)) continue;
+        if (try_neighbours(f, g) || (S.f_alive[f] && S.f_alive[g] && try_neighbours(g, f))) { ++accepted; ++here; fresh_ = false; }
+        if (S.error) return accepted;
+      }
+      if (here == 0) break;
+    }
+    return accepted;
+  }
+
+  // Merges face x with one of its neighbours other than `other` (see run_neighbours); true when
+  // a trial was kept.
+  bool try_neighbours(int32_t x, int32_t other) {
+    std::vector<std::pair<double, int32_t>> nb;
+    const int32_t e0 = S.f_edge[x];
+    int32_t e = e0, steps = 0;
+    do {
+      const int32_t y = S.opposite_face(e);
+      double s;
+      if (y != x && y != other && edge_measure(S, x, y, s) && s >= -kNeighbourBand * double(S.eps)) nb.emplace_back(s, e);
+      e = S.e_next[e];
+    } while (e != e0 && ++steps <= S.ecap);
+    std::sort(nb.begin(), nb.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    // a merge across a run of shared edges is one merge: each neighbour once
+    std::vector<int32_t> seen;
+    int tries = 0;
+    for (const auto& c : nb) {
+      const int32_t y = S.opposite_face(c.second);
+      if (std::find(seen.begin(), seen.end(), y) != seen.end()) continue;
+      seen.push_back(y);
+      if (tries++ >= kNeighbourTries || !within_budget()) break;
+      if (try_merge(c.second)) return true;
+      if (S.error || !within_budget()) return false;
+      if (try_merge(S.e_twin[c.second])) return true;
+      if (S.error) return false;
+    }
+    return false;
+  }
 
   // Every coplanar edge of the hull (one half-edge each), worst first.
   void collect_candidates() {
