@@ -68,6 +68,9 @@ constexpr int kMaxTrials = 256;
 // Neighbours tried for an edge no merge across it resolves (run_neighbours).
 constexpr double kNeighbourBand = 3.0;
 constexpr int kNeighbourTries = 4;
+// ... and at most this many of their trials per pass (the pass runs after every main loop, and
+// hulls that end `failed` after many containment rounds would pay it each time).
+constexpr int kNeighbourTrials = 48;
 // Work bound of the rollbacks. A trial saves the whole used state (~250 bytes per hull vertex,
 // plus the conflict records), so the pass runs only while one save is at most kSnapshotMax bytes
 // (hulls up to ~30k vertices; a 1e5 sphere's 28 MB save would double its build time) and stops
@@ -347,6 +350,8 @@ class CoplanarPass {
   bool fresh_ = false;  // cand_ describes the current hull
   size_t saved_bytes_ = 0;
   bool within_budget() const { return trials_ < kMaxTrials && saved_bytes_ <= kSnapshotBudget; }
+  int nb_end_ = 0;  // run_neighbours: trial count at which it stops
+  bool nb_budget() const { return within_budget() && trials_ < nb_end_; }
   std::vector<std::pair<double, int32_t>> cand_;
   std::vector<Vec3<double>> pn_, pc_;  // collect_candidates: plane of each face slot
   std::vector<uint8_t> pok_;
@@ -362,14 +367,15 @@ class CoplanarPass {
   // the ring's edges, so a trial is kept only when the coplanar edges around it get fewer).
   int run_neighbours() {
     int accepted = 0;
-    for (int round = 0; round < 4 && within_budget(); ++round) {
+    nb_end_ = trials_ + kNeighbourTrials;
+    for (int round = 0; round < 4 && nb_budget(); ++round) {
       collect_candidates();
       if (cand_.empty()) break;
       pending_.clear();
       for (const auto& c : cand_) pending_.push_back(c.second);
       int here = 0;
       for (const int32_t e : pending_) {
-        if (!within_budget()) break;
+        if (!nb_budget()) break;
         if (!S.e_alive[e] || !S.f_alive[S.e_face[e]]) continue;
         const int32_t f = S.e_face[e], g = S.opposite_face(e);
         double s;
@@ -402,9 +408,9 @@ class CoplanarPass {
       const int32_t y = S.opposite_face(c.second);
       if (std::find(seen.begin(), seen.end(), y) != seen.end()) continue;
       seen.push_back(y);
-      if (tries++ >= kNeighbourTries || !within_budget()) break;
+      if (tries++ >= kNeighbourTries || !nb_budget()) break;
       if (try_merge(c.second)) return true;
-      if (S.error || !within_budget()) return false;
+      if (S.error || !nb_budget()) return false;
       if (try_merge(S.e_twin[c.second])) return true;
       if (S.error) return false;
     }
