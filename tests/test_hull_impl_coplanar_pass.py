@@ -140,3 +140,21 @@ def test_blob_a_few_eps_across_is_degenerate(index, dimension):
     assert h.status == "degenerate" and h.dimension == dimension, (h.status, h.message)
     assert len(h.vertex_ids) == {0: 1, 1: 2}.get(dimension, len(h.vertex_ids)) >= max(1, dimension)
     assert errors(p, h) == []
+
+
+# (case index of `qhlab fuzz --seed 7`, precision), talk: gently curved caps (lens, polygon
+# rings, clusters, fans) that ended `ok` with a coplanar edge (strict convexity error) because
+# every merge across it deleted a vertex 2-3 eps above the merged plane or bent the face past
+# 1.75 eps. The pass now merges either face with another nearly coplanar neighbour instead
+# (coplanar_pass.h run_neighbours), which moves the face's centre off the edge.
+CURVED = [(5120, "float32"), (1614, "float32"), (1069, "float32"), (4208, "float32"),
+          (1103, "float32"), (6864, "float32"), (779, "float64"), (540, "float64")]
+
+
+@pytest.mark.parametrize("index, precision", CURVED)
+def test_curved_cap_coplanar_edge_is_resolved_by_a_neighbour_merge(index, precision):
+    p = draw_case(7, index).points
+    h = quickhull(p, epsilon="talk", precision=precision)
+    assert h.status == "ok", h.message
+    check_ok_hull(p, h)
+    assert errors(p, h) == []
