@@ -16,12 +16,22 @@
 //   - keeps every point it deleted or that is now outside it within kThickOutside eps of its
 //     supporting plane (the plane the hull reports, newell.h output_plane; the oracles' bound is
 //     2 eps), and
-//   - is a convex polygon (no corner reflex by more than kReflexGuard eps), and
+//   - is a convex polygon (no corner reflex by more than kReflexGuard eps in min_turn's measure,
+//     unless the oracle's own measure, max_reflex, keeps it within kReflexAccept eps), and
 //   - leaves fewer coplanar edges around it than before, no edge near concave and every touched
 //     face facing outward.
 // Such points are the facet's "outside" points, as Qhull's maxoutside: they stay non-vertices and
 // the final containment pass does not re-insert them while they are within kThickOutside eps
 // (it still fails the build for anything more than 2 eps out).
+//
+// Each edge is tried both ways (g into f, then f into g: a different repair chain). An edge no
+// merge across it resolves -- typical of a gently curved cap, where merging the two faces
+// deletes a vertex 2-3 eps above the merged plane -- is then resolved by merging f or g with
+// another nearly coplanar neighbour (run_neighbours: the merged face's centre moves off the edge).
+// Points are measured against the plane the oracles fit (support_plane: Newell, or least squares
+// when flatter, through the highest corner).
+// Left with coplanar edges, a hull whose input lies within kThinVerdict eps of a point, a line or
+// a plane is degenerate input of that dimension (thin_point_or_line, flat_hull).
 //
 // A merge is tried on the real state and rolled back when it fails these tests: the merge and its
 // repairs change faces beyond the two merged ones, and predicting that outcome is what let the
@@ -32,8 +42,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <cstdio>
-#include <cstdlib>
 #include <utility>
 #include <vector>
 
@@ -551,10 +559,8 @@ class CoplanarPass {
     return best;
   }
 
-  const char* dbg_ = "";
   bool try_merge(int32_t e) {
     ++trials_;
-    dbg_ = "merge error";
     const int32_t f = S.e_face[e], g = S.opposite_face(e);
     const double eps = double(S.eps);
     collect_ring(f, g);
@@ -582,7 +588,8 @@ class CoplanarPass {
     }
     std::string msg;
     for (int32_t k = 0; ok && k < S.nwork; ++k)
-      { ok = face_shape_ok(S, S.work[k], msg, kThickPlanar) && !(min_turn(S.work[k]) < -kReflexGuard * eps && max_reflex(S, S.work[k]) > kReflexAccept * eps); if (!ok) { dbg_ = "shape"; if (std::getenv("QHDBG")) std::fprintf(stderr, "  shape %s turn %.3f\n", msg.c_str(), min_turn(S.work[k]) / eps); } }
+      ok = face_shape_ok(S, S.work[k], msg, kThickPlanar) &&
+           !(min_turn(S.work[k]) < -kReflexGuard * eps && max_reflex(S, S.work[k]) > kReflexAccept * eps);
     // points now outside a touched face: absorbed when within the thick bound
     drop_f_.clear();
     drop_i_.clear();
@@ -594,7 +601,7 @@ class CoplanarPass {
         T d;
         if (!outside(S, w, r[j].i, d)) continue;
         const double h = height_above(convert<double>(S.p[r[j].i]), S.work, S.nwork);
-        if (h > kThickOutside * eps) { ok = false; dbg_ = "outside"; if (std::getenv("QHDBG")) std::fprintf(stderr, "  pt %d h %.3f nwork %d merges %lld\n", r[j].i, h / eps, S.nwork, (long long)S.count.merges); }
+        if (h > kThickOutside * eps) ok = false;
         drop_f_.push_back(w);
         drop_i_.push_back(r[j].i);
       }
@@ -606,13 +613,13 @@ class CoplanarPass {
       face_vertices(ring_.data(), int32_t(ring_.size()), nullptr, st);
       for (int32_t v : verts_) {
         if (S.v_mark[v] == st) continue;
-        if (height_above(convert<double>(S.p[v]), S.work, S.nwork) > kThickOutside * eps) { ok = false; dbg_ = "deleted vertex"; break; }
+        if (height_above(convert<double>(S.p[v]), S.work, S.nwork) > kThickOutside * eps) { ok = false; break; }
         drop_i_.push_back(v);  // absorbed (drop_f_ is shorter: no conflict record to drop)
       }
     }
     // points absorbed by earlier merges must stay within the bound of the faces that moved
     for (size_t k = 0; ok && k < ids_.size(); ++k)
-      if (height_above(convert<double>(S.p[ids_[k]]), S.work, S.nwork) > kThickOutside * eps) { ok = false; dbg_ = "absorbed"; }
+      if (height_above(convert<double>(S.p[ids_[k]]), S.work, S.nwork) > kThickOutside * eps) ok = false;
     if (ok) {
       int32_t after = 0;
       bool concave_after = false;
@@ -620,12 +627,10 @@ class CoplanarPass {
       // no touched edge near concave, even where one was before: merging around a concave edge
       // can fold a face over (seen: an inward face whose corners stuck out 250 eps)
       ok = after < before && !concave_after;
-      if (!ok) dbg_ = concave_after ? "concave after" : "not fewer";
       for (int32_t k = 0; ok && k < S.nwork; ++k)
-        if (S.f_alive[S.work[k]] && !(S.dist_point(S.work[k], S.interior) < T(0))) { ok = false; dbg_ = "inward"; }
+        if (S.f_alive[S.work[k]] && !(S.dist_point(S.work[k], S.interior) < T(0))) ok = false;
     }
     if (!ok) {
-      if (std::getenv("QHDBG")) std::fprintf(stderr, "refused edge %d f=%d g=%d why=%s\n", e, f, g, dbg_);
       snap_.restore(S);
       return false;
     }
