@@ -16,12 +16,22 @@
 //   - keeps every point it deleted or that is now outside it within kThickOutside eps of its
 //     supporting plane (the plane the hull reports, newell.h output_plane; the oracles' bound is
 //     2 eps), and
-//   - is a convex polygon (no corner reflex by more than kReflexGuard eps), and
+//   - is a convex polygon (no corner reflex by more than kReflexGuard eps in min_turn's measure,
+//     unless the oracle's own measure, max_reflex, keeps it within kReflexAccept eps), and
 //   - leaves fewer coplanar edges around it than before, no edge near concave and every touched
 //     face facing outward.
 // Such points are the facet's "outside" points, as Qhull's maxoutside: they stay non-vertices and
 // the final containment pass does not re-insert them while they are within kThickOutside eps
 // (it still fails the build for anything more than 2 eps out).
+//
+// Each edge is tried both ways (g into f, then f into g: a different repair chain). An edge no
+// merge across it resolves -- typical of a gently curved cap, where merging the two faces
+// deletes a vertex 2-3 eps above the merged plane -- is then resolved by merging f or g with
+// another nearly coplanar neighbour (run_neighbours: the merged face's centre moves off the edge).
+// Points are measured against the plane the oracles fit (support_plane: Newell, or least squares
+// when flatter, through the highest corner).
+// Left with coplanar edges, a hull whose input lies within kThinVerdict eps of a point, a line or
+// a plane is degenerate input of that dimension (thin_point_or_line, flat_hull).
 //
 // A merge is tried on the real state and rolled back when it fails these tests: the merge and its
 // repairs change faces beyond the two merged ones, and predicting that outcome is what let the
@@ -57,9 +67,18 @@ constexpr double kStrictBand = 0.55;
 constexpr int32_t kStrictWeight = 1 << 16;
 // ... and no touched polygon with a corner reflex by more than this (see min_turn).
 constexpr double kReflexGuard = 1.0;
+// ... unless its deepest reflex corner, in the convexity oracle's own measure (merge.h
+// max_reflex: depth over the longest side of the corner's triangle; the oracle errs beyond 2 eps)
+// stays within this: min_turn divides by the two sides' sum and calls a corner of a long thin
+// merged cap reflex by 1.7 eps whose depth is a fraction of an eps (fuzz: lens, triangle_fan).
+constexpr double kReflexAccept = 1.5;
 constexpr int kMaxTrials = 256;
-// Width (eps) of the slab every input point must lie in for the flat-hull verdict.
-constexpr double kFlatInput = 1.75;
+// Neighbours tried for an edge no merge across it resolves (run_neighbours).
+constexpr double kNeighbourBand = 3.0;
+constexpr int kNeighbourTries = 4;
+// ... and at most this many of their trials per pass (the pass runs after every main loop, and
+// hulls that end `failed` after many containment rounds would pay it each time).
+constexpr int kNeighbourTrials = 48;
 // Rollback of one trial: the trial log (mesh.h TrialLog) holds every edge and face record the
 // merge and its repairs wrote, in order, each as it was before the write (the hooks are the
 // main loop's own journal_* calls, so nothing a merge writes escapes them), plus the faces the
@@ -142,13 +161,97 @@ bool edge_measure(const State<T>& S, int32_t f, int32_t g, double& s) {
   return true;
 }
 
-// A hull whose every vertex lies within eps of one plane is flat: the talk's "all points
-// coplanar within epsilon" (initial.h tests it against the plane of its first three extreme
-// points only, so a slab up to ~2 eps thick can pass as 3-D; every edge of such a hull is
-// coplanar and no merge can fix it). Tried with the normals of the largest faces (a slab's two
-// sides) and the least-squares normal of the vertices, as the degenerate_status oracle measures
-// thickness; gives the mid-plane (a, n).
-// Only called when coplanar edges remain, so a proper hull pays nothing.
+// Thin-hull verdict, only asked when coplanar edges remain after the pass (a proper hull pays
+// nothing). A hull whose every input point lies within kThinVerdict eps of one point, one line or
+// one plane is degenerate input of that dimension (the talk's "all points coincident / collinear /
+// coplanar within epsilon"): initial.h judges that from its first extreme points only (a point
+// pair, the farthest point from their line, from their plane), so a blob a couple of eps across
+// passes as 3-D, and no merge can fix its hull -- every edge of a tetrahedron 2 eps wide is
+// coplanar (fuzz, talk/float32: 15 of 132 error cases were such 4-vertex hulls of clusters 2-9 eps
+// long). The bound is the thick faces' (kThickPlanar; Qhull's maxoutside): a thick face may hold
+// points that far off its plane, so input that thin in some dimension is that flat in the same
+// sense; the degenerate_status oracle refutes a verdict only beyond 2 eps (for a plane: half
+// the width), which leaves room for the rounding of the working coordinates.
+constexpr double kThinVerdict = 1.5;
+constexpr double kFlatFace = 1.75;
+
+// Largest distance of the input points from the line (a, u), u a unit vector; the points'
+// extremes along it in lo_i, hi_i.
+template <class T>
+double line_deviation(const State<T>& S, Vec3<double> a, Vec3<double> u, int32_t& lo_i, int32_t& hi_i) {
+  double dev = 0, lo = INFINITY, hi = -INFINITY;
+  for (int32_t i = 0; i < S.n; ++i) {
+    const Vec3<double> r = convert<double>(S.p[i]) - a;
+    const double t = dot(r, u);
+    dev = std::max(dev, length(r - u * t));
+    if (t < lo) { lo = t; lo_i = i; }
+    if (t > hi) { hi = t; hi_i = i; }
+  }
+  return dev;
+}
+
+// The distinct vertices of the hull (marks: v_mark).
+template <class T>
+void hull_vertices(State<T>& S, std::vector<int32_t>& verts) {
+  const int32_t st = ++S.stamp;
+  verts.clear();
+  for (int32_t e = 0; e < S.efree.bump; ++e)
+    if (S.e_alive[e] && S.v_mark[S.e_head[e]] != st) { S.v_mark[S.e_head[e]] = st; verts.push_back(S.e_head[e]); }
+}
+
+// Dimension 0 or 1 of thin input (see kThinVerdict), -1 when it is not that thin: ids = the
+// point nearest the bounding box centre (0), the two extremes along the principal line (1).
+template <class T>
+int thin_point_or_line(State<T>& S, std::vector<int32_t>& ids) {
+  const double bound = kThinVerdict * double(S.eps);
+  Vec3<double> lo = convert<double>(S.p[0]), hi = lo;
+  for (int32_t i = 1; i < S.n; ++i) {
+    const Vec3<double> q = convert<double>(S.p[i]);
+    lo = {std::min(lo.x, q.x), std::min(lo.y, q.y), std::min(lo.z, q.z)};
+    hi = {std::max(hi.x, q.x), std::max(hi.y, q.y), std::max(hi.z, q.z)};
+  }
+  const Vec3<double> mid = (lo + hi) * 0.5;
+  double far = 0, near = INFINITY;
+  int32_t best = 0;
+  for (int32_t i = 0; i < S.n; ++i) {
+    const double d = length(convert<double>(S.p[i]) - mid);
+    far = std::max(far, d);
+    if (d < near) { near = d; best = i; }
+  }
+  if (far <= bound) { ids = {best}; return 0; }
+  // principal line through the centroid of the hull vertices (as the degenerate_status oracle
+  // fits it to the exact hull's; interior points would pull it off a fan's axis): the largest
+  // eigenvector of the scatter matrix a is the smallest one of tr(a) I - a (same eigenvectors,
+  // eigenvalues reversed)
+  std::vector<int32_t> verts;
+  hull_vertices(S, verts);
+  if (verts.empty()) return -1;
+  Vec3<double> c0{0, 0, 0};
+  for (int32_t v : verts) c0 = c0 + convert<double>(S.p[v]);
+  c0 = c0 * (1.0 / double(verts.size()));
+  double a[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  for (int32_t v : verts) {
+    const Vec3<double> r = convert<double>(S.p[v]) - c0;
+    const double x[3] = {r.x, r.y, r.z};
+    for (int p = 0; p < 3; ++p)
+      for (int q = 0; q < 3; ++q) a[p][q] += x[p] * x[q];
+  }
+  const double tr = a[0][0] + a[1][1] + a[2][2];
+  for (int p = 0; p < 3; ++p)
+    for (int q = 0; q < 3; ++q) a[p][q] = (p == q ? tr : 0.0) - a[p][q];
+  Vec3<double> u = smallest_eigenvector(a);
+  const double l = length(u);
+  if (!(l > 0)) return -1;
+  u = u * (1.0 / l);
+  int32_t i0 = 0, i1 = 0;
+  if (line_deviation(S, c0, u, i0, i1) <= bound && i0 != i1) { ids = {std::min(i0, i1), std::max(i0, i1)}; return 1; }
+  return -1;
+}
+
+// Dimension 2 of thin input: every input point within kThinVerdict eps of one plane. Tried with
+// the least-squares normal of the hull vertices (a slab's mid-plane) and the normals of the 16
+// largest faces (a slab's two sides), as the degenerate_status oracle measures thickness; gives
+// the mid-plane (a, n).
 template <class T>
 bool flat_hull(State<T>& S, Vec3<double>& a, Vec3<double>& n) {
   std::vector<std::pair<double, int32_t>> big;
@@ -156,11 +259,9 @@ bool flat_hull(State<T>& S, Vec3<double>& a, Vec3<double>& n) {
     if (S.f_alive[f]) big.emplace_back(-double(S.f_area[f]), f);
   const size_t m = std::min<size_t>(big.size(), 16);
   std::partial_sort(big.begin(), big.begin() + m, big.end());
-  const int32_t st = ++S.stamp;
   std::vector<int32_t> verts;
-  for (int32_t e = 0; e < S.efree.bump; ++e)
-    if (S.e_alive[e] && S.v_mark[S.e_head[e]] != st) { S.v_mark[S.e_head[e]] = st; verts.push_back(S.e_head[e]); }
-  const double eps = double(S.eps);
+  hull_vertices(S, verts);
+  if (verts.empty()) return false;
   // the least-squares normal of the vertices first (a slab's mid-plane), then the big faces'
   Vec3<double> c0{0, 0, 0};
   for (int32_t v : verts) c0 = c0 + convert<double>(S.p[v]);
@@ -174,6 +275,11 @@ bool flat_hull(State<T>& S, Vec3<double>& a, Vec3<double>& n) {
   }
   const Vec3<double> lsq = smallest_eigenvector(cov);
   for (size_t k = 0; k <= m; ++k) {
+    // The slab of the vertices' least-squares normal may be 2 kThinVerdict eps wide; along a big
+    // face's normal only kFlatFace eps: a cone a few eps wide (a ring and its apex) lies within
+    // 1.5 eps of a plane through its axis, but the oracle, searching the normals near the
+    // axis of least spread (here the apex's), measures it 6 eps thick.
+    const double width = (k == 0 ? 2 * kThinVerdict : kFlatFace) * double(S.eps);
     Vec3<double> nn = lsq, c = c0;
     if (k > 0 && !double_plane(S, big[k - 1].second, nn, c)) continue;
     double lo = INFINITY, hi = -INFINITY;
@@ -182,17 +288,15 @@ bool flat_hull(State<T>& S, Vec3<double>& a, Vec3<double>& n) {
       lo = std::min(lo, d);
       hi = std::max(hi, d);
     }
-    if (!(hi - lo <= 2 * eps)) continue;
+    if (!(hi - lo <= width)) continue;
     // The verdict is about the input, not the hull: every input point (up to 2 eps outside the
-    // hull) must lie in the slab, and the slab must stay under 2 eps with room for the rounding
-    // of the working coordinates (~0.1 eps each in float32 under talk) -- the degenerate_status
-    // oracle measures the exact input's width against 2 eps.
+    // hull) must lie in the slab.
     for (int32_t i = 0; i < S.n; ++i) {
       const double d = dot(nn, convert<double>(S.p[i]) - c);
       lo = std::min(lo, d);
       hi = std::max(hi, d);
     }
-    if (hi - lo <= kFlatInput * eps) {
+    if (hi - lo <= width) {
       n = nn;
       a = c + nn * (0.5 * (lo + hi));
       return true;
@@ -235,11 +339,17 @@ class CoplanarPass {
         const int32_t f = S.e_face[e], g = S.opposite_face(e);
         double s;
         if (f == g || !edge_measure(S, f, g, s) || s < -kCoplanarBand * double(S.eps)) continue;
-        if (try_merge(e)) { ++accepted; ++here; fresh_ = false; }
+        // Either face may absorb the other: merge_adjacent keeps the first one's loop start and
+        // its repairs walk from it, so when g-into-f fails the bounds, f-into-g (the twin) is
+        // a different merge and repair chain on the same edge (tried only within the budget)
+        bool merged = try_merge(e);
+        if (!merged && !S.error && within_budget() && S.e_alive[e] && S.e_alive[S.e_twin[e]]) merged = try_merge(S.e_twin[e]);
+        if (merged) { ++accepted; ++here; fresh_ = false; }
         if (S.error) return accepted;
       }
       if (here == 0) break;
     }
+    accepted += run_neighbours();
     return accepted;
   }
 
@@ -252,10 +362,72 @@ class CoplanarPass {
   bool ran_ = false;
   bool fresh_ = false;  // cand_ describes the current hull
   bool within_budget() const { return trials_ < kMaxTrials; }
+  int nb_end_ = 0;  // run_neighbours: trial count at which it stops
+  bool nb_budget() const { return within_budget() && trials_ < nb_end_; }
   std::vector<std::pair<double, int32_t>> cand_;
   std::vector<Vec3<double>> pn_, pc_;  // collect_candidates: plane of each face slot
   std::vector<uint8_t> pok_;
-  std::vector<int32_t> ring_, verts_, drop_f_, drop_i_;
+  std::vector<int32_t> ring_, verts_, drop_f_, drop_i_, pending_;
+
+  // Second phase, for coplanar edges no merge across them resolves (a gently curved cap: merging
+  // f and g deletes a vertex 2-3 eps above the merged plane, or bends it past the bound): merge
+  // f or g with another neighbour instead. The merged face's centroid moves away from the edge
+  // f-g, so its measure can leave the strict band while each face stays thick-but-flat -- the
+  // surface is cut into different flat pieces, not into fewer across the same edge. Neighbours
+  // within kNeighbourBand eps of coplanar are tried, most coplanar first, at most
+  // kNeighbourTries per face; try_merge's acceptance is unchanged (it counts the edge f-g among
+  // the ring's edges, so a trial is kept only when the coplanar edges around it get fewer).
+  int run_neighbours() {
+    int accepted = 0;
+    nb_end_ = trials_ + kNeighbourTrials;
+    for (int round = 0; round < 4 && nb_budget(); ++round) {
+      collect_candidates();
+      if (cand_.empty()) break;
+      pending_.clear();
+      for (const auto& c : cand_) pending_.push_back(c.second);
+      int here = 0;
+      for (const int32_t e : pending_) {
+        if (!nb_budget()) break;
+        if (!S.e_alive[e] || !S.f_alive[S.e_face[e]]) continue;
+        const int32_t f = S.e_face[e], g = S.opposite_face(e);
+        double s;
+        if (f == g || !edge_measure(S, f, g, s) || s < -kCoplanarBand * double(S.eps)) continue;
+        if (try_neighbours(f, g) || (S.f_alive[f] && S.f_alive[g] && try_neighbours(g, f))) { ++accepted; ++here; fresh_ = false; }
+        if (S.error) return accepted;
+      }
+      if (here == 0) break;
+    }
+    return accepted;
+  }
+
+  // Merges face x with one of its neighbours other than `other` (see run_neighbours); true when
+  // a trial was kept.
+  bool try_neighbours(int32_t x, int32_t other) {
+    std::vector<std::pair<double, int32_t>> nb;
+    const int32_t e0 = S.f_edge[x];
+    int32_t e = e0, steps = 0;
+    do {
+      const int32_t y = S.opposite_face(e);
+      double s;
+      if (y != x && y != other && edge_measure(S, x, y, s) && s >= -kNeighbourBand * double(S.eps)) nb.emplace_back(s, e);
+      e = S.e_next[e];
+    } while (e != e0 && ++steps <= S.ecap);
+    std::sort(nb.begin(), nb.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    // a merge across a run of shared edges is one merge: each neighbour once
+    std::vector<int32_t> seen;
+    int tries = 0;
+    for (const auto& c : nb) {
+      const int32_t y = S.opposite_face(c.second);
+      if (std::find(seen.begin(), seen.end(), y) != seen.end()) continue;
+      seen.push_back(y);
+      if (tries++ >= kNeighbourTries || !nb_budget()) break;
+      if (try_merge(c.second)) return true;
+      if (S.error || !nb_budget()) return false;
+      if (try_merge(S.e_twin[c.second])) return true;
+      if (S.error) return false;
+    }
+    return false;
+  }
 
   // Every coplanar edge of the hull (one half-edge each), worst first.
   void collect_candidates() {
@@ -364,6 +536,20 @@ class CoplanarPass {
     return m;
   }
 
+  // The supporting plane the oracles measure containment against: the fitted plane (double_plane:
+  // Newell, or least squares when that is flatter for a bent polygon) moved out to the face's
+  // highest corner. output_plane (the reported plane) keeps Newell's normal, which on a bent
+  // merged face tilts the plane and puts the far corner of a curved cap up to ~eps higher.
+  void support_plane(int32_t f, double o[4]) {
+    Vec3<double> n, c;
+    if (!double_plane(S, f, n, c)) { output_plane(S, f, o); return; }
+    double d = dot(n, c);
+    const int32_t e0 = S.f_edge[f];
+    int32_t e = e0, steps = 0;
+    do { d = std::max(d, dot(n, convert<double>(S.p[S.e_head[e]]))); e = S.e_next[e]; } while (e != e0 && ++steps <= S.ecap);
+    o[0] = n.x; o[1] = n.y; o[2] = n.z; o[3] = d;
+  }
+
   // Largest distance of q above the supporting planes of the live faces in faces[0..nf).
   double height_above(Vec3<double> q, const int32_t* faces, int32_t nf) {
     double best = -INFINITY;
@@ -371,7 +557,7 @@ class CoplanarPass {
       const int32_t f = faces[k];
       if (!S.f_alive[f]) continue;
       double o[4];
-      output_plane(S, f, o);
+      support_plane(f, o);
       best = std::max(best, o[0] * q.x + o[1] * q.y + o[2] * q.z - o[3]);
     }
     return best;
@@ -406,7 +592,8 @@ class CoplanarPass {
     }
     std::string msg;
     for (int32_t k = 0; ok && k < S.nwork; ++k)
-      ok = face_shape_ok(S, S.work[k], msg, kThickPlanar) && !(min_turn(S.work[k]) < -kReflexGuard * eps);
+      ok = face_shape_ok(S, S.work[k], msg, kThickPlanar) &&
+           !(min_turn(S.work[k]) < -kReflexGuard * eps && max_reflex(S, S.work[k]) > kReflexAccept * eps);
     // points now outside a touched face: absorbed when within the thick bound
     drop_f_.clear();
     drop_i_.clear();
