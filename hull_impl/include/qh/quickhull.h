@@ -43,6 +43,9 @@ struct Options {
   // mutant (a net would hide the planted bug) and in a mutant's baseline build, so the two builds
   // differ by the planted bug alone.
   bool safety_nets = true;
+  // The flat-input verdict of a failed build (Quickhull::flat_input_verdict); off in the nested
+  // build that verdict runs, so it cannot recurse.
+  bool flat_verdict = true;
 };
 
 struct TraceEntry {
@@ -80,7 +83,12 @@ class Quickhull {
     Result R;
     absorbed_.clear();
     absorbed_ids_.clear();
+    reinserted_.clear();
+    built_3d_ = false;
+    flat_verdict_ = opt.flat_verdict;
+    in_ = pts;
     run(pts, n, opt, R);
+    if (R.status == Status::Failed && built_3d_) flat_input_verdict(R, "the 3-D build failed: " + R.message);
     R.count = S.count;
     R.pool_bytes = int64_t(arena.bytes());
     R.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -94,6 +102,12 @@ class Quickhull {
   // Points a thick face absorbed in the coplanar pass (coplanar_pass.h), or empty.
   std::vector<uint8_t> absorbed_;
   std::vector<int32_t> absorbed_ids_;
+  // Points the containment pass re-inserted once already (empty until the first), see there.
+  std::vector<uint8_t> reinserted_;
+  bool built_3d_ = false;  // the initial tetrahedron was built (S holds the input and eps)
+  bool flat_verdict_ = true;
+  const double* in_ = nullptr;  // the input of the current build (valid during build())
+  int in_ex_ = 0;               // its rescale exponent (run())
 
   void run(const double* pts, int32_t n, const Options& opt, Result& R) {
     if (n <= 0) { R.message = "no points"; return; }
@@ -109,6 +123,7 @@ class Quickhull {
     int ex = 0;
     if (M > 0) std::frexp(M, &ex);
     R.scale_exponent = ex;
+    in_ex_ = ex;
     const double scale_in = std::ldexp(1.0, -ex);  // exact
     // x * 2^-ex is exact when the factor is a normal double; otherwise ldexp (slow but exact)
     const bool mul_ok = ex > -1000 && ex < 1000;
@@ -196,6 +211,7 @@ class Quickhull {
       std::sort(R.vertex_ids.begin(), R.vertex_ids.end());
       return;
     }
+    built_3d_ = true;
     std::string msg;
     if (opt.trace && !validate(S, msg)) { R.message = "initial hull: " + msg; return; }
     // main loop. Each eye leaves the conflict lists, except a vertex deleted by a topological
@@ -270,6 +286,100 @@ class Quickhull {
       std::sort(R.vertex_ids.begin(), R.vertex_ids.end());
       return false;
     }
+    // the same verdict with the degenerate_status oracle's measure, half-width (see above)
+    if (S.safety_nets && !S.exact && pass.left() && flat_input_verdict(R, "coplanar edges left")) return false;
+    return true;
+  }
+
+  // A defined way out beyond the talk for a failed build: when every input point lies within
+  // kFlatFailed eps of one plane, the input is coplanar within the tolerance and the result is
+  // `degenerate`, dimension 2, like a flat initial tetrahedron. Fat planes cannot resolve a hull
+  // that thin: its opposite faces are within eps of each other's planes, so every edge tests
+  // coplanar, each new eye's fan merges straight back and its repairs delete it again (fuzz, seed
+  // 7, talk/float32: 50 of the 77 "iteration limit" builds were slabs at most 2 eps half-thick).
+  // The plane is the points' least-squares plane (smallest eigenvector of their covariance). The
+  // degenerate_status oracle refutes a flat verdict only beyond 2 eps of half-width; the margin
+  // covers the float rounding of the working coordinates (~0.1 eps in float32).
+  static constexpr double kFlatFailed = 1.75;
+  // Input point i, rescaled like S.p but not rounded (the degenerate_status oracle measures the
+  // unrounded input: rounded to float, a cluster a few eps wide can look flat across).
+  Vec3<double> input_point(int32_t i) const {
+    const double* x = in_ + 3 * size_t(i);
+    return {std::ldexp(x[0], -in_ex_), std::ldexp(x[1], -in_ex_), std::ldexp(x[2], -in_ex_)};
+  }
+
+  bool flat_input_verdict(Result& R, const std::string& why) {
+    if (!flat_verdict_ || !S.safety_nets || S.exact || !(S.eps > 0) || S.n < 3 || !in_) return false;
+    std::vector<Vec3<double>> q(static_cast<size_t>(S.n));
+    Vec3<double> c{0, 0, 0};
+    for (int32_t i = 0; i < S.n; ++i) { q[size_t(i)] = input_point(i); c = c + q[size_t(i)]; }
+    c = c * (1.0 / double(S.n));
+    double cov[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+    for (const Vec3<double>& x : q) {
+      const Vec3<double> r = x - c;
+      const double v[3] = {r.x, r.y, r.z};
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) cov[a][b] += v[a] * v[b];
+    }
+    Vec3<double> lsq = smallest_eigenvector(cov);
+    lsq = lsq * (1.0 / length(lsq));
+    // width of the input along unit direction d: [l, h] of d . p
+    double l, h;
+    auto extent = [&](Vec3<double> d) {
+      l = INFINITY; h = -INFINITY;
+      for (const Vec3<double>& x : q) {
+        const double t = dot(d, x);
+        l = std::min(l, t);
+        h = std::max(h, t);
+      }
+    };
+    // cheap exit first: on a slab the least-squares width is within a small factor of the
+    // least one (measured <= 1.5), and nothing else should pay for the nested build
+    extent(lsq);
+    if (!(h - l <= 8 * kFlatFailed * double(S.eps))) return false;
+    // Candidate normals: the least-squares one and the hull's facet normals most aligned with it
+    // (as the degenerate_status oracle measures; the hull from a nested build in double, whose
+    // eps is ~1e-9 of ours, so it resolves the slab). Only directions within ~25 degrees of the
+    // least-squares normal count: across a needle's cluster the input can be thinner still, but
+    // that is not the flat the oracle (or a user) means.
+    std::vector<Vec3<double>> dirs{lsq};
+    {
+      std::vector<double> flat(3 * size_t(S.n));
+      for (int32_t i = 0; i < S.n; ++i) { flat[3 * size_t(i)] = q[size_t(i)].x; flat[3 * size_t(i) + 1] = q[size_t(i)].y; flat[3 * size_t(i) + 2] = q[size_t(i)].z; }
+      Quickhull<double> inner;
+      Options o;
+      o.flat_verdict = false;
+      const Result r = inner.build(flat.data(), S.n, o);
+      std::vector<std::pair<double, size_t>> al;
+      for (size_t j = 0; j + 3 < r.planes.size(); j += 4) {
+        const double cosang = std::fabs(r.planes[j] * lsq.x + r.planes[j + 1] * lsq.y + r.planes[j + 2] * lsq.z);
+        if (cosang >= 0.9) al.emplace_back(-cosang, j);
+      }
+      const size_t m = std::min<size_t>(al.size(), 64);
+      std::partial_sort(al.begin(), al.begin() + m, al.end());
+      for (size_t k = 0; k < m; ++k) dirs.push_back({r.planes[al[k].second], r.planes[al[k].second + 1], r.planes[al[k].second + 2]});
+    }
+    Vec3<double> nrm{0, 0, 0};
+    double lo = 0, hi = INFINITY;
+    for (Vec3<double> d : dirs) {
+      const double len = length(d);
+      if (!(len > 0)) continue;
+      d = d * (1.0 / len);
+      extent(d);
+      if (h - l < hi - lo) { nrm = d; lo = l; hi = h; }
+    }
+    if (!(hi - lo <= 2 * kFlatFailed * double(S.eps))) return false;
+    const Vec3<double> a = nrm * (0.5 * (lo + hi));
+    Vec3<double> u = std::fabs(nrm.x) < 0.6 ? Vec3<double>{1, 0, 0} : Vec3<double>{0, 1, 0};
+    u = cross(nrm, u);
+    u = u * (1.0 / length(u));
+    R.status = Status::Degenerate;
+    R.dimension = 2;
+    R.message = "all points are coplanar within " + std::to_string((hi - lo) / (2 * double(S.eps))).substr(0, 4) +
+                " epsilon (" + why + ")";
+    R.outline = polygon_2d(S, a, nrm, u);
+    R.vertex_ids = R.outline;
+    std::sort(R.vertex_ids.begin(), R.vertex_ids.end());
     return true;
   }
 
@@ -381,6 +491,14 @@ class Quickhull {
       // outside the extended plane but next to a corner (a cluster at a vertex): within eps of
       // the hull's surface, which is what containment means (the oracles judge the same way)
       if (near_vertex(q, faces[bf], reinsert ? eps : 2 * eps)) continue;
+      // Re-inserted once already and outside again, within the final bound: on the hull. On hulls
+      // a few eps thick the point's fan merges straight back (its edges are coplanar with every
+      // neighbour), a repair deletes it again, and re-inserting it each round only repeats that
+      // (fuzz: an 18-point float32 lens cycled three such points 1.0-1.6 eps out until the
+      // iteration limit). Within kThickOutside eps (the bound thick faces absorb points to, with
+      // room below the oracles' 2 eps for their recomputation from the unrounded input) it stays
+      // as it is, like an absorbed point; farther out it is re-inserted again.
+      if (reinsert && !reinserted_.empty() && reinserted_[size_t(i)] && best <= kThickOutside * eps) continue;
       if (!reinsert) {
         if (best > 2 * eps) {
           msg = "point " + std::to_string(i) + " lies " + std::to_string(best / eps) + " eps outside face " + std::to_string(faces[bf]);
@@ -390,6 +508,8 @@ class Quickhull {
       }
       if (!S.force_conflict(faces[bf], i, T(best))) { msg = "conflict buffer full"; return -1; }
       S.v_mark[i] = st;  // once per pass
+      if (reinserted_.empty()) reinserted_.assign(size_t(S.n), 0);
+      reinserted_[size_t(i)] = 1;
       ++added;
     }
     return added;
