@@ -195,6 +195,7 @@ void connect_edges(State<T>& S, int32_t hp, int32_t h) {
     // two-face vertex or the tip of a shorter slit in turn.
     const int32_t pp = S.e_prev[hp], nn = S.e_next[h];
     if (pp == h || nn == hp || pp == nn) { S.set_error("repair: a slit spans its whole face"); return; }
+    if (S.j_on && S.v_readded[S.e_head[hp]] == State<T>::kReinserted) { S.set_error("repair: a tentative merge deletes a re-inserted point"); return; }
     journal_face(S, f);
     journal_edge(S, pp); journal_edge(S, nn); journal_edge(S, hp); journal_edge(S, h);
     if (S.f_edge[f] == hp || S.f_edge[f] == h) S.f_edge[f] = nn;
@@ -210,6 +211,12 @@ void connect_edges(State<T>& S, int32_t hp, int32_t h) {
     return;
   }
   if (!S.f_alive[O] || O == f) { S.set_error("topological repair found a dead or self-adjacent face"); return; }
+  // A point the final containment pass had to put back (the loop lost it once: a repair deleted
+  // it while it stuck out) is not deleted again by an optional merge: that merge is a dead end
+  // and undone (merge_one). Without this the same coplanar merge deleted the same eye in every
+  // containment round and the build ended "failed" with it 2-3 eps outside (fuzz:
+  // coincident_pairs, 6 points, float32 talk). A concave merge still deletes it (not optional).
+  if (S.j_on && S.v_readded[S.e_head[hp]] == State<T>::kReinserted) { S.set_error("repair: a tentative merge deletes a re-inserted point"); return; }
   journal_face(S, f);
   if (S.f_edge[f] == hp) S.f_edge[f] = h;
   const int32_t th = S.e_twin[h], thp = S.e_twin[hp];

@@ -86,7 +86,10 @@ struct State {
 
   // ---- per input point
   int32_t* v_mark = nullptr;  // stamps (horizon simplicity, validate)
-  uint8_t* v_readded = nullptr;  // deleted by a repair and repartitioned once already
+  // 1: deleted by a repair and repartitioned once already; kReinserted: put back by the final
+  // containment pass (merge.h connect_edges: a tentative merge may not delete it again)
+  uint8_t* v_readded = nullptr;
+  static constexpr uint8_t kReinserted = 2;
 
   // ---- scratch (all bounded by ecap or fcap)
   // Eye selection: a binary max-heap of (farthest distance, face, version) with lazy deletion.

@@ -102,8 +102,9 @@ class Quickhull {
   // Points a thick face absorbed in the coplanar pass (coplanar_pass.h), or empty.
   std::vector<uint8_t> absorbed_;
   std::vector<int32_t> absorbed_ids_;
-  // Points the containment pass re-inserted once already (empty until the first), see there.
+  // How often the containment pass re-inserted each point (empty until the first), see there.
   std::vector<uint8_t> reinserted_;
+  static constexpr uint8_t kProtectAfter = 2;
   bool built_3d_ = false;  // the initial tetrahedron was built (S holds the input and eps)
   bool flat_verdict_ = true;
   const double* in_ = nullptr;  // the input of the current build (valid during build())
@@ -509,7 +510,13 @@ class Quickhull {
       if (!S.force_conflict(faces[bf], i, T(best))) { msg = "conflict buffer full"; return -1; }
       S.v_mark[i] = st;  // once per pass
       if (reinserted_.empty()) reinserted_.assign(size_t(S.n), 0);
-      reinserted_[size_t(i)] = 1;
+      // from the third time on, beyond the final check's 2 eps: the loop deleted it again, and
+      // no optional merge may do that once more (merge.h connect_edges; the build would fail
+      // with it outside). The first time most such points end inside, and the protection leaves
+      // coplanar edges where the merges it refuses were harmless, so it waits (fuzz: from the
+      // second time on, 7 of 6950 talk/float32 builds that ended clean got coplanar edges).
+      if (reinserted_[size_t(i)] >= kProtectAfter && best > 2 * eps) S.v_readded[i] = State<T>::kReinserted;
+      if (reinserted_[size_t(i)] < 255) ++reinserted_[size_t(i)];
       ++added;
     }
     return added;
