@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from qhlab.hull_impl import quickhull
+from qhlab.oracles import check
 
 sys.path.insert(0, os.path.dirname(__file__))
 from test_hull_impl_checks import check_ok_hull  # noqa: E402
@@ -134,6 +135,9 @@ def test_jolt_hull_04_is_quick_and_honest():
         assert h.stats["seconds"] < 1.0
         if h.status == "ok":
             check_ok_hull(p, h)
+        elif h.status == "degenerate":  # the flat-input verdict (1.8 eps half-thick in float32)
+            assert h.dimension == 2
+            assert not check(p, [], epsilon=h.epsilon, status=h.status, dimension=h.dimension)
         else:
             assert h.status == "failed" and h.message
 

@@ -230,6 +230,7 @@ class Quickhull {
     }
     ValidateReport rep;
     if (!validate(S, msg, &rep, true) && S.mutant != kSkipValidate) { R.message = "final check: " + msg; return; }
+    if (S.safety_nets && !S.exact && !outward_in_input(msg)) { R.message = "final check: " + msg; return; }
     if (S.eps > 0) {
       R.max_vertex_offset_eps = rep.max_vertex_offset / double(S.eps);
       R.max_concavity_eps = rep.max_concavity / double(S.eps);
@@ -292,16 +293,18 @@ class Quickhull {
     return true;
   }
 
-  // A defined way out beyond the talk for a failed build: when every input point lies within
-  // kFlatFailed eps of one plane, the input is coplanar within the tolerance and the result is
-  // `degenerate`, dimension 2, like a flat initial tetrahedron. Fat planes cannot resolve a hull
-  // that thin: its opposite faces are within eps of each other's planes, so every edge tests
-  // coplanar, each new eye's fan merges straight back and its repairs delete it again (fuzz, seed
-  // 7, talk/float32: 50 of the 77 "iteration limit" builds were slabs at most 2 eps half-thick).
-  // The plane is the points' least-squares plane (smallest eigenvector of their covariance). The
-  // degenerate_status oracle refutes a flat verdict only beyond 2 eps of half-width; the margin
-  // covers the float rounding of the working coordinates (~0.1 eps in float32).
-  static constexpr double kFlatFailed = 1.75;
+  // A defined way out beyond the talk for a failed build, and for a build left with coplanar
+  // edges: when every input point lies within kFlatFailed eps of one plane, the input is
+  // coplanar within the tolerance and the result is `degenerate`, dimension 2, like a flat
+  // initial tetrahedron. Fat planes cannot resolve a hull that thin: its opposite faces are
+  // within eps of each other's planes, so every edge tests coplanar, each new eye's fan merges
+  // straight back and its repairs delete it again (fuzz, seed 7, talk/float32: 50 of the 77
+  // "iteration limit" builds were slabs at most 2 eps half-thick). The flat-hull verdict of the
+  // coplanar pass (coplanar_pass.h flat_hull) asks for a slab 1.75 eps wide in all; this one
+  // measures half-width, as the degenerate_status oracle does, which refutes a flat verdict only
+  // beyond 2 eps; it is measured on the unrounded input, along the directions the oracle uses
+  // (below), so the margin is small.
+  static constexpr double kFlatFailed = 1.9;
   // Input point i, rescaled like S.p but not rounded (the degenerate_status oracle measures the
   // unrounded input: rounded to float, a cluster a few eps wide can look flat across).
   Vec3<double> input_point(int32_t i) const {
@@ -381,6 +384,89 @@ class Quickhull {
     R.outline = polygon_2d(S, a, nrm, u);
     R.vertex_ids = R.outline;
     std::sort(R.vertex_ids.begin(), R.vertex_ids.end());
+    return true;
+  }
+
+  // Orientation judged on the unrounded input, as the orientation oracle does: the Newell plane
+  // of each face's corners (input coordinates, about their centroid) must not have the mean of
+  // all hull vertices more than 0.9 eps in front. validate() tests the rounded working
+  // coordinates against the initial tetrahedron's centroid; on a sliver quad folded by ~3 eps
+  // float rounding flips the orientation, and such a hull came out ok with a face 86 eps inward
+  // and points 87 eps outside (fuzz, seed 7, qhull/float32: a 142-point cylinder). Cost O(E).
+  bool outward_in_input(std::string& msg) {
+    if (!in_) return true;
+    const int32_t st = ++S.stamp;
+    Vec3<double> c{0, 0, 0};
+    int64_t nv = 0;
+    for (int32_t e = 0; e < S.efree.bump; ++e) {
+      if (!S.e_alive[e] || S.v_mark[S.e_head[e]] == st) continue;
+      S.v_mark[S.e_head[e]] = st;
+      c = c + input_point(S.e_head[e]);
+      ++nv;
+    }
+    if (nv == 0) return true;
+    c = c * (1.0 / double(nv));
+    const double tol = 0.9 * double(S.eps);
+    for (int32_t f = 0; f < S.ffree.bump; ++f) {
+      if (!S.f_alive[f]) continue;
+      const int32_t e0 = S.f_edge[f];
+      Vec3<double> m{0, 0, 0};
+      int32_t k = 0, e = e0;
+      do { m = m + input_point(S.e_head[e]); ++k; e = S.e_next[e]; } while (e != e0 && k <= S.ecap);
+      m = m * (1.0 / double(k));
+      Vec3<double> nn{0, 0, 0}, a = input_point(S.e_head[S.e_prev[e0]]) - m;
+      e = e0;
+      do {
+        const Vec3<double> b = input_point(S.e_head[e]) - m;
+        nn = nn + cross(a, b);
+        a = b;
+        e = S.e_next[e];
+      } while (e != e0);
+      if (k == 3) {
+        // a triangle's normal exactly rounded (as the oracles' exact planes): on a sliver the
+        // double cross products of the corners cancel to a tilted, even flipped, normal
+        double t[3][3], x[3];
+        e = e0;
+        for (int q = 0; q < 3; ++q, e = S.e_next[e]) {
+          const Vec3<double> v = input_point(S.e_head[S.e_prev[e]]);
+          t[q][0] = v.x; t[q][1] = v.y; t[q][2] = v.z;
+        }
+        exact::cross_rounded(t[0], t[1], t[2], x);
+        const double mx = std::max(std::fabs(x[0]), std::max(std::fabs(x[1]), std::fabs(x[2])));
+        if (mx > 0) nn = {x[0] / mx, x[1] / mx, x[2] / mx};
+      }
+      const double len = length(nn);
+      if (!(len > 0)) continue;  // zero area: no orientation (the oracle skips it too)
+      nn = nn * (1.0 / len);
+      if (k > 3) {
+        // a polygon bent more than eps: its least-squares plane when flatter, oriented along
+        // the Newell normal (the oracles' refit, oracles/geometry.py refit_bent_faces)
+        double dev = 0, cov[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+        e = e0;
+        do {
+          const Vec3<double> r = input_point(S.e_head[e]) - m;
+          dev = std::max(dev, std::fabs(dot(nn, r)));
+          const double x[3] = {r.x, r.y, r.z};
+          for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) cov[i][j] += x[i] * x[j];
+          e = S.e_next[e];
+        } while (e != e0);
+        if (dev > double(S.eps)) {
+          Vec3<double> w = smallest_eigenvector(cov);
+          w = w * (1.0 / length(w));
+          if (dot(w, nn) < 0) w = w * -1.0;
+          double dw = 0;
+          e = e0;
+          do { dw = std::max(dw, std::fabs(dot(w, input_point(S.e_head[e]) - m))); e = S.e_next[e]; } while (e != e0);
+          if (dw < dev) nn = w;
+        }
+      }
+      const double sd = dot(nn, c - m);
+      if (sd > tol) {
+        msg = "face " + std::to_string(f) + " faces inward on the unrounded input (hull centre " + std::to_string(sd / double(S.eps)) + " eps in front)";
+        return false;
+      }
+    }
     return true;
   }
 
