@@ -109,6 +109,7 @@ class Quickhull {
   bool flat_verdict_ = true;
   const double* in_ = nullptr;  // the input of the current build (valid during build())
   int in_ex_ = 0;               // its rescale exponent (run())
+  double in_k_ = 0;             // 2^-in_ex_ when a normal double (the product is exact), else 0
 
   void run(const double* pts, int32_t n, const Options& opt, Result& R) {
     if (n <= 0) { R.message = "no points"; return; }
@@ -125,6 +126,7 @@ class Quickhull {
     if (M > 0) std::frexp(M, &ex);
     R.scale_exponent = ex;
     in_ex_ = ex;
+    in_k_ = ex > -1000 && ex < 1000 ? std::ldexp(1.0, -ex) : 0.0;
     const double scale_in = std::ldexp(1.0, -ex);  // exact
     // x * 2^-ex is exact when the factor is a normal double; otherwise ldexp (slow but exact)
     const bool mul_ok = ex > -1000 && ex < 1000;
@@ -309,11 +311,46 @@ class Quickhull {
   // unrounded input: rounded to float, a cluster a few eps wide can look flat across).
   Vec3<double> input_point(int32_t i) const {
     const double* x = in_ + 3 * size_t(i);
+    if (in_k_ > 0) return {x[0] * in_k_, x[1] * in_k_, x[2] * in_k_};
     return {std::ldexp(x[0], -in_ex_), std::ldexp(x[1], -in_ex_), std::ldexp(x[2], -in_ex_)};
+  }
+
+  // Smallest-eigenvector normal of the working points ids[0..m).
+  Vec3<double> lsq_normal(const int32_t* ids, int32_t m) const {
+    Vec3<double> c{0, 0, 0};
+    for (int32_t k = 0; k < m; ++k) c = c + convert<double>(S.p[ids[k]]);
+    c = c * (1.0 / double(m));
+    double cov[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+    for (int32_t k = 0; k < m; ++k) {
+      const Vec3<double> r = convert<double>(S.p[ids[k]]) - c;
+      const double x[3] = {r.x, r.y, r.z};
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) cov[a][b] += x[a] * x[b];
+    }
+    return smallest_eigenvector(cov);
   }
 
   bool flat_input_verdict(Result& R, const std::string& why) {
     if (!flat_verdict_ || !S.safety_nets || S.exact || !(S.eps > 0) || S.n < 3 || !in_) return false;
+    {
+      // cheapest exit: the hull's vertices (input points, whatever state the build left) are
+      // wider than the slab along their own least-squares normal, with room for that normal
+      // being a poor one (the width of a subset of the input bounds the input's from below)
+      std::vector<int32_t> vs;
+      const int32_t st = ++S.stamp;
+      for (int32_t e = 0; e < S.efree.bump; ++e)
+        if (S.e_alive[e] && S.v_mark[S.e_head[e]] != st) { S.v_mark[S.e_head[e]] = st; vs.push_back(S.e_head[e]); }
+      if (vs.size() >= 4) {
+        const Vec3<double> w = lsq_normal(vs.data(), int32_t(vs.size()));
+        double l = INFINITY, h = -INFINITY;
+        for (int32_t v : vs) {
+          const double t = dot(w, convert<double>(S.p[v]));
+          l = std::min(l, t);
+          h = std::max(h, t);
+        }
+        if (h - l > 16 * kFlatFailed * double(S.eps) * length(w)) return false;
+      }
+    }
     std::vector<Vec3<double>> q(static_cast<size_t>(S.n));
     Vec3<double> c{0, 0, 0};
     for (int32_t i = 0; i < S.n; ++i) { q[size_t(i)] = input_point(i); c = c + q[size_t(i)]; }
@@ -422,9 +459,19 @@ class Quickhull {
         a = b;
         e = S.e_next[e];
       } while (e != e0);
+      bool sliver = false;
       if (k == 3) {
-        // a triangle's normal exactly rounded (as the oracles' exact planes): on a sliver the
-        // double cross products of the corners cancel to a tilted, even flipped, normal
+        const Vec3<double> a0 = input_point(S.e_head[S.e_prev[e0]]), a1 = input_point(S.e_head[e0]),
+                           a2 = input_point(S.e_head[S.e_next[e0]]);
+        const double lm = std::max(length2(a1 - a0), std::max(length2(a2 - a1), length2(a0 - a2)));
+        // twice the area below 1e-6 of the longest side squared: the double cross product of
+        // the corners may be tilted (a needle's or a flat sliver's)
+        sliver = !(length2(cross(a1 - a0, a2 - a0)) > 1e-12 * lm * lm);
+      }
+      if (sliver) {
+        // a sliver's normal exactly rounded (as the oracles' exact planes): the double cross
+        // products of its corners cancel to a tilted, even flipped, normal. (Exact for every
+        // triangle cost 3 ms on a 4400-vertex hull.)
         double t[3][3], x[3];
         e = e0;
         for (int q = 0; q < 3; ++q, e = S.e_next[e]) {
