@@ -43,6 +43,9 @@ struct Options {
   // mutant (a net would hide the planted bug) and in a mutant's baseline build, so the two builds
   // differ by the planted bug alone.
   bool safety_nets = true;
+  // The flat-input verdict of a failed build (Quickhull::flat_input_verdict); off in the nested
+  // build that verdict runs, so it cannot recurse.
+  bool flat_verdict = true;
 };
 
 struct TraceEntry {
@@ -80,7 +83,12 @@ class Quickhull {
     Result R;
     absorbed_.clear();
     absorbed_ids_.clear();
+    reinserted_.clear();
+    built_3d_ = false;
+    flat_verdict_ = opt.flat_verdict;
+    in_ = pts;
     run(pts, n, opt, R);
+    if (R.status == Status::Failed && built_3d_) flat_input_verdict(R, "the 3-D build failed: " + R.message);
     R.count = S.count;
     R.pool_bytes = int64_t(arena.bytes());
     R.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -94,6 +102,14 @@ class Quickhull {
   // Points a thick face absorbed in the coplanar pass (coplanar_pass.h), or empty.
   std::vector<uint8_t> absorbed_;
   std::vector<int32_t> absorbed_ids_;
+  // How often the containment pass re-inserted each point (empty until the first), see there.
+  std::vector<uint8_t> reinserted_;
+  static constexpr uint8_t kProtectAfter = 2;
+  bool built_3d_ = false;  // the initial tetrahedron was built (S holds the input and eps)
+  bool flat_verdict_ = true;
+  const double* in_ = nullptr;  // the input of the current build (valid during build())
+  int in_ex_ = 0;               // its rescale exponent (run())
+  double in_k_ = 0;             // 2^-in_ex_ when a normal double (the product is exact), else 0
 
   void run(const double* pts, int32_t n, const Options& opt, Result& R) {
     if (n <= 0) { R.message = "no points"; return; }
@@ -109,6 +125,8 @@ class Quickhull {
     int ex = 0;
     if (M > 0) std::frexp(M, &ex);
     R.scale_exponent = ex;
+    in_ex_ = ex;
+    in_k_ = ex > -1000 && ex < 1000 ? std::ldexp(1.0, -ex) : 0.0;
     const double scale_in = std::ldexp(1.0, -ex);  // exact
     // x * 2^-ex is exact when the factor is a normal double; otherwise ldexp (slow but exact)
     const bool mul_ok = ex > -1000 && ex < 1000;
@@ -196,6 +214,7 @@ class Quickhull {
       std::sort(R.vertex_ids.begin(), R.vertex_ids.end());
       return;
     }
+    built_3d_ = true;
     std::string msg;
     if (opt.trace && !validate(S, msg)) { R.message = "initial hull: " + msg; return; }
     // main loop. Each eye leaves the conflict lists, except a vertex deleted by a topological
@@ -213,6 +232,7 @@ class Quickhull {
     }
     ValidateReport rep;
     if (!validate(S, msg, &rep, true) && S.mutant != kSkipValidate) { R.message = "final check: " + msg; return; }
+    if (S.safety_nets && !S.exact && !outward_in_input(msg)) { R.message = "final check: " + msg; return; }
     if (S.eps > 0) {
       R.max_vertex_offset_eps = rep.max_vertex_offset / double(S.eps);
       R.max_concavity_eps = rep.max_concavity / double(S.eps);
@@ -281,6 +301,230 @@ class Quickhull {
       R.vertex_ids = R.outline;
       std::sort(R.vertex_ids.begin(), R.vertex_ids.end());
       return false;
+    }
+    // the same verdict with the degenerate_status oracle's measure, half-width (see above)
+    if (S.safety_nets && !S.exact && pass.left() && flat_input_verdict(R, "coplanar edges left")) return false;
+    return true;
+  }
+
+  // A defined way out beyond the talk for a failed build, and for a build left with coplanar
+  // edges: when every input point lies within kFlatFailed eps of one plane, the input is
+  // coplanar within the tolerance and the result is `degenerate`, dimension 2, like a flat
+  // initial tetrahedron. Fat planes cannot resolve a hull that thin: its opposite faces are
+  // within eps of each other's planes, so every edge tests coplanar, each new eye's fan merges
+  // straight back and its repairs delete it again (fuzz, seed 7, talk/float32: 50 of the 77
+  // "iteration limit" builds were slabs at most 2 eps half-thick). The flat-hull verdict of the
+  // coplanar pass (coplanar_pass.h flat_hull) asks for a slab 1.75 eps wide in all; this one
+  // measures half-width, as the degenerate_status oracle does, which refutes a flat verdict only
+  // beyond 2 eps; it is measured on the unrounded input, along the directions the oracle uses
+  // (below), so the margin is small.
+  static constexpr double kFlatFailed = 1.9;
+  // Input point i, rescaled like S.p but not rounded (the degenerate_status oracle measures the
+  // unrounded input: rounded to float, a cluster a few eps wide can look flat across).
+  Vec3<double> input_point(int32_t i) const {
+    const double* x = in_ + 3 * size_t(i);
+    if (in_k_ > 0) return {x[0] * in_k_, x[1] * in_k_, x[2] * in_k_};
+    return {std::ldexp(x[0], -in_ex_), std::ldexp(x[1], -in_ex_), std::ldexp(x[2], -in_ex_)};
+  }
+
+  // Smallest-eigenvector normal of the working points ids[0..m).
+  Vec3<double> lsq_normal(const int32_t* ids, int32_t m) const {
+    Vec3<double> c{0, 0, 0};
+    for (int32_t k = 0; k < m; ++k) c = c + convert<double>(S.p[ids[k]]);
+    c = c * (1.0 / double(m));
+    double cov[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+    for (int32_t k = 0; k < m; ++k) {
+      const Vec3<double> r = convert<double>(S.p[ids[k]]) - c;
+      const double x[3] = {r.x, r.y, r.z};
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) cov[a][b] += x[a] * x[b];
+    }
+    return smallest_eigenvector(cov);
+  }
+
+  bool flat_input_verdict(Result& R, const std::string& why) {
+    if (!flat_verdict_ || !S.safety_nets || S.exact || !(S.eps > 0) || S.n < 3 || !in_) return false;
+    {
+      // cheapest exit: the hull's vertices (input points, whatever state the build left) are
+      // wider than the slab along their own least-squares normal, with room for that normal
+      // being a poor one (the width of a subset of the input bounds the input's from below)
+      std::vector<int32_t> vs;
+      const int32_t st = ++S.stamp;
+      for (int32_t e = 0; e < S.efree.bump; ++e)
+        if (S.e_alive[e] && S.v_mark[S.e_head[e]] != st) { S.v_mark[S.e_head[e]] = st; vs.push_back(S.e_head[e]); }
+      if (vs.size() >= 4) {
+        const Vec3<double> w = lsq_normal(vs.data(), int32_t(vs.size()));
+        double l = INFINITY, h = -INFINITY;
+        for (int32_t v : vs) {
+          const double t = dot(w, convert<double>(S.p[v]));
+          l = std::min(l, t);
+          h = std::max(h, t);
+        }
+        if (h - l > 16 * kFlatFailed * double(S.eps) * length(w)) return false;
+      }
+    }
+    std::vector<Vec3<double>> q(static_cast<size_t>(S.n));
+    Vec3<double> c{0, 0, 0};
+    for (int32_t i = 0; i < S.n; ++i) { q[size_t(i)] = input_point(i); c = c + q[size_t(i)]; }
+    c = c * (1.0 / double(S.n));
+    double cov[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+    for (const Vec3<double>& x : q) {
+      const Vec3<double> r = x - c;
+      const double v[3] = {r.x, r.y, r.z};
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) cov[a][b] += v[a] * v[b];
+    }
+    Vec3<double> lsq = smallest_eigenvector(cov);
+    lsq = lsq * (1.0 / length(lsq));
+    // width of the input along unit direction d: [l, h] of d . p
+    double l, h;
+    auto extent = [&](Vec3<double> d) {
+      l = INFINITY; h = -INFINITY;
+      for (const Vec3<double>& x : q) {
+        const double t = dot(d, x);
+        l = std::min(l, t);
+        h = std::max(h, t);
+      }
+    };
+    // cheap exit first: on a slab the least-squares width is within a small factor of the
+    // least one (measured <= 1.5), and nothing else should pay for the nested build
+    extent(lsq);
+    if (!(h - l <= 8 * kFlatFailed * double(S.eps))) return false;
+    // Candidate normals: the least-squares one and the hull's facet normals most aligned with it
+    // (as the degenerate_status oracle measures; the hull from a nested build in double, whose
+    // eps is ~1e-9 of ours, so it resolves the slab). Only directions within ~25 degrees of the
+    // least-squares normal count: across a needle's cluster the input can be thinner still, but
+    // that is not the flat the oracle (or a user) means.
+    std::vector<Vec3<double>> dirs{lsq};
+    {
+      std::vector<double> flat(3 * size_t(S.n));
+      for (int32_t i = 0; i < S.n; ++i) { flat[3 * size_t(i)] = q[size_t(i)].x; flat[3 * size_t(i) + 1] = q[size_t(i)].y; flat[3 * size_t(i) + 2] = q[size_t(i)].z; }
+      Quickhull<double> inner;
+      Options o;
+      o.flat_verdict = false;
+      const Result r = inner.build(flat.data(), S.n, o);
+      std::vector<std::pair<double, size_t>> al;
+      for (size_t j = 0; j + 3 < r.planes.size(); j += 4) {
+        const double cosang = std::fabs(r.planes[j] * lsq.x + r.planes[j + 1] * lsq.y + r.planes[j + 2] * lsq.z);
+        if (cosang >= 0.9) al.emplace_back(-cosang, j);
+      }
+      const size_t m = std::min<size_t>(al.size(), 64);
+      std::partial_sort(al.begin(), al.begin() + m, al.end());
+      for (size_t k = 0; k < m; ++k) dirs.push_back({r.planes[al[k].second], r.planes[al[k].second + 1], r.planes[al[k].second + 2]});
+    }
+    Vec3<double> nrm{0, 0, 0};
+    double lo = 0, hi = INFINITY;
+    for (Vec3<double> d : dirs) {
+      const double len = length(d);
+      if (!(len > 0)) continue;
+      d = d * (1.0 / len);
+      extent(d);
+      if (h - l < hi - lo) { nrm = d; lo = l; hi = h; }
+    }
+    if (!(hi - lo <= 2 * kFlatFailed * double(S.eps))) return false;
+    const Vec3<double> a = nrm * (0.5 * (lo + hi));
+    Vec3<double> u = std::fabs(nrm.x) < 0.6 ? Vec3<double>{1, 0, 0} : Vec3<double>{0, 1, 0};
+    u = cross(nrm, u);
+    u = u * (1.0 / length(u));
+    R.status = Status::Degenerate;
+    R.dimension = 2;
+    R.message = "all points are coplanar within " + std::to_string((hi - lo) / (2 * double(S.eps))).substr(0, 4) +
+                " epsilon (" + why + ")";
+    R.outline = polygon_2d(S, a, nrm, u);
+    R.vertex_ids = R.outline;
+    std::sort(R.vertex_ids.begin(), R.vertex_ids.end());
+    return true;
+  }
+
+  // Orientation judged on the unrounded input, as the orientation oracle does: the Newell plane
+  // of each face's corners (input coordinates, about their centroid) must not have the mean of
+  // all hull vertices more than 0.9 eps in front. validate() tests the rounded working
+  // coordinates against the initial tetrahedron's centroid; on a sliver quad folded by ~3 eps
+  // float rounding flips the orientation, and such a hull came out ok with a face 86 eps inward
+  // and points 87 eps outside (fuzz, seed 7, qhull/float32: a 142-point cylinder). Cost O(E).
+  bool outward_in_input(std::string& msg) {
+    if (!in_) return true;
+    const int32_t st = ++S.stamp;
+    Vec3<double> c{0, 0, 0};
+    int64_t nv = 0;
+    for (int32_t e = 0; e < S.efree.bump; ++e) {
+      if (!S.e_alive[e] || S.v_mark[S.e_head[e]] == st) continue;
+      S.v_mark[S.e_head[e]] = st;
+      c = c + input_point(S.e_head[e]);
+      ++nv;
+    }
+    if (nv == 0) return true;
+    c = c * (1.0 / double(nv));
+    const double tol = 0.9 * double(S.eps);
+    for (int32_t f = 0; f < S.ffree.bump; ++f) {
+      if (!S.f_alive[f]) continue;
+      const int32_t e0 = S.f_edge[f];
+      Vec3<double> m{0, 0, 0};
+      int32_t k = 0, e = e0;
+      do { m = m + input_point(S.e_head[e]); ++k; e = S.e_next[e]; } while (e != e0 && k <= S.ecap);
+      m = m * (1.0 / double(k));
+      Vec3<double> nn{0, 0, 0}, a = input_point(S.e_head[S.e_prev[e0]]) - m;
+      e = e0;
+      do {
+        const Vec3<double> b = input_point(S.e_head[e]) - m;
+        nn = nn + cross(a, b);
+        a = b;
+        e = S.e_next[e];
+      } while (e != e0);
+      bool sliver = false;
+      if (k == 3) {
+        const Vec3<double> a0 = input_point(S.e_head[S.e_prev[e0]]), a1 = input_point(S.e_head[e0]),
+                           a2 = input_point(S.e_head[S.e_next[e0]]);
+        const double lm = std::max(length2(a1 - a0), std::max(length2(a2 - a1), length2(a0 - a2)));
+        // twice the area below 1e-6 of the longest side squared: the double cross product of
+        // the corners may be tilted (a needle's or a flat sliver's)
+        sliver = !(length2(cross(a1 - a0, a2 - a0)) > 1e-12 * lm * lm);
+      }
+      if (sliver) {
+        // a sliver's normal exactly rounded (as the oracles' exact planes): the double cross
+        // products of its corners cancel to a tilted, even flipped, normal. (Exact for every
+        // triangle cost 3 ms on a 4400-vertex hull.)
+        double t[3][3], x[3];
+        e = e0;
+        for (int q = 0; q < 3; ++q, e = S.e_next[e]) {
+          const Vec3<double> v = input_point(S.e_head[S.e_prev[e]]);
+          t[q][0] = v.x; t[q][1] = v.y; t[q][2] = v.z;
+        }
+        exact::cross_rounded(t[0], t[1], t[2], x);
+        const double mx = std::max(std::fabs(x[0]), std::max(std::fabs(x[1]), std::fabs(x[2])));
+        if (mx > 0) nn = {x[0] / mx, x[1] / mx, x[2] / mx};
+      }
+      const double len = length(nn);
+      if (!(len > 0)) continue;  // zero area: no orientation (the oracle skips it too)
+      nn = nn * (1.0 / len);
+      if (k > 3) {
+        // a polygon bent more than eps: its least-squares plane when flatter, oriented along
+        // the Newell normal (the oracles' refit, oracles/geometry.py refit_bent_faces)
+        double dev = 0, cov[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+        e = e0;
+        do {
+          const Vec3<double> r = input_point(S.e_head[e]) - m;
+          dev = std::max(dev, std::fabs(dot(nn, r)));
+          const double x[3] = {r.x, r.y, r.z};
+          for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) cov[i][j] += x[i] * x[j];
+          e = S.e_next[e];
+        } while (e != e0);
+        if (dev > double(S.eps)) {
+          Vec3<double> w = smallest_eigenvector(cov);
+          w = w * (1.0 / length(w));
+          if (dot(w, nn) < 0) w = w * -1.0;
+          double dw = 0;
+          e = e0;
+          do { dw = std::max(dw, std::fabs(dot(w, input_point(S.e_head[e]) - m))); e = S.e_next[e]; } while (e != e0);
+          if (dw < dev) nn = w;
+        }
+      }
+      const double sd = dot(nn, c - m);
+      if (sd > tol) {
+        msg = "face " + std::to_string(f) + " faces inward on the unrounded input (hull centre " + std::to_string(sd / double(S.eps)) + " eps in front)";
+        return false;
+      }
     }
     return true;
   }
@@ -393,6 +637,14 @@ class Quickhull {
       // outside the extended plane but next to a corner (a cluster at a vertex): within eps of
       // the hull's surface, which is what containment means (the oracles judge the same way)
       if (near_vertex(q, faces[bf], reinsert ? eps : 2 * eps)) continue;
+      // Re-inserted once already and outside again, within the final bound: on the hull. On hulls
+      // a few eps thick the point's fan merges straight back (its edges are coplanar with every
+      // neighbour), a repair deletes it again, and re-inserting it each round only repeats that
+      // (fuzz: an 18-point float32 lens cycled three such points 1.0-1.6 eps out until the
+      // iteration limit). Within kThickOutside eps (the bound thick faces absorb points to, with
+      // room below the oracles' 2 eps for their recomputation from the unrounded input) it stays
+      // as it is, like an absorbed point; farther out it is re-inserted again.
+      if (reinsert && !reinserted_.empty() && reinserted_[size_t(i)] && best <= kThickOutside * eps) continue;
       if (!reinsert) {
         if (best > 2 * eps) {
           msg = "point " + std::to_string(i) + " lies " + std::to_string(best / eps) + " eps outside face " + std::to_string(faces[bf]);
@@ -402,6 +654,14 @@ class Quickhull {
       }
       if (!S.force_conflict(faces[bf], i, T(best))) { msg = "conflict buffer full"; return -1; }
       S.v_mark[i] = st;  // once per pass
+      if (reinserted_.empty()) reinserted_.assign(size_t(S.n), 0);
+      // from the third time on, beyond the final check's 2 eps: the loop deleted it again, and
+      // no optional merge may do that once more (merge.h connect_edges; the build would fail
+      // with it outside). The first time most such points end inside, and the protection leaves
+      // coplanar edges where the merges it refuses were harmless, so it waits (fuzz: from the
+      // second time on, 7 of 6950 talk/float32 builds that ended clean got coplanar edges).
+      if (reinserted_[size_t(i)] >= kProtectAfter && best > 2 * eps) S.v_readded[i] = State<T>::kReinserted;
+      if (reinserted_[size_t(i)] < 255) ++reinserted_[size_t(i)];
       ++added;
     }
     return added;
