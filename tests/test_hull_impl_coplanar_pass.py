@@ -146,7 +146,9 @@ def test_pass_runs_on_large_hulls():
 # (case index of `qhlab fuzz --seed 7`, dimension): clusters a few eps across in float32 (talk)
 # that ended `ok` as a tetrahedron all of whose edges were coplanar; the thin-hull verdict
 # (coplanar_pass.h kThinVerdict) calls them coincident, collinear or coplanar.
-THIN_BLOBS = [(529, 0), (2869, 0), (450, 1), (2243, 1), (503, 1), (4769, 2), (668, 2)]
+# (503, a uniform-cube needle, lies 1.502 eps from its principal line, just past the bound, on
+# the hull vertices the build now keeps: its verdict is the plane, which the oracles accept.)
+THIN_BLOBS = [(529, 0), (2869, 0), (450, 1), (2243, 1), (503, 2), (4769, 2), (668, 2)]
 
 
 @pytest.mark.parametrize("index, dimension", THIN_BLOBS)
