@@ -14,3 +14,23 @@ def test_needle_far_off_origin_does_not_repartition_its_coplanar_points_forever(
     h = quickhull(c.points)
     assert h.status == "ok", h.message
     assert h.stats["orphans"] < 100 * len(c.points), h.stats["orphans"]
+
+
+def test_gross_loss_on_a_large_hull_is_not_returned_as_ok():
+    """A 20k-point float32 cone 0.004 across (the large cone_disk case of seed 11, index 307, at
+    20k points): the main loop loses most of its points, and the containment pass, which checks
+    every point only while points x faces <= 2^24, used to return the hull as ok with 93 % of the
+    points up to 8e4 eps outside. Beyond the bound it now also checks an even sample, so the hull
+    is either repaired or honestly failed; whatever is returned ok is contained."""
+    import numpy as np
+    from qhlab.generators.cases import make_points
+
+    c = draw_large_case(11, 307)
+    p = make_points(c.generator, 20_000, c.params, c.transforms, c.case_seed)
+    h = quickhull(p)
+    if h.status == "ok":
+        planes = np.asarray(h.planes)
+        worst = (p @ planes[:, :3].T - planes[:, 3]).max(axis=1)
+        assert (worst <= 2 * h.epsilon).mean() > 0.999, worst.max() / h.epsilon
+    else:
+        assert h.status == "failed" and "containment" in h.message, h.message

@@ -107,6 +107,7 @@ class Quickhull {
   static constexpr uint8_t kProtectAfter = 2;
   bool built_3d_ = false;  // the initial tetrahedron was built (S holds the input and eps)
   bool flat_verdict_ = true;
+  int64_t containment_passes_ = 0;  // containment_pass: moves the sample's offset
   const double* in_ = nullptr;  // the input of the current build (valid during build())
   int in_ex_ = 0;               // its rescale exponent (run())
   double in_k_ = 0;             // 2^-in_ex_ when a normal double (the product is exact), else 0
@@ -615,15 +616,25 @@ class Quickhull {
     // repair-deleted points; checking those against every face would cost seconds).
     const int64_t budget = int64_t(1) << 24, nf = int64_t(faces.size());
     const bool all = int64_t(S.n) * nf <= budget;
+    // Beyond the bound, the repair-deleted points (the usual suspects) and an even sample of all
+    // points, one in `stride`, at an offset that moves each pass: a gross loss in the main loop
+    // (seen: a 20k-point float32 cone 0.004 across, ok with 93% of its points up to 8e4 eps
+    // outside, which no repair-deleted point showed) is caught in the first pass and its points
+    // go back into the loop. 2^21 tests (~2 ms) for the sample: ~230 points on a 1e6 ball.
+    int64_t stride = 1, offset = 0;
     if (!all) {
       int64_t cand = 0;
       for (int32_t i = 0; i < S.n; ++i) cand += S.v_readded[i] && S.v_mark[i] != st;
       if (cand * nf > budget) return 0;  // beyond the bound: the oracles measure it instead
+      const int64_t sample = std::max<int64_t>(1, (int64_t(1) << 21) / std::max<int64_t>(nf, 1));
+      stride = std::max<int64_t>(1, (int64_t(S.n) + sample - 1) / sample);
+      offset = (containment_passes_ * 7919) % stride;  // a prime step: other points each pass
     }
+    ++containment_passes_;
     const double eps = double(S.eps);
     int32_t added = 0;
     for (int32_t i = 0; i < S.n; ++i) {
-      if (S.v_mark[i] == st || (!all && !S.v_readded[i])) continue;
+      if (S.v_mark[i] == st || (!all && !S.v_readded[i] && (i % stride) != offset)) continue;
       const Vec3<double> q = convert<double>(S.p[i]);
       double best = -INFINITY;
       int32_t bf = -1;
