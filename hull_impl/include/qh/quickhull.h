@@ -601,13 +601,13 @@ class Quickhull {
     if (!S.safety_nets) return 0;
     if (S.exact) return exact_containment_pass(reinsert, msg);
     std::vector<int32_t> faces;
-    std::vector<double> pl;
+    std::vector<double> px, py, pz, pw;  // output planes, one array per coefficient
     for (int32_t f = 0; f < S.ffree.bump; ++f) {
       if (!S.f_alive[f]) continue;
       double o[4];
       output_plane(S, f, o);
       faces.push_back(f);
-      pl.insert(pl.end(), o, o + 4);
+      px.push_back(o[0]); py.push_back(o[1]); pz.push_back(o[2]); pw.push_back(o[3]);
     }
     const int32_t st = ++S.stamp;
     for (int32_t e = 0; e < S.efree.bump; ++e)
@@ -620,29 +620,57 @@ class Quickhull {
     // points, one in `stride`, at an offset that moves each pass: a gross loss in the main loop
     // (seen: a 20k-point float32 cone 0.004 across, ok with 93% of its points up to 8e4 eps
     // outside, which no repair-deleted point showed) is caught in the first pass and its points
-    // go back into the loop. 2^21 tests (~2 ms) for the sample: ~230 points on a 1e6 ball.
+    // go back into the loop. 2^19 tests for the sample (~60 points on a 1e6 ball, ~190 on a 1e5
+    // one: a loss of a few percent of the points shows within a pass or two; 2^21 cost 3-5 ms
+    // on a 1e5 ball).
     int64_t stride = 1, offset = 0;
     if (!all) {
       int64_t cand = 0;
       for (int32_t i = 0; i < S.n; ++i) cand += S.v_readded[i] && S.v_mark[i] != st;
       if (cand * nf > budget) return 0;  // beyond the bound: the oracles measure it instead
-      const int64_t sample = std::max<int64_t>(1, (int64_t(1) << 21) / std::max<int64_t>(nf, 1));
+      const int64_t sample = std::max<int64_t>(1, (int64_t(1) << 19) / std::max<int64_t>(nf, 1));
       stride = std::max<int64_t>(1, (int64_t(S.n) + sample - 1) / sample);
       offset = (containment_passes_ * 7919) % stride;  // a prime step: other points each pass
     }
     ++containment_passes_;
     const double eps = double(S.eps);
     int32_t added = 0;
+    int64_t next_sample = offset;
     for (int32_t i = 0; i < S.n; ++i) {
-      if (S.v_mark[i] == st || (!all && !S.v_readded[i] && (i % stride) != offset)) continue;
+      const bool sampled = i == next_sample;
+      if (sampled) next_sample += stride;
+      if (S.v_mark[i] == st || (!all && !S.v_readded[i] && !sampled)) continue;
       const Vec3<double> q = convert<double>(S.p[i]);
+      // the largest height first (a max reduction the compiler vectorises), the face only for
+      // the rare point that is outside
       double best = -INFINITY;
-      int32_t bf = -1;
-      for (size_t k = 0; k < faces.size(); ++k) {
-        const double d = pl[4 * k] * q.x + pl[4 * k + 1] * q.y + pl[4 * k + 2] * q.z - pl[4 * k + 3];
-        if (d > best) { best = d; bf = int32_t(k); }
+      const size_t nfaces = faces.size();
+      const double* __restrict ax = px.data();
+      const double* __restrict ay = py.data();
+      const double* __restrict az = pz.data();
+      const double* __restrict aw = pw.data();
+      // four running maxima: independent chains the CPU overlaps (a max reduction in double is
+      // not vectorised without -ffast-math)
+      double m4[4] = {-INFINITY, -INFINITY, -INFINITY, -INFINITY};
+      size_t k = 0;
+      for (; k + 4 <= nfaces; k += 4)
+        for (int j = 0; j < 4; ++j) {
+          const double d = ax[k + j] * q.x + ay[k + j] * q.y + az[k + j] * q.z - aw[k + j];
+          m4[j] = d > m4[j] ? d : m4[j];
+        }
+      for (; k < nfaces; ++k) {
+        const double d = ax[k] * q.x + ay[k] * q.y + az[k] * q.z - aw[k];
+        best = d > best ? d : best;
       }
+      for (int j = 0; j < 4; ++j) best = m4[j] > best ? m4[j] : best;
       if (!(best > eps)) continue;
+      int32_t bf = 0;
+      double bd = -INFINITY;
+      for (k = 0; k < nfaces; ++k) {
+        const double d = px[k] * q.x + py[k] * q.y + pz[k] * q.z - pw[k];
+        if (d > bd) { bd = d; bf = int32_t(k); }
+      }
+      best = bd;
       // absorbed by a thick face (coplanar_pass.h): re-inserting it would recreate the gray zone
       if (reinsert && !absorbed_.empty() && absorbed_[size_t(i)] && best <= kThickOutside * eps) continue;
       // outside the extended plane but next to a corner (a cluster at a vertex): within eps of
