@@ -160,3 +160,19 @@ def test_kept_campaign_findings_build_ok_hulls(entry):
     else:
         out = p @ h.planes[:, :3].T - h.planes[:, 3]
         assert out.max() <= 1e-14 * np.abs(p).max()
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "hull_impl: exact/float64 on ulp-near-collinear input (found by the nightly Hypothesis "
+    "profile, test_exact_strategy_passes_every_oracle): the hull keeps point 3, which is not an "
+    "exact hull vertex, and misses exact vertices 34 and 115 -- 115 is (24, 24, 0), 22 units "
+    "outside a hull spanning (0.5, 0.5, 0)-(18, 6, +-1) -- though the exact containment pass runs "
+    "on it (issue 2)"))
+def test_exact_ulp_near_collinear_kettner_has_the_exact_vertices():
+    from qhlab.generators.cases import draw_case
+    from qhlab.oracles import exact_hull
+
+    p = draw_case(1000, 7893).points
+    h = quickhull(p, epsilon="exact", precision="float64")
+    assert h.status == "ok", h.message
+    assert sorted(int(i) for i in h.vertex_ids) == sorted(int(i) for i in exact_hull(p).vertex_ids)
