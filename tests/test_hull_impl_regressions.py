@@ -166,8 +166,9 @@ def test_kept_campaign_findings_build_ok_hulls(entry):
     "hull_impl: exact/float64 on ulp-near-collinear input (found by the nightly Hypothesis "
     "profile, test_exact_strategy_passes_every_oracle): the hull keeps point 3, which is not an "
     "exact hull vertex, and misses exact vertices 34 and 115 -- 115 is (24, 24, 0), 22 units "
-    "outside a hull spanning (0.5, 0.5, 0)-(18, 6, +-1) -- though the exact containment pass runs "
-    "on it (issue 2)"))
+    "outside a hull spanning (0.5, 0.5, 0)-(18, 6, +-1): a face keeps a reference triple "
+    "(merge.h pick_reference) whose far point a repair deleted, off the face's plane, so the "
+    "point tests exactly on it (issue 2)"))
 def test_exact_ulp_near_collinear_kettner_has_the_exact_vertices():
     from qhlab.generators.cases import draw_case
     from qhlab.oracles import exact_hull
