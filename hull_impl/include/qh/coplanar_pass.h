@@ -226,16 +226,9 @@ int thin_point_or_line(State<T>& S, std::vector<int32_t>& ids) {
   std::vector<int32_t> verts;
   hull_vertices(S, verts);
   if (verts.empty()) return -1;
-  Vec3<double> c0{0, 0, 0};
-  for (int32_t v : verts) c0 = c0 + convert<double>(S.p[v]);
-  c0 = c0 * (1.0 / double(verts.size()));
-  double a[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
-  for (int32_t v : verts) {
-    const Vec3<double> r = convert<double>(S.p[v]) - c0;
-    const double x[3] = {r.x, r.y, r.z};
-    for (int p = 0; p < 3; ++p)
-      for (int q = 0; q < 3; ++q) a[p][q] += x[p] * x[q];
-  }
+  Scatter sc = scatter_of(int64_t(verts.size()), [&](int64_t k) { return convert<double>(S.p[verts[size_t(k)]]); });
+  const Vec3<double> c0 = sc.c;
+  double (&a)[3][3] = sc.a;
   const double tr = a[0][0] + a[1][1] + a[2][2];
   for (int p = 0; p < 3; ++p)
     for (int q = 0; q < 3; ++q) a[p][q] = (p == q ? tr : 0.0) - a[p][q];
@@ -263,17 +256,9 @@ bool flat_hull(State<T>& S, Vec3<double>& a, Vec3<double>& n) {
   hull_vertices(S, verts);
   if (verts.empty()) return false;
   // the least-squares normal of the vertices first (a slab's mid-plane), then the big faces'
-  Vec3<double> c0{0, 0, 0};
-  for (int32_t v : verts) c0 = c0 + convert<double>(S.p[v]);
-  c0 = c0 * (1.0 / double(verts.size()));
-  double cov[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
-  for (int32_t v : verts) {
-    const Vec3<double> r = convert<double>(S.p[v]) - c0;
-    const double x[3] = {r.x, r.y, r.z};
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) cov[i][j] += x[i] * x[j];
-  }
-  const Vec3<double> lsq = smallest_eigenvector(cov);
+  Scatter sc = scatter_of(int64_t(verts.size()), [&](int64_t k) { return convert<double>(S.p[verts[size_t(k)]]); });
+  const Vec3<double> c0 = sc.c;
+  const Vec3<double> lsq = smallest_eigenvector(sc.a);
   for (size_t k = 0; k <= m; ++k) {
     // The slab of the vertices' least-squares normal may be 2 kThinVerdict eps wide; along a big
     // face's normal only kFlatFace eps: a cone a few eps wide (a ring and its apex) lies within

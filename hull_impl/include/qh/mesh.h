@@ -247,6 +247,9 @@ struct State {
       set_orphan(norph++, r[k].q, r[k].i);
     }
     count.orphans += c;
+    clear_conflicts(f);
+  }
+  void clear_conflicts(int32_t f) {
     f_cnt[f] = 0; f_far[f] = -1; f_fardist[f] = T(0);
     ++f_ver[f];
   }
@@ -261,9 +264,11 @@ struct State {
   // 17 s; Qhull 0.05 s). Dropping them for every face was measured worse on campaign inputs
   // (talk/float32, 6950 cases: failed 169 -> 156 but error cases 134 -> 148); with the bound,
   // 12 of the 6950 outcomes change (failed 169, error cases 135).
+  // (`exact` and safety_nets off, for mutants and their baselines, keep the talk's dump.)
   void dump_visible(int32_t f, int32_t except) {
-    const Rec* r = seg + f_seg[f];
     const int32_t c = f_cnt[f];
+    if (exact || !safety_nets || c <= kKeepCoplanar) { dump_conflicts(f, except); return; }
+    const Rec* r = seg + f_seg[f];
     if (norph + int64_t(c) > orphcap) { set_error("orphan buffer full"); return; }
     const T nx = f_n[f].x, ny = f_n[f].y, nz = f_n[f].z, cx = f_c[f].x, cy = f_c[f].y, cz = f_c[f].z;
     int32_t moved = 0;
@@ -275,8 +280,7 @@ struct State {
       ++moved;
     }
     count.orphans += moved;
-    f_cnt[f] = 0; f_far[f] = -1; f_fardist[f] = T(0);
-    ++f_ver[f];
+    clear_conflicts(f);
   }
   // Removes point i from face f's segment and re-elects f's farthest conflict point (an eye that
   // is not added because it coincides with a hull vertex). `is_out(f, i, d)` is the caller's

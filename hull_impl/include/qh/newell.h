@@ -211,6 +211,48 @@ inline Vec3<double> smallest_eigenvector(double a[3][3]) {
   return {v[0][m], v[1][m], v[2][m]};
 }
 
+// a += r r^T
+inline void add_outer(double a[3][3], Vec3<double> r) {
+  const double x[3] = {r.x, r.y, r.z};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) a[i][j] += x[i] * x[j];
+}
+
+// Centroid c and scatter matrix sum (p - c)(p - c)^T of the points point(0) .. point(m - 1),
+// m > 0: least-squares planes (its smallest eigenvector) and lines (its largest).
+struct Scatter {
+  Vec3<double> c{0, 0, 0};
+  double a[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+};
+template <class Point>
+Scatter scatter_of(int64_t m, Point point) {
+  Scatter s;
+  for (int64_t k = 0; k < m; ++k) s.c = s.c + point(k);
+  s.c = s.c * (1.0 / double(m));
+  for (int64_t k = 0; k < m; ++k) add_outer(s.a, point(k) - s.c);
+  return s;
+}
+
+// The planarity oracle's refit (oracles/geometry.py refit_bent_faces): a polygon with a corner
+// more than tol off its unit normal n through c gets its least-squares normal instead when that
+// one is flatter, oriented along n. corners(fn) calls fn(p) for each corner p (twice at most).
+template <class Corners>
+void refit_bent(Vec3<double>& n, Vec3<double> c, double tol, Corners corners) {
+  double dev = 0, a[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  corners([&](Vec3<double> p) {
+    const Vec3<double> r = p - c;
+    dev = std::max(dev, std::fabs(dot(n, r)));
+    add_outer(a, r);
+  });
+  if (!(dev > tol)) return;
+  Vec3<double> w = smallest_eigenvector(a);
+  w = w * (1.0 / length(w));
+  if (dot(w, n) < 0) w = w * -1.0;
+  double dw = 0;
+  corners([&](Vec3<double> p) { dw = std::max(dw, std::fabs(dot(w, p - c))); });
+  if (dw < dev) n = w;
+}
+
 // Face f's plane in double as the oracles fit it (oracles/geometry.py): the Newell plane through
 // the centroid, or, for a polygon bent more than eps off it, its least-squares plane when that one
 // is flatter (Newell's normal is ill-conditioned on needles). Unit normal n, centroid c; false for
@@ -223,25 +265,11 @@ bool double_plane(const State<T>& S, int32_t f, Vec3<double>& n, Vec3<double>& c
   if (!(l > 0)) return false;
   n = n * (1.0 / l);
   if (k <= 3) return true;
-  const double eps = double(S.eps);
-  double dev = 0, a[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
   const int32_t e0 = S.f_edge[f];
-  int32_t e = e0;
-  do {
-    const Vec3<double> r = convert<double>(S.p[S.e_head[e]]) - c;
-    dev = std::max(dev, std::fabs(dot(n, r)));
-    const double x[3] = {r.x, r.y, r.z};
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) a[i][j] += x[i] * x[j];
-    e = S.e_next[e];
-  } while (e != e0);
-  if (!(dev > eps)) return true;
-  Vec3<double> m = smallest_eigenvector(a);
-  if (dot(m, n) < 0) m = m * -1.0;
-  double dm = 0;
-  e = e0;
-  do { dm = std::max(dm, std::fabs(dot(m, convert<double>(S.p[S.e_head[e]]) - c))); e = S.e_next[e]; } while (e != e0);
-  if (dm < dev) n = m * (1.0 / length(m));
+  refit_bent(n, c, double(S.eps), [&](auto fn) {
+    int32_t e = e0;
+    do { fn(convert<double>(S.p[S.e_head[e]])); e = S.e_next[e]; } while (e != e0);
+  });
   return true;
 }
 

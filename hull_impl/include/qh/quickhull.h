@@ -292,15 +292,7 @@ class Quickhull {
       return false;
     }
     if (thin && flat_hull(S, a, nrm)) {
-      Vec3<double> u = std::fabs(nrm.x) < 0.6 ? Vec3<double>{1, 0, 0} : Vec3<double>{0, 1, 0};
-      u = cross(nrm, u);
-      u = u * (1.0 / length(u));
-      R.status = Status::Degenerate;
-      R.dimension = 2;
-      R.message = "all points are coplanar within epsilon";
-      R.outline = polygon_2d(S, a, nrm, u);
-      R.vertex_ids = R.outline;
-      std::sort(R.vertex_ids.begin(), R.vertex_ids.end());
+      flat_result(R, a, nrm, "all points are coplanar within epsilon");
       return false;
     }
     // the same verdict with the degenerate_status oracle's measure, half-width (see above)
@@ -330,17 +322,8 @@ class Quickhull {
 
   // Smallest-eigenvector normal of the working points ids[0..m).
   Vec3<double> lsq_normal(const int32_t* ids, int32_t m) const {
-    Vec3<double> c{0, 0, 0};
-    for (int32_t k = 0; k < m; ++k) c = c + convert<double>(S.p[ids[k]]);
-    c = c * (1.0 / double(m));
-    double cov[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
-    for (int32_t k = 0; k < m; ++k) {
-      const Vec3<double> r = convert<double>(S.p[ids[k]]) - c;
-      const double x[3] = {r.x, r.y, r.z};
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) cov[a][b] += x[a] * x[b];
-    }
-    return smallest_eigenvector(cov);
+    Scatter s = scatter_of(m, [&](int64_t k) { return convert<double>(S.p[ids[k]]); });
+    return smallest_eigenvector(s.a);
   }
 
   bool flat_input_verdict(Result& R, const std::string& why) {
@@ -350,9 +333,7 @@ class Quickhull {
       // wider than the slab along their own least-squares normal, with room for that normal
       // being a poor one (the width of a subset of the input bounds the input's from below)
       std::vector<int32_t> vs;
-      const int32_t st = ++S.stamp;
-      for (int32_t e = 0; e < S.efree.bump; ++e)
-        if (S.e_alive[e] && S.v_mark[S.e_head[e]] != st) { S.v_mark[S.e_head[e]] = st; vs.push_back(S.e_head[e]); }
+      hull_vertices(S, vs);
       if (vs.size() >= 4) {
         const Vec3<double> w = lsq_normal(vs.data(), int32_t(vs.size()));
         double l = INFINITY, h = -INFINITY;
@@ -365,17 +346,9 @@ class Quickhull {
       }
     }
     std::vector<Vec3<double>> q(static_cast<size_t>(S.n));
-    Vec3<double> c{0, 0, 0};
-    for (int32_t i = 0; i < S.n; ++i) { q[size_t(i)] = input_point(i); c = c + q[size_t(i)]; }
-    c = c * (1.0 / double(S.n));
-    double cov[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
-    for (const Vec3<double>& x : q) {
-      const Vec3<double> r = x - c;
-      const double v[3] = {r.x, r.y, r.z};
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) cov[a][b] += v[a] * v[b];
-    }
-    Vec3<double> lsq = smallest_eigenvector(cov);
+    for (int32_t i = 0; i < S.n; ++i) q[size_t(i)] = input_point(i);
+    Scatter sc = scatter_of(S.n, [&](int64_t i) { return q[size_t(i)]; });
+    Vec3<double> lsq = smallest_eigenvector(sc.a);
     lsq = lsq * (1.0 / length(lsq));
     // width of the input along unit direction d: [l, h] of d . p
     double l, h;
@@ -423,18 +396,24 @@ class Quickhull {
       if (h - l < hi - lo) { nrm = d; lo = l; hi = h; }
     }
     if (!(hi - lo <= 2 * kFlatFailed * double(S.eps))) return false;
-    const Vec3<double> a = nrm * (0.5 * (lo + hi));
+    flat_result(R, nrm * (0.5 * (lo + hi)), nrm,
+                "all points are coplanar within " + std::to_string((hi - lo) / (2 * double(S.eps))).substr(0, 4) +
+                    " epsilon (" + why + ")");
+    return true;
+  }
+
+  // A `degenerate` result of dimension 2: the input flat about the plane through a with unit
+  // normal nrm; outline (and vertex ids) = the 2-D hull of the points projected onto it.
+  void flat_result(Result& R, Vec3<double> a, Vec3<double> nrm, std::string msg) {
     Vec3<double> u = std::fabs(nrm.x) < 0.6 ? Vec3<double>{1, 0, 0} : Vec3<double>{0, 1, 0};
     u = cross(nrm, u);
     u = u * (1.0 / length(u));
     R.status = Status::Degenerate;
     R.dimension = 2;
-    R.message = "all points are coplanar within " + std::to_string((hi - lo) / (2 * double(S.eps))).substr(0, 4) +
-                " epsilon (" + why + ")";
+    R.message = std::move(msg);
     R.outline = polygon_2d(S, a, nrm, u);
     R.vertex_ids = R.outline;
     std::sort(R.vertex_ids.begin(), R.vertex_ids.end());
-    return true;
   }
 
   // Orientation judged on the unrounded input, as the orientation oracle does: the Newell plane
@@ -499,27 +478,11 @@ class Quickhull {
       if (!(len > 0)) continue;  // zero area: no orientation (the oracle skips it too)
       nn = nn * (1.0 / len);
       if (k > 3) {
-        // a polygon bent more than eps: its least-squares plane when flatter, oriented along
-        // the Newell normal (the oracles' refit, oracles/geometry.py refit_bent_faces)
-        double dev = 0, cov[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
-        e = e0;
-        do {
-          const Vec3<double> r = input_point(S.e_head[e]) - m;
-          dev = std::max(dev, std::fabs(dot(nn, r)));
-          const double x[3] = {r.x, r.y, r.z};
-          for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) cov[i][j] += x[i] * x[j];
-          e = S.e_next[e];
-        } while (e != e0);
-        if (dev > double(S.eps)) {
-          Vec3<double> w = smallest_eigenvector(cov);
-          w = w * (1.0 / length(w));
-          if (dot(w, nn) < 0) w = w * -1.0;
-          double dw = 0;
-          e = e0;
-          do { dw = std::max(dw, std::fabs(dot(w, input_point(S.e_head[e]) - m))); e = S.e_next[e]; } while (e != e0);
-          if (dw < dev) nn = w;
-        }
+        // a polygon bent more than eps: its least-squares plane when flatter, as the oracles refit
+        refit_bent(nn, m, double(S.eps), [&](auto fn) {
+          int32_t x = e0;
+          do { fn(input_point(S.e_head[x])); x = S.e_next[x]; } while (x != e0);
+        });
       }
       const double sd = dot(nn, c - m);
       if (sd > tol) {
@@ -826,10 +789,7 @@ class Quickhull {
     if (!build_horizon(S, eye, f0, msg)) return false;
     // orphans: the visible faces' conflict points (not the eye, it becomes a vertex)
     S.norph = 0;
-    for (int32_t k = 0; k < S.nvis; ++k) {
-      if (S.exact || !S.safety_nets || S.f_cnt[S.vis[k]] <= kKeepCoplanar) S.dump_conflicts(S.vis[k], eye);
-      else S.dump_visible(S.vis[k], eye);
-    }
+    for (int32_t k = 0; k < S.nvis; ++k) S.dump_visible(S.vis[k], eye);
     // delete visible faces and their edges (horizon edges were recorded by their endpoints/twins)
     for (int32_t k = 0; k < S.nvis; ++k) {
       const int32_t f = S.vis[k];
