@@ -162,14 +162,10 @@ def test_kept_campaign_findings_build_ok_hulls(entry):
         assert out.max() <= 1e-14 * np.abs(p).max()
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "hull_impl: exact/float64 on ulp-near-collinear input (found by the nightly Hypothesis "
-    "profile, test_exact_strategy_passes_every_oracle): the hull keeps point 3, which is not an "
-    "exact hull vertex, and misses exact vertices 34 and 115 -- 115 is (24, 24, 0), 22 units "
-    "outside a hull spanning (0.5, 0.5, 0)-(18, 6, +-1): a face keeps a reference triple "
-    "(merge.h pick_reference) whose far point a repair deleted, off the face's plane, so the "
-    "point tests exactly on it (issue 2)"))
 def test_exact_ulp_near_collinear_kettner_has_the_exact_vertices():
+    # found by the nightly profile: a cluster a few ulps across at (0.5, 0.5, 0), and far points
+    # (18, 6, +-1), (24, 24, 0). Newell about the centroid gave a real polygon of the cluster and
+    # a far point a zero normal; the forced merges folded faces and a repair deleted (24, 24, 0).
     from qhlab.generators.cases import draw_case
     from qhlab.oracles import exact_hull
 
@@ -177,3 +173,19 @@ def test_exact_ulp_near_collinear_kettner_has_the_exact_vertices():
     h = quickhull(p, epsilon="exact", precision="float64")
     assert h.status == "ok", h.message
     assert sorted(int(i) for i in h.vertex_ids) == sorted(int(i) for i in exact_hull(p).vertex_ids)
+
+
+@pytest.mark.parametrize("precision", ["float32", "float64"])
+def test_exact_sliver_tetrahedron_thinner_than_an_ulp_is_oriented_by_its_vertices(precision):
+    # coincident pairs on a sphere: one pair an ulp apart in y, so the initial tetrahedron is
+    # thinner than an ulp of its coordinates and its rounded centroid lies on a face's plane;
+    # this ended "failed: face 0 does not face outward (exact)"
+    from qhlab.generators.cases import draw_case
+    from qhlab.oracles import exact_hull
+
+    p = draw_case(7, 399).points
+    assert np.ptp(p[:2], axis=0).max() < 1e-15  # the ulp pair
+    h = quickhull(p, epsilon="exact", precision=precision)
+    assert h.status == "ok", h.message
+    assert sorted(int(i) for i in h.vertex_ids) == sorted(int(i) for i in exact_hull(p).vertex_ids)
+    assert not [f for f in check(p, hull=h, epsilon=h.epsilon) if f.severity == "error"]

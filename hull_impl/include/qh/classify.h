@@ -5,6 +5,7 @@
 // With `exact`, eps = 0 and the side is the exact sign of orient3d on the face's reference
 // triangle (three input points that lie exactly in the face's plane, kept through exact merges).
 #pragma once
+#include <algorithm>
 #include <limits>
 
 #include "mesh.h"
@@ -18,6 +19,31 @@ inline int exact_side(State<T>& S, int32_t f, int32_t i) {
   const int32_t* t = S.f_tri + 3 * size_t(f);
   return exact::orient3d(S.pd + 3 * size_t(t[0]), S.pd + 3 * size_t(t[1]), S.pd + 3 * size_t(t[2]),
                          S.pd + 3 * size_t(i));
+}
+
+// `exact`: the side of the hull's interior relative to the plane through input points a, b, c:
+// -1 below, +1 above, 0 undecided (the plane cuts the initial tetrahedron). The centroid of the
+// initial tetrahedron, rounded to double, is a strictly interior point only if it is strictly
+// inside that tetrahedron: on a sliver tetrahedron thinner than an ulp of its coordinates (two
+// of its vertices an ulp apart, fuzz: coincident_pairs, 6 points) no double point is, and the
+// rounded centroid lay on a face's plane ("face does not face outward"). The tetrahedron's four
+// vertices decide instead: the hull contains them, they span 3D, so below a valid face plane
+// all four are on or below it and one is strictly below; if all are on or above with one above,
+// the plane is inverted. orient3d is affine in its fourth point, so this is the exact side of
+// every interior point of the tetrahedron whenever the four signs agree.
+template <class T>
+inline int interior_side_exact(const State<T>& S, int32_t a, int32_t b, int32_t c) {
+  const double *A = S.pd + 3 * size_t(a), *B = S.pd + 3 * size_t(b), *C = S.pd + 3 * size_t(c);
+  if (S.interior_strict) return exact::orient3d(A, B, C, S.interior_d);
+  int lo = 1, hi = -1;
+  for (int k = 0; k < 4; ++k) {
+    const int s = exact::orient3d(A, B, C, S.pd + 3 * size_t(S.tet[k]));
+    lo = std::min(lo, s);
+    hi = std::max(hi, s);
+  }
+  if (hi <= 0 && lo < 0) return -1;
+  if (lo >= 0 && hi > 0) return 1;
+  return 0;
 }
 
 // True when point i is strictly outside the (fat) plane of face f; d receives the distance.

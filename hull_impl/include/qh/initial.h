@@ -289,6 +289,14 @@ InitialResult initial_hull(State<T>& S, const Prefilter* pre = nullptr) {
   if (S.pd) {  // exact: the centroid of the original coordinates (float rounding could move it out)
     for (int k = 0; k < 3; ++k)
       S.interior_d[k] = 0.25 * (S.pd[3 * size_t(a) + k] + S.pd[3 * size_t(b) + k] + S.pd[3 * size_t(c) + k] + S.pd[3 * size_t(d) + k]);
+    S.tet[0] = a; S.tet[1] = b; S.tet[2] = c; S.tet[3] = d;
+    S.interior_strict = false;  // interior_side_exact decides from the vertices while this is false
+    bool strict = true;
+    for (int k = 0; k < 4 && strict; ++k) {
+      const int32_t* t = S.f_tri + 3 * size_t(R.faces[k]);
+      strict = exact::orient3d(S.pd + 3 * size_t(t[0]), S.pd + 3 * size_t(t[1]), S.pd + 3 * size_t(t[2]), S.interior_d) < 0;
+    }
+    S.interior_strict = strict;
   }
   // conflict lists: each remaining point goes to the face it is farthest above; the rest is dropped
   int32_t m = 0;

@@ -88,7 +88,7 @@ void pick_reference(State<T>& S, int32_t f) {
   if (v2 < 0) return;
   int32_t cand[3] = {v0, v1, v2};
   // keep the face's orientation: the triple must be CCW seen from outside (interior below)
-  if (exact::orient3d(S.pd + 3 * size_t(v0), S.pd + 3 * size_t(v1), S.pd + 3 * size_t(v2), S.interior_d) > 0) std::swap(cand[1], cand[2]);
+  if (interior_side_exact(S, v0, v1, v2) > 0) std::swap(cand[1], cand[2]);
   int32_t* ft = S.f_tri + 3 * size_t(f);
   if (tri_area2d(S, cand) > tri_area2d(S, ft)) { ft[0] = cand[0]; ft[1] = cand[1]; ft[2] = cand[2]; }
 }
@@ -458,7 +458,7 @@ template <class T>
 bool faces_outward_exact(State<T>& S, int32_t f, int32_t g) {
   for (int32_t h : {f, g}) {
     const int32_t* t = S.f_tri + 3 * size_t(h);
-    if (exact::orient3d(S.pd + 3 * size_t(t[0]), S.pd + 3 * size_t(t[1]), S.pd + 3 * size_t(t[2]), S.interior_d) >= 0) return false;
+    if (interior_side_exact(S, t[0], t[1], t[2]) >= 0) return false;
   }
   return true;
 }

@@ -46,6 +46,10 @@ struct State {
   bool keep_plane = false;    // on merge keep the better of the two planes instead of rebuilding
   Vec3<T> interior{0, 0, 0};  // centroid of the initial tetrahedron: strictly inside every face
   double interior_d[3] = {0, 0, 0};
+  // exact: the initial tetrahedron's vertices, and whether interior_d is strictly inside it (see
+  // classify.h interior_side_exact: on a tetrahedron thinner than an ulp no double point is)
+  int32_t tet[4] = {-1, -1, -1, -1};
+  bool interior_strict = false;
 
   // ---- half-edges
   int32_t ecap = 0;

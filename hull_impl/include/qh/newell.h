@@ -100,8 +100,8 @@ void compute_plane(State<T>& S, int32_t f) {
 // zero area and a zero normal; the merge pass then merges it as "not representable" although the
 // exact predicates call its edges convex, and those forced merges of convex faces build the
 // non-planar polygons whose repairs collapsed faces to 2-gons (fuzz seed 7 case 154, 8 points).
-// Triangles take the exactly rounded cross product (zero exactly when collinear), polygons a
-// double Newell sum about the centroid; both are pre-scaled so tiny slivers do not underflow. The
+// Triangles take the exactly rounded cross product (zero exactly when collinear), polygons the
+// sum of those over a fan from one vertex; both are pre-scaled so tiny slivers do not underflow. The
 // area is zero only when the double normal is exactly zero (a positive area too small for T is
 // kept as T's smallest positive value), so "zero area" means an exactly degenerate face.
 template <class T>
@@ -119,14 +119,20 @@ void compute_plane_exact(State<T>& S, int32_t f) {
                          S.pd + 3 * size_t(S.e_head[S.e_next[e0]]), x);
     nn = {x[0], x[1], x[2]};
   } else {
-    Vec3<double> a = P(S.e_head[S.e_prev[e0]]) - c;
-    e = e0;
+    // A fan of exactly rounded cross products from one vertex, not a Newell sum about the
+    // centroid: subtracting a centroid several units away rounds points an ulp apart to one
+    // point, so a polygon of a far vertex and an ulp-sized run got a zero normal, was merged as
+    // "not representable", and the forced merges folded faces and deleted two real vertices
+    // (draw_case(1000, 7893), ulp_near_collinear, exact/float64 lost a point 22 units outside).
+    // For a planar convex polygon every fan triangle has the same orientation: no cancellation.
+    const double* o = S.pd + 3 * size_t(S.e_head[e0]);
+    e = S.e_next[e0];
     do {
-      const Vec3<double> b = P(S.e_head[e]) - c;
-      newell_step(nn, a, b);
-      a = b;
+      double x[3];
+      exact::cross_rounded(o, S.pd + 3 * size_t(S.e_head[e]), S.pd + 3 * size_t(S.e_head[S.e_next[e]]), x);
+      nn = nn + Vec3<double>{x[0], x[1], x[2]};
       e = S.e_next[e];
-    } while (e != e0);
+    } while (S.e_next[e] != e0);
   }
   const double m = std::max(std::fabs(nn.x), std::max(std::fabs(nn.y), std::fabs(nn.z)));
   double area = 0;

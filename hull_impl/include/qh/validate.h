@@ -117,7 +117,7 @@ bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool
     if (!(std::fabs(nl - 1.0) < 1e-3)) return fail("face " + std::to_string(f) + " has a degenerate normal (|n| = " + std::to_string(nl) + ")");
     if (S.exact) {
       const int32_t* t = S.f_tri + 3 * size_t(f);
-      if (exact::orient3d(S.pd + 3 * size_t(t[0]), S.pd + 3 * size_t(t[1]), S.pd + 3 * size_t(t[2]), S.interior_d) >= 0)
+      if (interior_side_exact(S, t[0], t[1], t[2]) >= 0)
         return fail("face " + std::to_string(f) + " does not face outward (exact)");
     } else if (!(S.dist_point(f, S.interior) < T(0))) {
       return fail("face " + std::to_string(f) + " plane does not face outward");
