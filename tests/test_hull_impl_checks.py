@@ -50,7 +50,11 @@ def check_ok_hull(points: np.ndarray, h, k: float = 2.0) -> None:
         e = np.roll(q, -1, axis=0) - q
         le = np.linalg.norm(e, axis=1)
         turns = np.cross(e, np.roll(e, -1, axis=0)) @ nf / (le + np.roll(le, -1))
-        newell = np.cross(q, np.roll(q, -1, axis=0)).sum(axis=0)
+        # the area vector as a fan from one vertex, the one that gives the longest: about the
+        # mean (or a far vertex), points an ulp apart (exact slivers) round together and a real
+        # triangle gets a zero vector
+        fans = [np.cross(r[1:-1], r[2:]).sum(axis=0) for r in (np.roll(p[f], -i, axis=0) - p[f][i] for i in range(len(f)))]
+        newell = max(fans, key=lambda v: float(v @ v))
         assert newell @ nf > 0, "face is not CCW from outside"
         assert turns.min() >= -k * eps, "polygon not convex (a reflex vertex beyond k eps)"
     if h.mesh is not None:

@@ -145,9 +145,9 @@ def test_exact_final_containment_pass(precision):
 
 @pytest.mark.parametrize("name", [
     "exact-float32-collinear-verdict-coincident_pairs",
-    pytest.param("exact-float32-coincident-verdict-coincident_pairs", marks=pytest.mark.xfail(
-        reason="hull_impl: a sliver tetrahedron a few ulps thick has no rounded centroid strictly "
-               "inside it, so the exact orientation check ends the build as failed (honest, not ok)")),
+    # a sliver tetrahedron a few ulps thick: no rounded centroid is strictly inside it, so it is
+    # oriented by its four vertices (classify.h interior_side_exact)
+    "exact-float32-coincident-verdict-coincident_pairs",
 ])
 def test_exact_float32_degenerate_verdicts_use_the_original_doubles(name):
     """Points an ulp apart in double are one float: the initial hull called these 3-D inputs
