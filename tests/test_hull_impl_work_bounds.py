@@ -34,3 +34,22 @@ def test_gross_loss_on_a_large_hull_is_not_returned_as_ok():
         assert (worst <= 2 * h.epsilon).mean() > 0.999, worst.max() / h.epsilon
     else:
         assert h.status == "failed" and "containment" in h.message, h.message
+
+
+def test_exact_merge_test_into_a_big_planar_face_costs_what_the_edge_needs():
+    """A 994-point cone over a circle (fuzz seed 8, case 2373), exact: every circle point merges
+    into the disk, a polygon of up to 993 vertices. The exact merge test compared every vertex of
+    the disk against each neighbour's plane for each of the disk's edges, O(k^2) per point:
+    3.3e8 exact tests (3 s; the campaign's 10 s hang limit under load). Two exactly planar faces
+    are now judged by their reference triples (merge.h exact_edge_side)."""
+    from qhlab.generators.cases import draw_case
+    from qhlab.oracles import exact_hull
+
+    c = draw_case(8, 2373)
+    assert c.generator == "cone_disk" and len(c.points) == 994
+    h = quickhull(c.points, epsilon="exact", precision="float64")
+    assert h.status == "ok", h.message
+    # O(k) per point now (3.0e6 = 3 per edge of the disk per point), not O(k^2)
+    assert h.stats["exact_tests"] < 10 * len(c.points) ** 2, h.stats["exact_tests"]
+    assert sorted(int(i) for i in h.vertex_ids) == sorted(int(i) for i in exact_hull(c.points).vertex_ids)
+    assert max(len(f) for f in h.faces) == 993

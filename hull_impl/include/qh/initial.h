@@ -72,6 +72,7 @@ int32_t make_triangle(State<T>& S, int32_t i, int32_t j, int32_t k) {
   S.e_twin[e0] = S.e_twin[e1] = S.e_twin[e2] = -1;
   S.f_edge[f] = e0;
   S.f_tri[3 * f] = i; S.f_tri[3 * f + 1] = j; S.f_tri[3 * f + 2] = k;
+  if (S.exact) S.f_alive[f] |= kExactPlanar;  // a triangle lies in its own plane
   return f;
 }
 

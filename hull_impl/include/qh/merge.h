@@ -282,6 +282,10 @@ void merge_adjacent(State<T>& S, int32_t f, int32_t hadj) {  // f may end as ano
   if (S.keep_plane && !S.exact) take_g_plane = max_offset(S, g, f) < max_offset(S, f, g);
   Vec3<T> gn = S.f_n[g];
   int32_t gtri[3] = {S.f_tri[3 * g], S.f_tri[3 * g + 1], S.f_tri[3 * g + 2]};
+  // exact: the merged face is planar when both were and g's plane is f's (its triple lies in f's
+  // plane). Repairs only remove vertices, which keeps a face planar.
+  bool planar = S.exact && (S.f_alive[f] & kExactPlanar) && (S.f_alive[g] & kExactPlanar);
+  for (int k = 0; k < 3 && planar; ++k) planar = exact_side(S, f, gtri[k]) == 0;
 
   int32_t adj_prev = S.e_prev[hadj], adj_next = S.e_next[hadj];
   int32_t opp_prev = S.e_prev[hopp], opp_next = S.e_next[hopp];
@@ -357,6 +361,7 @@ void merge_adjacent(State<T>& S, int32_t f, int32_t hadj) {  // f may end as ano
   if (S.face_size(f) < 3) { S.set_error("merge left a face with fewer than 3 edges"); return; }
 
   journal_face(S, f);  // f may be another face now (a repair carried on with its neighbour)
+  if (S.exact && f == f_in) S.f_alive[f] = planar ? uint8_t(1 | kExactPlanar) : uint8_t(1);  // else f is a neighbour a repair carried on with
   Vec3<T> fn = S.f_n[f];
   compute_plane(S, f);
   if (S.keep_plane && !S.exact && f == f_in) S.f_n[f] = take_g_plane ? gn : fn;  // centroid is the merged one
@@ -384,6 +389,30 @@ int exact_face_side(State<T>& S, int32_t f, int32_t g) {
     if (s < 0) side = -1;
     e = S.e_next[e];
   } while (e != e0 && ++guard <= S.ecap);
+  return side;
+}
+
+// exact_face_side for faces f and g that share an edge, as the merge test uses it. When both are
+// exactly planar (kExactPlanar) their planes meet in the line of the shared edge, and g, a convex
+// polygon with an edge on that line, lies on one side of it in its own plane: all of g's vertices
+// off the line have one sign against f's plane, and g's reference triple, never collinear, has
+// such a vertex. The shared edge's endpoints a, b (vertices of planar f) are skipped: they are
+// in f's plane, and testing points exactly in a plane is orient3d's slow, exact path.
+// At most three tests instead of one per vertex of g: scanning every vertex cost O(|f|)
+// per edge of a big face f, O(|f|^2) per merge_one into it, and a 994-point cone_disk (fuzz seed
+// 8, case 2373) took 3 s and 3.3e8 exact tests, merging each new circle point into the disk.
+// (validate() keeps the full scan: it checks, it does not assume.)
+template <class T>
+int exact_edge_side(State<T>& S, int32_t f, int32_t g, int32_t a, int32_t b) {
+  if (!(S.f_alive[f] & kExactPlanar) || !(S.f_alive[g] & kExactPlanar)) return exact_face_side(S, f, g);
+  int side = 0;
+  for (int k = 0; k < 3; ++k) {
+    const int32_t v = S.f_tri[3 * size_t(g) + k];
+    if (v == a || v == b) continue;
+    const int s = exact_side(S, f, v);
+    if (s > 0) return 1;
+    if (s < 0) side = -1;
+  }
   return side;
 }
 
@@ -505,7 +534,8 @@ bool merge_one(State<T>& S, int32_t f, MergeTest test) {
       // exactly coplanar or concave; also a sliver whose plane is not representable in double
       // (zero Newell normal), which no later plane test could use
       const bool sliver = !(S.f_area[f] > T(0)) || !(S.f_area[g] > T(0));
-      const int s1 = exact_face_side(S, f, g), s2 = s1 > 0 ? 1 : exact_face_side(S, g, f);
+      const int32_t a = S.tail(e), b = S.e_head[e];
+      const int s1 = exact_edge_side(S, f, g, a, b), s2 = s1 > 0 ? 1 : exact_edge_side(S, g, f, a, b);
       merge = s1 >= 0 || s2 >= 0 || sliver;
       optional = merge && !sliver && s1 <= 0 && s2 <= 0 && faces_outward_exact(S, f, g);
     } else {

@@ -20,6 +20,8 @@
 
 namespace qh {
 
+constexpr uint8_t kExactPlanar = 2;  // State::f_alive flag bit
+
 struct Counters {
   int64_t iterations = 0, merges = 0, repairs_triangle = 0, repairs_edge = 0, horizon_edges = 0,
           max_horizon = 0, orphans = 0, plane_tests = 0, exact_tests = 0,
@@ -63,6 +65,9 @@ struct State {
   int32_t *f_visit = nullptr, *f_nvis = nullptr, *f_work = nullptr, *f_tri = nullptr;  // f_tri: 3 per face
   Vec3<T>*f_n = nullptr, *f_c = nullptr;
   T *f_area = nullptr, *f_fardist = nullptr;
+  // f_alive: nonzero for a live face; with `exact`, bit kExactPlanar also says every vertex lies
+  // exactly in the face's reference plane (merge.h exact_edge_side). A bit of this byte, not an
+  // array of its own, so every journal and undo log that restores f_alive restores it too.
   uint8_t* f_alive = nullptr;
   FreeList ffree;
 

@@ -118,6 +118,14 @@ void compute_plane_exact(State<T>& S, int32_t f) {
     exact::cross_rounded(S.pd + 3 * size_t(S.e_head[S.e_prev[e0]]), S.pd + 3 * size_t(S.e_head[e0]),
                          S.pd + 3 * size_t(S.e_head[S.e_next[e0]]), x);
     nn = {x[0], x[1], x[2]};
+  } else if (S.f_alive[f] & kExactPlanar) {
+    // every vertex lies in the reference triangle's plane (a vertex a repair deleted from the
+    // face still does): its normal is the face's, one exact cross product instead of k - 2. The
+    // area is then the triangle's; with `exact` only its being zero matters (merge_one).
+    const int32_t* t = S.f_tri + 3 * size_t(f);
+    double x[3];
+    exact::cross_rounded(S.pd + 3 * size_t(t[0]), S.pd + 3 * size_t(t[1]), S.pd + 3 * size_t(t[2]), x);
+    nn = {x[0], x[1], x[2]};
   } else {
     // A fan of exactly rounded cross products from one vertex, not a Newell sum about the
     // centroid: subtracting a centroid several units away rounds points an ulp apart to one
