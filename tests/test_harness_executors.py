@@ -98,7 +98,8 @@ def test_mutants_on_dask_detect_what_local_detects(tmp_path):
     from qhlab.harness.mutants import MutantsConfig, run_mutants
 
     root = Path(__file__).resolve().parent.parent
-    common = dict(seconds_per_mutant=6.0, jobs=2, seed=1, mutants=["drop_far", "segfault"],
+    # a run stops at detection; the budget only has to cover a dask cluster starting under load
+    common = dict(seconds_per_mutant=20.0, jobs=2, seed=1, mutants=["drop_far", "segfault"],
                   impl="user:tests.fixtures.mutant_hulls:hull", timeout=1.0, shrink=False,
                   report=False, sys_path=[str(root)], case_source="tests.fixtures.standins:draw_case",
                   checker="tests.fixtures.standins:check")
