@@ -12,7 +12,12 @@ SEED ?= 1
 SYS_PACKAGES := libcgal-dev libgmp-dev libmpfr-dev libboost-dev
 CXX_SOURCES := $(shell find hull_impl oracles -name '*.cpp' -o -name '*.h' -o -name 'CMakeLists.txt' 2>/dev/null) CMakeLists.txt
 
-.PHONY: all setup sysdeps test fuzz bench clean
+# make nightly: a seed per date, so each night draws new cases (NIGHTLY_SEED=K reruns one night)
+NIGHTLY_SECONDS ?= 1200
+NIGHTLY_LARGE_SECONDS ?= 600
+NIGHTLY_SEED ?= $(shell date -u +%Y%m%d)
+
+.PHONY: all setup sysdeps test fuzz nightly bench clean
 
 all: test
 
@@ -50,6 +55,18 @@ fuzz: setup
 	@stamp=$$(date -u +%Y%m%dT%H%M%SZ); mkdir -p runs; \
 	$(VENV)/bin/qhlab fuzz --seconds $(SECONDS_BUDGET) --shrink-seconds $(SHRINK_SECONDS) --jobs $(JOBS) --seed $(SEED) --out runs/$$stamp && \
 	ln -sfn $$stamp runs/latest && echo "report: runs/latest/report.html"
+
+# Every step runs; the target fails if the shipped corpus or the nightly test profile fails.
+# Campaign findings do not fail it: they are what the run folders and reports are for.
+nightly: setup
+	@out=runs/nightly-$(NIGHTLY_SEED); rc=0; \
+	$(VENV)/bin/qhlab fuzz --seconds $(NIGHTLY_SECONDS) --jobs $(JOBS) --seed $(NIGHTLY_SEED) \
+	  --strategy talk --strategy exact --precision float32 --precision float64 --known corpus --out $$out || rc=1; \
+	$(VENV)/bin/qhlab fuzz --case-source qhlab.generators.cases:draw_large_case --timeout 60 \
+	  --seconds $(NIGHTLY_LARGE_SECONDS) --jobs $(JOBS) --seed $(NIGHTLY_SEED) --known corpus --out $$out-large || rc=1; \
+	$(VENV)/bin/qhlab replay --jobs $(JOBS) corpus/ || rc=1; \
+	QHLAB_HYPOTHESIS_PROFILE=nightly $(PY) -m pytest -q tests || rc=1; \
+	echo "reports: $$out/report.html $$out-large/report.html"; exit $$rc
 
 bench: setup
 	for b in bench/*.py; do $(PY) $$b || exit 1; done
