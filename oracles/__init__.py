@@ -105,8 +105,18 @@ def check(points, faces=None, *, epsilon, hull=None, convexity: str = "strict", 
     if "polygon" in wanted:
         out += poly_findings
     polys = polys_all if valid.all() else polys_all.subset(valid)
+    back = np.flatnonzero(valid)
+
+    def on_faces(found: list[Finding]) -> list[Finding]:
+        # face indices of findings judged on the valid subset, mapped back to `faces` (the mesh
+        # check and the vertex-degree oracle name mesh edges/faces and vertices: not mapped)
+        if not valid.all():
+            for f in found:
+                f.elements = [int(back[e]) for e in f.elements]
+        return found
+
     if "integrity" in wanted:
-        out += check_soup(polys, n)
+        out += on_faces(check_soup(polys, n))
         mesh = getattr(hull, "mesh", None) if hull is not None else None
         if mesh is not None:
             out += check_mesh(mesh, polys_all, n)
@@ -116,13 +126,13 @@ def check(points, faces=None, *, epsilon, hull=None, convexity: str = "strict", 
         out += check_vertex_degree(polys)
     fp = refit_bent_faces(p, polys, face_planes(p, polys), eps)
     if "orientation" in wanted:
-        out += check_orientation(p, polys, fp, eps)
+        out += on_faces(check_orientation(p, polys, fp, eps))
     if "convexity" in wanted:
-        out += check_convexity(polys, fp, n, eps, convexity, k, resolved=eps_given >= eps)
+        out += on_faces(check_convexity(polys, fp, n, eps, convexity, k, resolved=eps_given >= eps))
         if convexity == "strict":
-            out += check_reflex_corners(p, polys, fp, eps, k)
+            out += on_faces(check_reflex_corners(p, polys, fp, eps, k))
     if "planarity" in wanted:
-        out += check_planarity(p, polys, fp, eps, k)
+        out += on_faces(check_planarity(p, polys, fp, eps, k))
     planes = (output_planes(p, polys, fp, k * eps)
               if polys.n_faces and {"containment", "lost_vertex"} & wanted else None)
     if "containment" in wanted:
@@ -136,13 +146,6 @@ def check(points, faces=None, *, epsilon, hull=None, convexity: str = "strict", 
     if "epsilon" in wanted and hull is not None:
         out += check_epsilon(p, eps_given, getattr(hull, "strategy", None),
                              getattr(hull, "precision", None))
-    if not valid.all():
-        # indices of findings on faces refer to the valid subset; map them back to `faces`
-        back = np.flatnonzero(valid)
-        face_oracles = {"integrity", "convexity", "planarity", "orientation"}
-        for f in out:
-            if f.oracle in face_oracles and not f.message.startswith("mesh:"):
-                f.elements = [int(back[e]) for e in f.elements]
     return out
 
 

@@ -196,6 +196,30 @@ def test_half_edge_mesh_corruption_fires_integrity():
     assert "integrity" in fired(check(p, epsilon=None, hull=h2))
 
 
+def test_invalid_faces_and_a_broken_mesh_are_judged_without_crashing():
+    # found by the nightly profile: a hull with faces naming vertex -1 and a mesh whose
+    # edge_tail is out of range; check() mapped the mesh finding's edge ids back as if they
+    # were face ids of the valid subset and raised IndexError
+    p = cube(0)
+    faces = qhull_polygons(p)
+    h = FakeHull(faces)
+    h.mesh["edge_tail"] = h.mesh["edge_tail"].copy()
+    h.mesh["edge_tail"][len(h.mesh["edge_tail"]) - 1] = -1
+    broken = [np.array(f) for f in faces]
+    broken[3] = np.array([-1, *broken[3][1:]])
+    h.faces = broken
+    got = check(p, epsilon=None, hull=h)
+    poly = [f for f in got if f.oracle == "polygon"]
+    assert poly and poly[0].elements == [3]
+    mesh = [f for f in got if f.oracle == "integrity" and "edge_tail out of range" in f.message]
+    assert mesh and mesh[0].elements == [len(h.mesh["edge_tail"]) - 1]  # an edge id, as found
+    # face findings judged on the valid subset name faces of the list given: face 3 is gone, so
+    # its neighbours have lone edges, and every index named is a valid face other than 3
+    soup = [f for f in got if f.oracle == "integrity" and "without an opposite" in f.message]
+    assert soup and set(soup[0].elements) <= set(range(len(faces))) - {3}
+    assert len(soup[0].elements) == len(faces[3])
+
+
 def test_degenerate_status_both_ways():
     cubep = cube(10)
     flat = np.column_stack([np.random.default_rng(3).uniform(-1, 1, (40, 2)), np.zeros(40)])
