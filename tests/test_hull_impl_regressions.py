@@ -189,3 +189,22 @@ def test_exact_sliver_tetrahedron_thinner_than_an_ulp_is_oriented_by_its_vertice
     assert h.status == "ok", h.message
     assert sorted(int(i) for i in h.vertex_ids) == sorted(int(i) for i in exact_hull(p).vertex_ids)
     assert not [f for f in check(p, hull=h, epsilon=h.epsilon) if f.severity == "error"]
+
+
+@pytest.mark.parametrize("precision", ["float32", "float64"])
+@pytest.mark.parametrize("seed,index", [(146, 594), (7, 1422), (8, 704), (8, 1056)])
+def test_exact_coplanar_outline_is_the_exact_polygon(seed, index, precision):
+    # exactly coplanar input: the outline was the 2-D hull of points projected in working
+    # precision onto a rounded basis, so it dropped corners an ulp apart (146/594: 2 of 3 points,
+    # an ulp-near-collinear third point also gave a zero normal and faces on vertex -1) or kept
+    # points that are not corners (8/1056: 9 for 4); 7/1422 in float32 had 1 point for 8
+    from qhlab.generators.cases import draw_case
+    from qhlab.oracles import exact_hull
+
+    p = draw_case(seed, index).points
+    h = quickhull(p, epsilon="exact", precision=precision)
+    x = exact_hull(p)
+    assert (h.status, h.dimension) == ("degenerate", 2) == ("degenerate", x.dimension), h.message
+    corners = lambda ids: sorted(set(map(tuple, p[list(ids)].tolist())))  # noqa: E731
+    assert corners(h.vertex_ids) == corners(x.vertex_ids)
+    assert len(h.vertex_ids) == len(corners(h.vertex_ids))  # one index per corner

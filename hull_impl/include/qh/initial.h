@@ -60,6 +60,48 @@ std::vector<int32_t> polygon_2d(const State<T>& S, Vec3<double> a, Vec3<double> 
   return r;
 }
 
+// `exact`: the same polygon for exactly coplanar input, from the original doubles. Dropping the
+// coordinate of the normal's largest component projects exactly (CGAL's reference does the
+// same), lexicographic order is exact, and the turn test is the sign of the exactly rounded 2-D
+// cross product; strictly convex corners only. polygon_2d's projection onto a rounded basis lost
+// a corner an ulp from another (fuzz: duplicates, two of three points an ulp apart: an outline of 2).
+template <class T>
+std::vector<int32_t> polygon_2d_exact(const State<T>& S, Vec3<double> n) {
+  const double an[3] = {std::fabs(n.x), std::fabs(n.y), std::fabs(n.z)};
+  const int drop = an[0] >= an[1] && an[0] >= an[2] ? 0 : (an[1] >= an[2] ? 1 : 2);
+  const int iu = (drop + 1) % 3, iv = (drop + 2) % 3;  // (u, v, drop) is a right-handed frame
+  const double nd = drop == 0 ? n.x : (drop == 1 ? n.y : n.z);
+  struct P { double x, y; int32_t i; };
+  std::vector<P> q(S.n);
+  for (int32_t i = 0; i < S.n; ++i) q[i] = {S.pd[3 * size_t(i) + iu], S.pd[3 * size_t(i) + iv], i};
+  std::sort(q.begin(), q.end(), [](const P& l, const P& r) { return l.x < r.x || (l.x == r.x && l.y < r.y); });
+  q.erase(std::unique(q.begin(), q.end(), [](const P& l, const P& r) { return l.x == r.x && l.y == r.y; }), q.end());
+  std::vector<int32_t> r;
+  if (q.size() < 3) {
+    for (auto& x : q) r.push_back(x.i);
+    return r;
+  }
+  auto left = [](const P& o, const P& a2, const P& b) {
+    const double O[3] = {o.x, o.y, 0}, A2[3] = {a2.x, a2.y, 0}, B[3] = {b.x, b.y, 0};
+    double x[3];
+    exact::cross_rounded(O, A2, B, x);
+    return x[2] > 0;
+  };
+  std::vector<P> h(2 * q.size());
+  size_t k = 0;
+  for (size_t i = 0; i < q.size(); ++i) {
+    while (k >= 2 && !left(h[k - 2], h[k - 1], q[i])) --k;
+    h[k++] = q[i];
+  }
+  for (size_t i = q.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && !left(h[k - 2], h[k - 1], q[i - 1])) --k;
+    h[k++] = q[i - 1];
+  }
+  for (size_t i = 0; i + 1 < k; ++i) r.push_back(h[i].i);
+  if (nd < 0) std::reverse(r.begin(), r.end());  // CCW seen from +n, as polygon_2d
+  return r;
+}
+
 template <class T>
 int32_t make_triangle(State<T>& S, int32_t i, int32_t j, int32_t k) {
   const int32_t f = S.new_face();
@@ -240,6 +282,16 @@ InitialResult initial_hull(State<T>& S, const Prefilter* pre = nullptr) {
   // farthest from the plane
   const Vec3<double> C = X(c);
   Vec3<double> nn = cross(dir, C - A);
+  if (S.exact) {
+    // c is off the line exactly, but maybe by an ulp: the double cross product can be zero (fuzz:
+    // two pairs of duplicates, one an ulp apart, exact: a zero normal, no farthest point d = -1,
+    // and an "ok" hull with faces on vertex -1). The exactly rounded one is zero only when the
+    // three are collinear; scaled, as it may be subnormal.
+    double x[3];
+    exact::cross_rounded(S.pd + 3 * size_t(a), S.pd + 3 * size_t(b), S.pd + 3 * size_t(c), x);
+    const double m = std::max(std::fabs(x[0]), std::max(std::fabs(x[1]), std::fabs(x[2])));
+    if (m > 0) nn = {x[0] / m, x[1] / m, x[2] / m};
+  }
   nn = nn * (1.0 / length(nn));
   int32_t d = -1;
   best = -1;
@@ -253,13 +305,13 @@ InitialResult initial_hull(State<T>& S, const Prefilter* pre = nullptr) {
     auto side = [&](int32_t i) {
       return exact::orient3d(S.pd + 3 * size_t(a), S.pd + 3 * size_t(b), S.pd + 3 * size_t(c), S.pd + 3 * size_t(i));
     };
-    if (side(d) != 0) flat = false;
+    if (d >= 0 && side(d) != 0) flat = false;
     for (int32_t i = 0; i < n && flat; ++i)
       if (side(i) != 0) { d = i; flat = false; }
   }
   if (flat) {
     R.dimension = 2;
-    R.ids = polygon_2d(S, A, nn, dir * (1.0 / std::sqrt(dl2)));
+    R.ids = S.exact ? polygon_2d_exact(S, nn) : polygon_2d(S, A, nn, dir * (1.0 / std::sqrt(dl2)));
     return R;
   }
   // tetrahedron with d below the CCW triangle (a, b, c)
