@@ -25,6 +25,7 @@
 #include "classify.h"
 #include "mesh.h"
 #include "newell.h"
+#include "vertex_removal.h"
 
 namespace qh {
 
@@ -477,18 +478,7 @@ double max_reflex(const State<T>& S, int32_t f) {
   if (k <= 3) return 0;
   const double len = length(nn);
   if (!(len > 0)) return 0;
-  nn = nn * (1.0 / len);
-  double worst = 0;
-  const int32_t e0 = S.f_edge[f];
-  int32_t e = e0;
-  do {
-    const Vec3<double> A = convert<double>(S.p[S.e_head[S.e_prev[e]]]), V = convert<double>(S.p[S.e_head[e]]),
-                       B = convert<double>(S.p[S.e_head[S.e_next[e]]]);
-    const double side = std::sqrt(std::max(length2(V - A), std::max(length2(B - V), length2(B - A))));
-    if (side > 0) worst = std::max(worst, -dot(cross(V - A, B - A), nn) / side);
-    e = S.e_next[e];
-  } while (e != e0);
-  return worst;
+  return worst_corner(S, f, nn * (1.0 / len), nullptr);
 }
 
 // Checks the edges of f and merges across the first non-convex one; true if it merged.
@@ -544,25 +534,34 @@ bool merge_one(State<T>& S, int32_t f, MergeTest test) {
   return false;
 }
 
-// Merges until every edge of every face in the work list is convex.
+// Merges until every edge of every face in the work list is convex. Then folded vertices are
+// removed (vertex_removal.h, beyond the talk) and, when some were, the passes run again over the
+// faces the collapses changed (bounded: at most kFoldRounds rounds). Removing them in the
+// iteration that folds them was measured better than one pass after the main loop (talk/float32,
+// 6950 cases: error cases 100 -> 92 and failed 29 -> 30 in the loop, 100 -> 95 and 29 -> 31
+// after it; both leave 7 of the 19 reflex-corner cases).
+constexpr int kFoldRounds = 3;
 template <class T>
 void merge_faces(State<T>& S) {
   if (S.mutant == kSkipMerge) return;
   const int passes = S.merge_larger && !S.exact ? 2 : 1;
-  for (int pass = 0; pass < passes; ++pass) {
-    const MergeTest test = (pass == 0 && passes == 2) ? MergeTest::LargerFace : MergeTest::Either;
-    for (int32_t k = 0; k < S.nwork; ++k) {  // nwork grows when repairs touch old faces
-      const int32_t f = S.work[k];
-      int32_t guard = 0;
-      while (!S.error && S.f_alive[f] && guard++ < S.fcap && merge_one(S, f, test)) {
-      }
-      if (S.mutant == kMergeForever && guard > 3) {
-        volatile bool again = true;  // planted: a real endless loop after a long merge chain
-        while (again) {
+  for (int round = 0; round < kFoldRounds; ++round) {
+    for (int pass = 0; pass < passes; ++pass) {
+      const MergeTest test = (pass == 0 && passes == 2) ? MergeTest::LargerFace : MergeTest::Either;
+      for (int32_t k = 0; k < S.nwork; ++k) {  // nwork grows when repairs touch old faces
+        const int32_t f = S.work[k];
+        int32_t guard = 0;
+        while (!S.error && S.f_alive[f] && guard++ < S.fcap && merge_one(S, f, test)) {
         }
+        if (S.mutant == kMergeForever && guard > 3) {
+          volatile bool again = true;  // planted: a real endless loop after a long merge chain
+          while (again) {
+          }
+        }
+        if (S.error) return;
       }
-      if (S.error) return;
     }
+    if (!remove_folds(S) || S.error) return;
   }
 }
 

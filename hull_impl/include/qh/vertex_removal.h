@@ -1,0 +1,287 @@
+// Removal of a folded vertex: a polygon corner that lies deep inside its own face (a choice
+// beyond the talk).
+//
+// How the fold arises (fuzz, talk/float32, seed 7: fuzzy_cube 546 points, lenses of 105-2326):
+// an eye v lies within eps of an old face F (so F is not visible) but inside F's outline, and
+// more than eps above a neighbour G of F across edge a-b (G is visible; with fat planes that is
+// possible when F-G is a nearly flat edge). The new face (a, b, v) is then folded over F -- its
+// normal points inward -- and the larger-face merge pass ("Large Merge Cycles (2)") must merge it
+// into F (the sliver's own plane calls the edge concave, so the merge is not optional). F's loop
+// becomes ... a, v, b ... with v inside F's outline: a reflex corner thousands of eps deep, which
+// no later merge removes (merging across the corner's other edges, or folding the sliver into its
+// other neighbours, bends the faces 12-80 eps).
+//
+// v is a point on F, not a vertex of the hull: it is removed by collapsing it into one of its
+// neighbours u (the half-edge collapse of mesh simplification, e.g. Hoppe, "Progressive meshes",
+// SIGGRAPH 1996, restricted here to the polygon case): the two faces P, Q sharing edge v-u lose v,
+// every other face around v has v replaced by u, the edge v-u disappears. F is one of P, Q when u
+// is a neighbour of v in F: F's notch (a, v, b) is filled, v ends inside F within eps of its
+// plane. Every candidate u is judged on the faces it would produce before anything is written:
+// each changed face stays flat (kFoldFlat, or no worse than before), keeps its orientation, has no
+// reflex corner beyond kFoldReflexKeep, keeps v within eps below its plane, and no edge of a
+// changed face is concave by the talk's fat-plane centroid test; coplanar edges it leaves are
+// counted and the candidate leaving the fewest wins (merge_faces then merges them as usual).
+// When no candidate passes, the face is left as it was (the oracle then reports the corner).
+//
+// Used by merge_faces after its passes, on the faces of the work list, fat-plane strategies only
+// (`exact` merges only exactly coplanar faces and has no fold), with safety nets on, never inside
+// a coplanar-pass trial or a journaled merge (their undo logs do not record edge heads).
+#pragma once
+#include <algorithm>
+#include <cmath>
+
+#include "mesh.h"
+#include "newell.h"
+#include "vec3.h"
+
+namespace qh {
+
+// A corner deeper than this (eps) is a fold worth removing: the oracles fail from 2 eps; a corner
+// between 1.5 and 2 eps is often measured above 2 by the oracle's double-precision plane.
+constexpr double kFoldReflex = 1.5;
+// Limits on what a collapse may produce (eps): the coplanar pass's thick-face flatness bound, and a reflex
+// corner below the oracles' warning band's upper half.
+constexpr double kFoldFlat = 1.75, kFoldReflexKeep = 1.5;
+// Largest vertex degree considered (the candidates' bookkeeping is on the stack).
+constexpr int32_t kFoldMaxDegree = 12;
+
+// Deepest reflex corner of face f in the plane with unit normal nn: how far a corner V lies inside
+// the line through its neighbours A, B, -(V-A)x(B-A).n over the longest side of triangle A V B
+// (the convexity oracle's measure, oracles/convexity.py corner_reflex_depth). Returns the depth,
+// and in *corner the half-edge whose head is that corner (-1 when no corner turns inward).
+template <class T>
+double worst_corner(const State<T>& S, int32_t f, Vec3<double> nn, int32_t* corner) {
+  double worst = 0;
+  if (corner) *corner = -1;
+  const int32_t e0 = S.f_edge[f];
+  int32_t e = e0, guard = 0;
+  do {
+    const Vec3<double> A = convert<double>(S.p[S.e_head[S.e_prev[e]]]), V = convert<double>(S.p[S.e_head[e]]),
+                       B = convert<double>(S.p[S.e_head[S.e_next[e]]]);
+    const double side = std::sqrt(std::max(length2(V - A), std::max(length2(B - V), length2(B - A))));
+    if (side > 0) {
+      const double d = -dot(cross(V - A, B - A), nn) / side;
+      if (d > worst) { worst = d; if (corner) *corner = e; }
+    }
+    e = S.e_next[e];
+  } while (e != e0 && ++guard <= S.ecap);
+  return worst;
+}
+
+// Plane of a vertex list in double: unit normal (Newell about the centroid; a triangle's cross
+// product of its two shortest sides, as loop_plane) and centroid. False for a zero normal.
+template <class T>
+bool list_plane(const State<T>& S, const int32_t* vs, int32_t k, Vec3<double>& n, Vec3<double>& c) {
+  c = {0, 0, 0};
+  for (int32_t i = 0; i < k; ++i) c = c + convert<double>(S.p[vs[i]]);
+  c = c * (1.0 / double(k));
+  n = {0, 0, 0};
+  if (k == 3) {
+    const Vec3<double> v0 = convert<double>(S.p[vs[0]]), v1 = convert<double>(S.p[vs[1]]), v2 = convert<double>(S.p[vs[2]]);
+    const Vec3<double> d0 = v1 - v0, d1 = v2 - v1, d2 = v0 - v2;
+    const double l0 = length2(d0), l1 = length2(d1), l2 = length2(d2);
+    if (l0 >= l1 && l0 >= l2) n = cross(d1, d2);
+    else if (l1 >= l2) n = cross(d2, d0);
+    else n = cross(d0, d1);
+  } else {
+    Vec3<double> a = convert<double>(S.p[vs[k - 1]]) - c;
+    for (int32_t i = 0; i < k; ++i) {
+      const Vec3<double> b = convert<double>(S.p[vs[i]]) - c;
+      n.x += (a.y - b.y) * (a.z + b.z);
+      n.y += (a.z - b.z) * (a.x + b.x);
+      n.z += (a.x - b.x) * (a.y + b.y);
+      a = b;
+    }
+  }
+  const double len = length(n);
+  if (!(len > 0)) return false;
+  n = n * (1.0 / len);
+  return true;
+}
+
+// Flatness (max |distance| of a vertex to the plane), height of the highest vertex above it and
+// deepest reflex corner of a vertex list.
+template <class T>
+void list_shape(const State<T>& S, const int32_t* vs, int32_t k, Vec3<double> n, Vec3<double> c, double& flat, double& top, double& reflex) {
+  flat = 0;
+  top = 0;
+  reflex = 0;
+  for (int32_t i = 0; i < k; ++i) {
+    const Vec3<double> V = convert<double>(S.p[vs[i]]);
+    flat = std::max(flat, std::fabs(dot(n, V - c)));
+    top = std::max(top, dot(n, V - c));
+    if (k <= 3) continue;
+    const Vec3<double> A = convert<double>(S.p[vs[(i + k - 1) % k]]), B = convert<double>(S.p[vs[(i + 1) % k]]);
+    const double side = std::sqrt(std::max(length2(V - A), std::max(length2(B - V), length2(B - A))));
+    if (side > 0) reflex = std::max(reflex, -dot(cross(V - A, B - A), n) / side);
+  }
+}
+
+// Collapses the corner vertex v = head(ein) of a face into the neighbour that leaves the best
+// faces (file comment); true when it did.
+template <class T>
+bool collapse_fold(State<T>& S, int32_t ein) {
+  const int32_t v = S.e_head[ein];
+  const double eps = double(S.eps);
+  // out-edges of v, in order around it; the faces around v are their faces
+  int32_t out[kFoldMaxDegree];
+  int32_t deg = 0;
+  {
+    const int32_t o0 = S.e_next[ein];
+    int32_t o = o0;
+    do {
+      if (deg == kFoldMaxDegree) return false;
+      out[deg++] = o;
+      o = S.e_next[S.e_twin[o]];
+    } while (o != o0);
+  }
+  if (deg < 3) return false;
+  int32_t face[kFoldMaxDegree];
+  for (int32_t j = 0; j < deg; ++j) face[j] = S.e_face[out[j]];
+  for (int32_t j = 0; j < deg; ++j)
+    for (int32_t i = 0; i < j; ++i)
+      if (face[i] == face[j]) return false;  // a face visits v twice: not a simple star
+  // per changed face: its new vertex list (in S.shared), plane, and its flatness before
+  int32_t off[kFoldMaxDegree + 1];
+  double old_flat[kFoldMaxDegree];
+  Vec3<double> old_n[kFoldMaxDegree];
+  for (int32_t j = 0; j < deg; ++j) {
+    const int32_t f = face[j], e0 = S.f_edge[f];
+    int32_t k = 0, e = e0;
+    do { S.shared[k++] = S.e_head[e]; e = S.e_next[e]; } while (e != e0 && k < S.ecap);
+    Vec3<double> n, c;
+    double r, top;
+    if (!list_plane(S, S.shared, k, n, c)) return false;
+    list_shape(S, S.shared, k, n, c, old_flat[j], top, r);
+    old_n[j] = convert<double>(S.f_n[f]);
+  }
+  const Vec3<double> pv = convert<double>(S.p[v]);
+  int32_t best = -1;
+  int32_t best_coplanar = 0;
+  double best_flat = 0;
+  Vec3<double> cn[kFoldMaxDegree], cc[kFoldMaxDegree];
+  for (int32_t cand = 0; cand < deg; ++cand) {
+    const int32_t o = out[cand], t = S.e_twin[o], u = S.e_head[o];
+    const int32_t P = S.e_face[o], Q = S.e_face[t];
+    if (S.face_size(P) < 4 || S.face_size(Q) < 4) continue;  // P or Q would end as a 2-gon
+    // link condition: no other neighbour of v is already a neighbour of u (a doubled edge), and
+    // no face around v other than P, Q has u (it would visit u twice)
+    const int32_t st = ++S.stamp;
+    {
+      int32_t x = t, guard = 0;  // t = u -> v: an out-edge of u; walk u's out-edges
+      do { S.v_mark[S.e_head[x]] = st; x = S.e_next[S.e_twin[x]]; } while (x != t && ++guard <= S.ecap);
+    }
+    bool ok = true;
+    for (int32_t j = 0; j < deg && ok; ++j) {
+      if (j == cand) continue;
+      if (S.v_mark[S.e_head[out[j]]] == st) ok = false;
+      const int32_t f = face[j];
+      if (f == P || f == Q) continue;
+      int32_t e = S.f_edge[f];
+      do { if (S.e_head[e] == u) ok = false; e = S.e_next[e]; } while (e != S.f_edge[f]);
+    }
+    if (!ok) continue;
+    // the new vertex lists and their planes
+    off[0] = 0;
+    for (int32_t j = 0; j < deg && ok; ++j) {
+      const int32_t f = face[j], e0 = S.f_edge[f];
+      int32_t k = off[j], e = e0;
+      do {
+        const int32_t h = S.e_head[e];
+        if (h != v) S.shared[k++] = h;
+        else if (f != P && f != Q) S.shared[k++] = u;
+        e = S.e_next[e];
+      } while (e != e0 && k < S.ecap);
+      off[j + 1] = k;
+      const int32_t m = k - off[j];
+      double flat, top, reflex;
+      if (!list_plane(S, S.shared + off[j], m, cn[j], cc[j])) { ok = false; break; }
+      list_shape(S, S.shared + off[j], m, cn[j], cc[j], flat, top, reflex);
+      if (dot(cn[j], old_n[j]) <= 0) ok = false;                                   // flipped
+      if (flat > std::max(kFoldFlat * eps, old_flat[j])) ok = false;               // bent
+      if (reflex > kFoldReflexKeep * eps) ok = false;                               // still folded
+      // v outside the plane through the face's highest corner (output_plane, the containment pass)
+      if (dot(cn[j], pv - cc[j]) - top > eps) ok = false;
+    }
+    if (!ok) continue;
+    // the edges of the changed faces: none concave (fat-plane centroid test, both ways)
+    int32_t coplanar = 0;
+    double worst_flat = 0;
+    for (int32_t j = 0; j < deg && ok; ++j) {
+      const int32_t f = face[j], e0 = S.f_edge[f];
+      int32_t e = e0;
+      do {
+        if (e != o && e != t) {
+          const int32_t g = S.opposite_face(e);
+          Vec3<double> gn, gc;
+          int32_t jg = -1;
+          for (int32_t i = 0; i < deg; ++i)
+            if (face[i] == g) jg = i;
+          if (jg >= 0) { gn = cn[jg]; gc = cc[jg]; }
+          else { gn = convert<double>(S.f_n[g]); gc = convert<double>(S.f_c[g]); }
+          const double s = std::max(dot(cn[j], gc - cc[j]), dot(gn, cc[j] - gc));
+          if (s > eps) { ok = false; break; }
+          if (s > -eps) ++coplanar;
+        }
+        e = S.e_next[e];
+      } while (e != e0);
+      double flat, top, reflex;
+      list_shape(S, S.shared + off[j], off[j + 1] - off[j], cn[j], cc[j], flat, top, reflex);
+      worst_flat = std::max(worst_flat, flat);
+    }
+    if (!ok) continue;
+    if (best < 0 || coplanar < best_coplanar || (coplanar == best_coplanar && worst_flat < best_flat)) {
+      best = cand;
+      best_coplanar = coplanar;
+      best_flat = worst_flat;
+    }
+  }
+  if (best < 0) return false;
+
+  // apply: in-edges of v now end at u; v -> u leaves P, u -> v leaves Q
+  const int32_t o = out[best], t = S.e_twin[o], u = S.e_head[o];
+  const int32_t P = S.e_face[o], Q = S.e_face[t];
+  for (int32_t j = 0; j < deg; ++j)
+    if (out[j] != o) S.e_head[S.e_twin[out[j]]] = u;
+  for (int32_t x : {o, t}) {
+    const int32_t f = S.e_face[x], pp = S.e_prev[x], nn = S.e_next[x];
+    S.e_next[pp] = nn;
+    S.e_prev[nn] = pp;
+    if (S.f_edge[f] == x) S.f_edge[f] = nn;
+    S.free_edge(x);
+  }
+  (void)P; (void)Q;
+  for (int32_t j = 0; j < deg; ++j) {
+    compute_plane(S, face[j]);
+    S.dump_conflicts(face[j]);  // their planes moved: let their points be repartitioned
+    S.add_work(face[j]);
+  }
+  // v is a point on the hull's surface now; repartitioned once, as a repair's deleted vertex
+  if (!S.v_readded[v]) { S.v_readded[v] = 1; S.push_orphan(v); }
+  ++S.count.folds_removed;
+  return !S.error;
+}
+
+// Removes the folded vertices of the work list's faces (file comment); true when it removed any.
+template <class T>
+bool remove_folds(State<T>& S) {
+  if (S.exact || !S.safety_nets || S.mutant || S.tlog || S.j_on) return false;
+  const double lim = kFoldReflex * double(S.eps);
+  bool any = false;
+  for (int32_t k = 0; k < S.nwork && !S.error; ++k) {  // nwork grows with the faces a collapse touches
+    const int32_t f = S.work[k];
+    if (!S.f_alive[f]) continue;
+    // a face keeps folds while each collapse helps; every collapse removes a vertex, so this ends
+    for (int32_t guard = 0; guard < 8 && S.f_alive[f]; ++guard) {
+      const int32_t e0 = S.f_edge[f];
+      if (S.e_next[S.e_next[S.e_next[e0]]] == e0) break;  // a triangle has no reflex corner
+      int32_t corner;
+      if (!(worst_corner(S, f, convert<double>(S.f_n[f]), &corner) > lim) || corner < 0) break;
+      if (!collapse_fold(S, corner)) break;
+      any = true;
+    }
+  }
+  return any;
+}
+
+}  // namespace qh
