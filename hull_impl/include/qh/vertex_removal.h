@@ -160,12 +160,26 @@ bool collapse_fold(State<T>& S, int32_t ein) {
   int32_t best_coplanar = 0;
   double best_flat = 0;
   Vec3<double> cn[kFoldMaxDegree], cc[kFoldMaxDegree];
+  // out-degree of a vertex, from one of its out-edges
+  auto degree = [&](int32_t x0) {
+    int32_t d = 0, x = x0;
+    do { ++d; x = S.e_next[S.e_twin[x]]; } while (x != x0 && d <= S.ecap);
+    return d;
+  };
   for (int32_t cand = 0; cand < deg; ++cand) {
     const int32_t o = out[cand], t = S.e_twin[o], u = S.e_head[o];
     const int32_t P = S.e_face[o], Q = S.e_face[t];
-    if (S.face_size(P) < 4 || S.face_size(Q) < 4) continue;  // P or Q would end as a 2-gon
-    // link condition: no other neighbour of v is already a neighbour of u (a doubled edge), and
-    // no face around v other than P, Q has u (it would visit u twice)
+    // A triangle P = (v, u, x) or Q = (u, v, y) would end as a 2-gon: it is deleted and the
+    // faces across its two other edges become neighbours (the triangle-mesh edge collapse). Its
+    // third vertex then loses a face, so it must keep three; not both at once.
+    const bool triP = S.face_size(P) == 3, triQ = S.face_size(Q) == 3;
+    if (triP && triQ) continue;
+    const int32_t xP = triP ? S.e_head[S.e_next[o]] : -1, yQ = triQ ? S.e_head[S.e_next[t]] : -1;
+    if (triP && degree(S.e_twin[S.e_next[o]]) < 4) continue;             // x -> u is an out-edge of x
+    if (triQ && degree(S.e_next[S.e_next[t]]) < 4) continue;             // y -> u is an out-edge of y
+    // link condition: no other neighbour of v is already a neighbour of u (a doubled edge; the
+    // deleted triangle's third vertex is the one allowed), and no face around v other than P, Q
+    // has u (it would visit u twice)
     const int32_t st = ++S.stamp;
     {
       int32_t x = t, guard = 0;  // t = u -> v: an out-edge of u; walk u's out-edges
@@ -174,18 +188,23 @@ bool collapse_fold(State<T>& S, int32_t ein) {
     bool ok = true;
     for (int32_t j = 0; j < deg && ok; ++j) {
       if (j == cand) continue;
-      if (S.v_mark[S.e_head[out[j]]] == st) ok = false;
+      const int32_t z = S.e_head[out[j]];
+      if (S.v_mark[z] == st && z != xP && z != yQ) ok = false;
       const int32_t f = face[j];
       if (f == P || f == Q) continue;
       int32_t e = S.f_edge[f];
       do { if (S.e_head[e] == u) ok = false; e = S.e_next[e]; } while (e != S.f_edge[f]);
     }
     if (!ok) continue;
+    const int32_t gone = triP ? P : triQ ? Q : -1;
+    // the face that replaces the deleted triangle as a neighbour: across its edge at u
+    const int32_t gone_by = triP ? S.opposite_face(S.e_next[o]) : triQ ? S.opposite_face(S.e_next[S.e_next[t]]) : -1;
     // the new vertex lists and their planes
     off[0] = 0;
     for (int32_t j = 0; j < deg && ok; ++j) {
       const int32_t f = face[j], e0 = S.f_edge[f];
       int32_t k = off[j], e = e0;
+      if (f == gone) { off[j + 1] = k; continue; }
       do {
         const int32_t h = S.e_head[e];
         if (h != v) S.shared[k++] = h;
@@ -209,10 +228,12 @@ bool collapse_fold(State<T>& S, int32_t ein) {
     double worst_flat = 0;
     for (int32_t j = 0; j < deg && ok; ++j) {
       const int32_t f = face[j], e0 = S.f_edge[f];
+      if (f == gone) continue;
       int32_t e = e0;
       do {
         if (e != o && e != t) {
-          const int32_t g = S.opposite_face(e);
+          int32_t g = S.opposite_face(e);
+          if (g == gone) g = gone_by;
           Vec3<double> gn, gc;
           int32_t jg = -1;
           for (int32_t i = 0; i < deg; ++i)
@@ -243,8 +264,21 @@ bool collapse_fold(State<T>& S, int32_t ein) {
   const int32_t P = S.e_face[o], Q = S.e_face[t];
   for (int32_t j = 0; j < deg; ++j)
     if (out[j] != o) S.e_head[S.e_twin[out[j]]] = u;
+  int32_t gone = -1;
   for (int32_t x : {o, t}) {
     const int32_t f = S.e_face[x], pp = S.e_prev[x], nn = S.e_next[x];
+    if (S.e_next[nn] == pp) {
+      // a triangle: delete it, its two other edges' twins become twins of each other
+      const int32_t a = S.e_twin[pp], b = S.e_twin[nn];
+      S.e_twin[a] = b;
+      S.e_twin[b] = a;
+      S.kill_face(f);
+      S.free_edge(pp);
+      S.free_edge(nn);
+      S.free_edge(x);
+      gone = f;
+      continue;
+    }
     S.e_next[pp] = nn;
     S.e_prev[nn] = pp;
     if (S.f_edge[f] == x) S.f_edge[f] = nn;
@@ -252,6 +286,7 @@ bool collapse_fold(State<T>& S, int32_t ein) {
   }
   (void)P; (void)Q;
   for (int32_t j = 0; j < deg; ++j) {
+    if (face[j] == gone) continue;
     compute_plane(S, face[j]);
     S.dump_conflicts(face[j]);  // their planes moved: let their points be repartitioned
     S.add_work(face[j]);
