@@ -1,0 +1,101 @@
+"""Removal of folded vertices (hull_impl/include/qh/vertex_removal.h): an eye within ε of an old
+face but inside its outline makes a sliver folded over that face; the larger-face merge pass must
+merge it (its own plane calls the edge concave), which leaves the eye as a reflex polygon corner
+hundreds to thousands of ε deep. The corner vertex is now collapsed into a neighbour.
+
+The repros under tests/fixtures/hull_repros (talk-float32-folded-vertex-*.npy) are campaign cases
+(seed 7: lens 197 and 870 points, fuzzy_cube 1845) shrunk while the build before the collapse
+still ended ``ok`` with a "reflex polygon corner" error and the build after it is clean; each
+test failed before the change."""
+import os
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from qhlab.hull_impl import quickhull
+from qhlab.oracles import check
+
+sys.path.insert(0, os.path.dirname(__file__))
+from test_hull_impl_checks import check_ok_hull  # noqa: E402
+
+REPROS = Path(__file__).resolve().parent / "fixtures" / "hull_repros"
+FOLDED = ["talk-float32-folded-vertex-lens", "talk-float32-folded-vertex-lens-2",
+          "talk-float32-folded-vertex-fuzzy_cube"]
+
+
+def repro(name: str) -> np.ndarray:
+    return np.load(REPROS / f"{name}.npy")
+
+
+def errors(p: np.ndarray, h) -> list[str]:
+    return [f"{f.oracle}: {f.message}" for f in check(p, epsilon=h.epsilon, hull=h)
+            if f.severity == "error"]
+
+
+def reflex_depth(p: np.ndarray, h) -> float:
+    """The convexity oracle's deepest reflex corner over all faces, in units of the hull's ε."""
+    from qhlab.oracles.convexity import corner_reflex_depth
+    from qhlab.oracles.geometry import face_planes
+    from qhlab.oracles.inputs import as_polygons
+
+    polys = as_polygons(h.faces)
+    return float(corner_reflex_depth(p, polys, face_planes(p, polys)).max() / h.epsilon)
+
+
+@pytest.mark.parametrize("name", FOLDED)
+@pytest.mark.parametrize("trace", [False, True])
+def test_folded_vertex_is_removed(name, trace):
+    p = repro(name)
+    assert 8 <= len(p) <= 12
+    h = quickhull(p, epsilon="talk", precision="float32", trace=trace)
+    check_ok_hull(p, h)
+    assert h.stats["folds_removed"] >= 1
+    assert not errors(p, h)
+    assert reflex_depth(p, h) <= 1.0
+
+
+@pytest.mark.parametrize("name", FOLDED)
+def test_removed_vertex_stays_within_eps_of_the_hull(name):
+    """The collapsed vertex is not a hull vertex any more, yet every point (it included) is at
+    most ε above every face plane the hull reports (DESIGN §4's containment, the hull's own
+    invariant; the oracle allows 2ε)."""
+    p = repro(name)
+    h = quickhull(p, epsilon="talk", precision="float32")
+    assert h.status == "ok", h.message
+    assert len(h.vertex_ids) < len(p)
+    out = p @ h.planes[:, :3].T - h.planes[:, 3]
+    assert out.max() <= h.epsilon * (1 + 1e-6)
+
+
+@pytest.mark.parametrize("name", FOLDED)
+def test_without_safety_nets_nothing_is_collapsed(name):
+    """The collapse is a safety net beyond the talk: off with safety_nets=False (the mutants'
+    baseline must differ from its mutant by the planted bug alone) and under a mutant."""
+    p = repro(name)
+    assert quickhull(p, epsilon="talk", precision="float32", safety_nets=False).stats["folds_removed"] == 0
+    assert quickhull(p, epsilon="talk", precision="float32", mutant="skip_repair").stats["folds_removed"] == 0
+
+
+@pytest.mark.parametrize("precision", ["float32", "float64"])
+def test_exact_never_collapses(precision):
+    """``exact`` merges only exactly coplanar faces: it has no fold and the pass stays off."""
+    p = repro(FOLDED[0])
+    h = quickhull(p, epsilon="exact", precision=precision)
+    assert h.status == "ok", h.message
+    assert h.stats["folds_removed"] == 0
+    assert not errors(p, h)
+
+
+@pytest.mark.parametrize("index", [367, 941, 2071, 5707])
+def test_campaign_cases_end_without_reflex_corners(index):
+    """Whole campaign cases (seed 7, talk/float32) that ended ``ok`` with a reflex polygon corner
+    400-8000ε deep: now clean."""
+    from qhlab.generators.cases import draw_case
+
+    p = draw_case(7, index).points
+    h = quickhull(p, epsilon="talk", precision="float32")
+    check_ok_hull(p, h)
+    assert h.stats["folds_removed"] >= 1
+    assert not errors(p, h)
