@@ -545,6 +545,7 @@ template <class T>
 void merge_faces(State<T>& S) {
   if (S.mutant == kSkipMerge) return;
   const int passes = S.merge_larger && !S.exact ? 2 : 1;
+  const int64_t merges0 = S.count.merges;
   for (int round = 0; round < kFoldRounds; ++round) {
     for (int pass = 0; pass < passes; ++pass) {
       const MergeTest test = (pass == 0 && passes == 2) ? MergeTest::LargerFace : MergeTest::Either;
@@ -561,7 +562,7 @@ void merge_faces(State<T>& S) {
         if (S.error) return;
       }
     }
-    if (!remove_folds(S) || S.error) return;
+    if (!remove_folds(S, merges0) || S.error) return;
   }
 }
 

@@ -58,9 +58,10 @@ double worst_corner(const State<T>& S, int32_t f, Vec3<double> nn, int32_t* corn
   do {
     const Vec3<double> A = convert<double>(S.p[S.e_head[S.e_prev[e]]]), V = convert<double>(S.p[S.e_head[e]]),
                        B = convert<double>(S.p[S.e_head[S.e_next[e]]]);
-    const double side = std::sqrt(std::max(length2(V - A), std::max(length2(B - V), length2(B - A))));
-    if (side > 0) {
-      const double d = -dot(cross(V - A, B - A), nn) / side;
+    const double turn = dot(cross(V - A, B - A), nn);
+    if (turn < 0) {  // only an inward turn needs its depth (the square root)
+      const double side = std::sqrt(std::max(length2(V - A), std::max(length2(B - V), length2(B - A))));
+      const double d = side > 0 ? -turn / side : 0;
       if (d > worst) { worst = d; if (corner) *corner = e; }
     }
     e = S.e_next[e];
@@ -298,9 +299,11 @@ bool collapse_fold(State<T>& S, int32_t ein) {
 }
 
 // Removes the folded vertices of the work list's faces (file comment); true when it removed any.
+// `merges0`: S.count.merges when the caller's merging began; a fold needs a merge, so an iteration
+// without one costs nothing here.
 template <class T>
-bool remove_folds(State<T>& S) {
-  if (S.exact || !S.safety_nets || S.mutant || S.tlog || S.j_on) return false;
+bool remove_folds(State<T>& S, int64_t merges0) {
+  if (S.exact || !S.safety_nets || S.mutant || S.tlog || S.j_on || S.count.merges == merges0) return false;
   const double lim = kFoldReflex * double(S.eps);
   bool any = false;
   for (int32_t k = 0; k < S.nwork && !S.error; ++k) {  // nwork grows with the faces a collapse touches
