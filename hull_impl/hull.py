@@ -106,7 +106,11 @@ def quickhull(points, *, epsilon: str = "talk", precision: str = "float32",
     safety_nets: the guards beyond the talk: a coplanar merge is refused when it would put
         a vertex more than 1.5ε off the merged plane or delete one more than ε above it; a
         coplanar merge whose topological repairs reach a dead end (a face collapsing to a 2-gon,
-        a face adjacent to itself) is undone and refused (``stats["merges_refused"]``); after
+        a face adjacent to itself) is undone and refused (``stats["merges_refused"]``); a
+        polygon corner more than 1.5ε inside its face after an iteration's merges (a sliver
+        folded over the face, merged into it) is collapsed into a neighbouring vertex when the
+        faces around it stay flat and convex and it stays within ε below them
+        (``stats["folds_removed"]``, fat-plane strategies only); after
         the main loop a coplanar pass retries the edges so left and keeps a merge when the merged
         faces stay within 1.75ε of their planes, convex, and absorb every point they cover within
         1.75ε (thick faces), and reports a hull within ε of one plane as "degenerate",

@@ -42,6 +42,10 @@ constexpr double kFoldReflex = 1.5;
 // Limits on what a collapse may produce (eps): the coplanar pass's thick-face flatness bound, and a reflex
 // corner below the oracles' warning band's upper half.
 constexpr double kFoldFlat = 1.75, kFoldReflexKeep = 1.5;
+// A corner at most this deep (eps) is within the oracles' warning band: it is collapsed only when
+// that leaves no coplanar edge on the changed faces (measured: collapsing them on the same terms
+// as deep folds changed later iterations into a face facing inward, fuzz 5436 case 138, capsule).
+constexpr double kFoldShallow = 1.75;
 // Largest vertex degree considered (the candidates' bookkeeping is on the stack).
 constexpr int32_t kFoldMaxDegree = 12;
 
@@ -121,7 +125,7 @@ void list_shape(const State<T>& S, const int32_t* vs, int32_t k, Vec3<double> n,
 // Collapses the corner vertex v = head(ein) of a face into the neighbour that leaves the best
 // faces (file comment); true when it did.
 template <class T>
-bool collapse_fold(State<T>& S, int32_t ein) {
+bool collapse_fold(State<T>& S, int32_t ein, bool shallow) {
   const int32_t v = S.e_head[ein];
   const double eps = double(S.eps);
   // out-edges of v, in order around it; the faces around v are their faces
@@ -251,7 +255,7 @@ bool collapse_fold(State<T>& S, int32_t ein) {
       list_shape(S, S.shared + off[j], off[j + 1] - off[j], cn[j], cc[j], flat, top, reflex);
       worst_flat = std::max(worst_flat, flat);
     }
-    if (!ok) continue;
+    if (!ok || (shallow && coplanar > 0)) continue;
     if (best < 0 || coplanar < best_coplanar || (coplanar == best_coplanar && worst_flat < best_flat)) {
       best = cand;
       best_coplanar = coplanar;
@@ -314,8 +318,9 @@ bool remove_folds(State<T>& S, int64_t merges0) {
       const int32_t e0 = S.f_edge[f];
       if (S.e_next[S.e_next[S.e_next[e0]]] == e0) break;  // a triangle has no reflex corner
       int32_t corner;
-      if (!(worst_corner(S, f, convert<double>(S.f_n[f]), &corner) > lim) || corner < 0) break;
-      if (!collapse_fold(S, corner)) break;
+      const double depth = worst_corner(S, f, convert<double>(S.f_n[f]), &corner);
+      if (!(depth > lim) || corner < 0) break;
+      if (!collapse_fold(S, corner, depth <= kFoldShallow * double(S.eps))) break;
       any = true;
     }
   }
