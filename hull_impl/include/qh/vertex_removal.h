@@ -36,8 +36,9 @@
 
 namespace qh {
 
-// A corner deeper than this (eps) is a fold worth removing: the oracles fail from 2 eps; a corner
-// between 1.5 and 2 eps is often measured above 2 by the oracle's double-precision plane.
+// A corner deeper than this (eps) is a fold worth removing (the oracles fail from 2 eps). The
+// depth is measured in the face's stored plane, not the oracle's; a 2 eps trigger was measured to
+// leave the shallow 2-4 eps corners (hull_impl/README.md).
 constexpr double kFoldReflex = 1.5;
 // Limits on what a collapse may produce (eps): the coplanar pass's thick-face flatness bound, and a reflex
 // corner below the oracles' warning band's upper half.
