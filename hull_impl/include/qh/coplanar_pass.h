@@ -57,6 +57,54 @@ namespace qh {
 // recomputation of planes in double from the unrounded input).
 constexpr double kThickPlanar = 1.75;
 constexpr double kThickOutside = 1.75;
+// With the unrounded input at hand (CoplanarPass::set_input), a merged face's flatness is
+// measured as the planarity oracle measures it -- its plane fitted to the input coordinates
+// (Newell about the centroid, least squares when flatter) -- so the margin kThickPlanar keeps for
+// the rounding of the working coordinates (float32: up to ~0.3 eps per point along a normal) is
+// not needed there: the face must be within kThickPlanarInput eps on the input and within
+// kThickPlanarWork eps on the working coordinates (validate()'s final check, kPlanarFinal = 2,
+// measures those). Fuzz, talk/float32: a pairwise merge bent 1.76-1.98 eps, which the oracles
+// accept, was the only thing between ~15 hulls and a clean result.
+constexpr double kThickPlanarInput = 1.9;
+constexpr double kThickPlanarWork = 1.95;
+
+// The input coordinates, rescaled like the working ones (State::p) but not rounded to T.
+struct InputPoints {
+  const double* x = nullptr;
+  double k = 0;  // 2^-ex when a normal double (the product is exact), else 0: ldexp
+  int ex = 0;
+  explicit operator bool() const { return x != nullptr; }
+  Vec3<double> operator()(int32_t i) const {
+    const double* q = x + 3 * size_t(i);
+    if (k > 0) return {q[0] * k, q[1] * k, q[2] * k};
+    return {std::ldexp(q[0], -ex), std::ldexp(q[1], -ex), std::ldexp(q[2], -ex)};
+  }
+};
+
+// Largest distance of face f's corners from the plane the planarity oracle fits to the points
+// at(v) (oracles/geometry.py face_planes + refit_bent_faces: Newell about the centroid, least
+// squares when that is flatter for a polygon bent more than eps); 0 for triangles and
+// zero-area faces.
+template <class T, class At>
+double planar_deviation(const State<T>& S, int32_t f, double eps, const At& at) {
+  const int32_t e0 = S.f_edge[f];
+  Vec3<double> c{0, 0, 0};
+  int32_t k = 0, e = e0;
+  do { c = c + at(S.e_head[e]); ++k; e = S.e_next[e]; } while (e != e0 && k <= S.ecap);
+  if (k <= 3 || k > S.ecap) return 0;
+  c = c * (1.0 / double(k));
+  Vec3<double> n{0, 0, 0}, a = at(S.e_head[S.e_prev[e0]]) - c;
+  e = e0;
+  do { const Vec3<double> b = at(S.e_head[e]) - c; newell_step(n, a, b); a = b; e = S.e_next[e]; } while (e != e0);
+  const double l = length(n);
+  if (!(l > 0)) return 0;
+  n = n * (1.0 / l);
+  auto corners = [&](auto fn) { int32_t x = e0; do { fn(at(S.e_head[x])); x = S.e_next[x]; } while (x != e0); };
+  refit_bent(n, c, eps, corners);
+  double dev = 0;
+  corners([&](Vec3<double> p) { dev = std::max(dev, std::fabs(dot(n, p - c))); });
+  return dev;
+}
 // An edge is a candidate when its worse centroid lies above -kCoplanarBand eps of the other
 // face's double Newell plane (the strict oracle's error band is -eps/2; wider for the oracle's
 // own rounding). An accepted trial must leave no touched edge above +kConcaveGuard eps.
@@ -307,6 +355,10 @@ class CoplanarPass {
     return !cand_.empty();
   }
 
+  // The unrounded input (Quickhull::input_point's data): flatness is then judged on it (see
+  // kThickPlanarInput). Without it the pass keeps kThickPlanar on the working coordinates.
+  void set_input(InputPoints in) { in_ = in; }
+
   // Runs the pass; returns the number of merges accepted.
   int run() {
     if (S.exact || !S.safety_nets || S.error) return 0;
@@ -343,6 +395,7 @@ class CoplanarPass {
   std::vector<uint8_t>& absorbed_;
   std::vector<int32_t>& ids_;
   TrialUndo<T> undo_;
+  InputPoints in_;
   int trials_ = 0;
   bool ran_ = false;
   bool fresh_ = false;  // cand_ describes the current hull
@@ -486,6 +539,15 @@ class CoplanarPass {
     ring_.erase(std::unique(ring_.begin(), ring_.end()), ring_.end());
   }
 
+  // Face f is flat enough for a thick face: kThickPlanar eps on the working coordinates, or with
+  // the input at hand kThickPlanarWork there and kThickPlanarInput on the input (the oracle's
+  // own measure).
+  bool flat_enough(int32_t f, std::string& msg) {
+    if (!in_) return face_shape_ok(S, f, msg, kThickPlanar);
+    if (!face_shape_ok(S, f, msg, kThickPlanarWork)) return false;
+    return !S.f_alive[f] || planar_deviation(S, f, double(S.eps), in_) <= kThickPlanarInput * double(S.eps);
+  }
+
   // Appends the distinct vertices of the live faces in faces[0..nf) to out (marks: v_mark).
   void face_vertices(const int32_t* faces, int32_t nf, std::vector<int32_t>* out, int32_t st) {
     for (int32_t k = 0; k < nf; ++k) {
@@ -577,7 +639,7 @@ class CoplanarPass {
     }
     std::string msg;
     for (int32_t k = 0; ok && k < S.nwork; ++k)
-      ok = face_shape_ok(S, S.work[k], msg, kThickPlanar) &&
+      ok = flat_enough(S.work[k], msg) &&
            !(min_turn(S.work[k]) < -kReflexGuard * eps && max_reflex(S, S.work[k]) > kReflexAccept * eps);
     // points now outside a touched face: absorbed when within the thick bound
     drop_f_.clear();

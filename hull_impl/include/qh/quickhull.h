@@ -275,6 +275,7 @@ class Quickhull {
     // No conflict points left: merge the coplanar edges refused merges left, where the merged
     // face can absorb what it covers (coplanar_pass.h). It leaves no conflict points either.
     CoplanarPass<T> pass(S, absorbed_, absorbed_ids_);
+    pass.set_input(InputPoints{in_, in_k_, in_ex_});
     pass.run();
     if (S.error) { R.message = std::string("coplanar pass: ") + S.error; return false; }
     // a hull left with coplanar edges may be thin input: a blob, a needle or a slab within the
