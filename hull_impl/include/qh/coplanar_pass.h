@@ -127,6 +127,9 @@ constexpr int kNeighbourTries = 4;
 // ... and at most this many of their trials per pass (the pass runs after every main loop, and
 // hulls that end `failed` after many containment rounds would pay it each time).
 constexpr int kNeighbourTrials = 48;
+// Group trials (run_groups): third faces per coplanar edge, trials per pass.
+constexpr int kGroupTries = 4;
+constexpr int kGroupTrials = 48;
 // Rollback of one trial: the trial log (mesh.h TrialLog) holds every edge and face record the
 // merge and its repairs wrote, in order, each as it was before the write (the hooks are the
 // main loop's own journal_* calls, so nothing a merge writes escapes them), plus the faces the
@@ -387,6 +390,7 @@ class CoplanarPass {
       if (here == 0) break;
     }
     accepted += run_neighbours();
+    if (!S.error) accepted += run_groups();
     return accepted;
   }
 
@@ -436,6 +440,66 @@ class CoplanarPass {
       if (here == 0) break;
     }
     return accepted;
+  }
+
+  // Third phase, for coplanar edges neither a merge across them nor a neighbour merge resolves:
+  // merge f, g and a third face h in one trial (h a neighbour of f or g within kNeighbourBand eps
+  // of coplanar with it, most coplanar first, at most kGroupTries per edge, both orders of f and
+  // g). The typical case is a vertex v at an end of the edge f-g with three faces f, g, h: merging
+  // f and g alone leaves v with two faces, its repair bends the merged polygon or notches it (a
+  // reflex corner 10^2-10^4 eps deep on lens caps), while f, g and h together absorb v as one
+  // flat face. Same acceptance as every trial (try_merge), kGroupTrials trials per pass.
+  int run_groups() {
+    int accepted = 0;
+    nb_end_ = trials_ + kGroupTrials;
+    for (int round = 0; round < 2 && nb_budget(); ++round) {
+      collect_candidates();
+      if (cand_.empty()) break;
+      pending_.clear();
+      for (const auto& c : cand_) pending_.push_back(c.second);
+      int here = 0;
+      for (const int32_t e : pending_) {
+        if (!nb_budget()) break;
+        if (!S.e_alive[e] || !S.f_alive[S.e_face[e]]) continue;
+        const int32_t f = S.e_face[e], g = S.opposite_face(e);
+        double s;
+        if (f == g || !edge_measure(S, f, g, s) || s < -kCoplanarBand * double(S.eps)) continue;
+        if (try_group(e)) { ++accepted; ++here; fresh_ = false; }
+        if (S.error) return accepted;
+      }
+      if (here == 0) break;
+    }
+    return accepted;
+  }
+
+  // The group trials of edge e (see run_groups); true when one was kept.
+  bool try_group(int32_t e) {
+    const int32_t f = S.e_face[e], g = S.opposite_face(e);
+    std::vector<std::pair<double, int32_t>> nb;  // (measure, third face)
+    for (int32_t x : {f, g}) {
+      const int32_t e0 = S.f_edge[x];
+      int32_t y = e0, steps = 0;
+      do {
+        const int32_t h = S.opposite_face(y);
+        double s;
+        if (h != f && h != g && edge_measure(S, x, h, s) && s >= -kNeighbourBand * double(S.eps)) nb.emplace_back(s, h);
+        y = S.e_next[y];
+      } while (y != e0 && ++steps <= S.ecap);
+    }
+    std::sort(nb.begin(), nb.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    std::vector<int32_t> seen;
+    for (const auto& c : nb) {
+      const int32_t h = c.second;
+      if (std::find(seen.begin(), seen.end(), h) != seen.end()) continue;
+      seen.push_back(h);
+      if (int(seen.size()) > kGroupTries || !nb_budget()) break;
+      if (!S.e_alive[e] || !S.f_alive[f] || !S.f_alive[g] || !S.f_alive[h]) return false;
+      if (try_merge(e, h)) return true;
+      if (S.error || !nb_budget()) return false;
+      if (try_merge(S.e_twin[e], h)) return true;
+      if (S.error) return false;
+    }
+    return false;
   }
 
   // Merges face x with one of its neighbours other than `other` (see run_neighbours); true when
@@ -526,12 +590,15 @@ class CoplanarPass {
   }
 
   // f, g and every face sharing an edge with either: the faces a merge and its repairs can change.
-  void collect_ring(int32_t f, int32_t g) {
+  // (h >= 0: a third face merged in the same trial, see run_groups; its neighbours too.)
+  void collect_ring(int32_t f, int32_t g, int32_t h = -1) {
     ring_.clear();
     ring_.push_back(f);
     ring_.push_back(g);
-    for (int32_t h : {f, g}) {
-      const int32_t e0 = S.f_edge[h];
+    if (h >= 0) ring_.push_back(h);
+    for (int32_t x : {f, g, h}) {
+      if (x < 0) continue;
+      const int32_t e0 = S.f_edge[x];
       int32_t e = e0, steps = 0;
       do { ring_.push_back(S.opposite_face(e)); e = S.e_next[e]; } while (e != e0 && ++steps <= S.ecap);
     }
@@ -610,11 +677,14 @@ class CoplanarPass {
     return best;
   }
 
-  bool try_merge(int32_t e) {
+  // One trial: g (across e) merged into f -- and, with h >= 0, the face h merged into the result
+  // in the same trial (run_groups) -- kept when the thick-face bounds hold (see the header).
+  bool try_merge(int32_t e, int32_t h = -1) {
     ++trials_;
     const int32_t f = S.e_face[e], g = S.opposite_face(e);
     const double eps = double(S.eps);
-    collect_ring(f, g);
+    if (h == f || h == g) h = -1;
+    collect_ring(f, g, h);
     int32_t before = 0;
     bool concave_before = false;  // not used: a trial may never leave a near-concave edge
     count_edges(ring_.data(), int32_t(ring_.size()), before, concave_before);
@@ -627,6 +697,19 @@ class CoplanarPass {
     ++S.wstamp;
     S.nwork = 0;
     merge_adjacent(S, f, e);
+    if (!S.error && h >= 0) {
+      // the merged face is the last one merge_adjacent put on the work list (a repair may have
+      // carried on with a neighbour); h must still border it, else this trial is not a group
+      const int32_t m = S.nwork > 0 ? S.work[S.nwork - 1] : -1;
+      int32_t eh = -1;
+      if (m >= 0 && S.f_alive[m] && S.f_alive[h] && m != h) {
+        const int32_t e0 = S.f_edge[m];
+        int32_t x = e0, steps = 0;
+        do { if (S.opposite_face(x) == h) { eh = x; break; } x = S.e_next[x]; } while (x != e0 && ++steps <= S.ecap);
+      }
+      if (eh < 0) { undo_.undo(S); return false; }
+      merge_adjacent(S, m, eh);
+    }
     if (!S.error) merge_faces(S);
     bool ok = !S.error;
     if (ok) {
