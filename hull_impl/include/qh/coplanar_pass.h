@@ -130,6 +130,9 @@ constexpr int kNeighbourTrials = 48;
 // Group trials (run_groups): third faces per coplanar edge, trials per pass.
 constexpr int kGroupTries = 4;
 constexpr int kGroupTrials = 48;
+// Split trials (run_splits): diagonals per polygon, trials per pass.
+constexpr int kSplitTries = 12;
+constexpr int kSplitTrials = 64;
 // Rollback of one trial: the trial log (mesh.h TrialLog) holds every edge and face record the
 // merge and its repairs wrote, in order, each as it was before the write (the hooks are the
 // main loop's own journal_* calls, so nothing a merge writes escapes them), plus the faces the
@@ -138,7 +141,8 @@ constexpr int kGroupTrials = 48;
 // what it touches, not the hull's size (the whole-state copy it replaces made the pass too dear
 // to run beyond ~30k vertices: a 1e5-point sphere kept its coplanar edges).
 // What the log does not hold, and why that is enough:
-// - the free lists: a merge only releases slots, so the saved stack tops restore them;
+// - the free lists: a merge only releases slots, so the saved stack tops restore them (a split
+//   allocates from the bump pointers only, which are saved too);
 // - the conflict segments: resolve_orphans only appends (old records stay where they were)
 //   unless it compacts, which begin() rules out by leaving room for every live record;
 // - the eye heap: empty when the main loop ends, so its saved size restores it;
@@ -155,6 +159,8 @@ class TrialUndo {
     log_.verts.clear();
     etop_ = S.efree.top;
     ftop_ = S.ffree.top;
+    ebump_ = S.efree.bump;
+    fbump_ = S.ffree.bump;
     segbump_ = S.segbump;
     seglimit_ = S.seglimit;
     nheap_ = S.nheap;
@@ -186,6 +192,10 @@ class TrialUndo {
     for (size_t k = log_.verts.size(); k-- > 0;) S.v_readded[log_.verts[k].first] = log_.verts[k].second;
     S.efree.top = etop_;
     S.ffree.top = ftop_;
+    // a split takes its new slots from the bump pointers only (never the free stacks, whose
+    // entries a later release in the same trial would overwrite), so restoring them frees those
+    S.efree.bump = ebump_;
+    S.ffree.bump = fbump_;
     S.segbump = segbump_;
     S.seglimit = seglimit_;
     S.nheap = nheap_;
@@ -197,7 +207,7 @@ class TrialUndo {
 
  private:
   typename State<T>::TrialLog log_;
-  int32_t etop_ = 0, ftop_ = 0, nheap_ = 0;
+  int32_t etop_ = 0, ftop_ = 0, ebump_ = 0, fbump_ = 0, nheap_ = 0;
   int64_t segbump_ = 0, seglimit_ = 0;
   Counters count_;
 };
@@ -391,6 +401,7 @@ class CoplanarPass {
     }
     accepted += run_neighbours();
     if (!S.error) accepted += run_groups();
+    if (!S.error) accepted += run_splits();
     return accepted;
   }
 
@@ -470,6 +481,118 @@ class CoplanarPass {
       if (here == 0) break;
     }
     return accepted;
+  }
+
+  // Fourth phase, for coplanar edges no merge resolves: split a polygon instead. A merged face
+  // bent 1-2 eps (the main loop's and this pass's merges keep faces up to that) has its centroid
+  // where the bend puts it; cut along a diagonal, each piece is flat and has its own centroid, so
+  // a piece next to g can lie clearly below g's plane (and g's centroid below the piece's) while
+  // the two pieces meet at a clearly convex fold -- the re-partition of a nearly flat patch that
+  // no merge reaches (fuzz, talk/float32: lens caps and fans whose every merge bends or notches
+  // the merged face). For the coplanar edge f-g each polygon x of f, g (four corners or more) is
+  // cut along its diagonals, those from the edge's two ends first, at most kSplitTries per
+  // polygon; same acceptance as every trial (a split deletes no vertex; the new edge counts
+  // among the touched ones, so a fold within the strict band is refused), kSplitTrials trials
+  // per pass, counted in stats["coplanar_splits"].
+  int run_splits() {
+    int accepted = 0;
+    nb_end_ = trials_ + kSplitTrials;
+    for (int round = 0; round < 2 && nb_budget(); ++round) {
+      collect_candidates();
+      if (cand_.empty()) break;
+      pending_.clear();
+      for (const auto& c : cand_) pending_.push_back(c.second);
+      int here = 0;
+      for (const int32_t e : pending_) {
+        if (!nb_budget()) break;
+        if (!S.e_alive[e] || !S.f_alive[S.e_face[e]]) continue;
+        const int32_t f = S.e_face[e], g = S.opposite_face(e);
+        double s;
+        if (f == g || !edge_measure(S, f, g, s) || s < -kCoplanarBand * double(S.eps)) continue;
+        if (try_splits(e) || (S.e_alive[e] && S.f_alive[S.e_face[e]] && !S.error && try_splits(S.e_twin[e]))) { ++accepted; ++here; fresh_ = false; }
+        if (S.error) return accepted;
+      }
+      if (here == 0) break;
+    }
+    return accepted;
+  }
+
+  // Split trials of the polygon that owns half-edge e (see run_splits); true when one was kept.
+  bool try_splits(int32_t e) {
+    const int32_t x = S.e_face[e];
+    std::vector<int32_t> loop;  // x's edges from e on
+    int32_t y = e, steps = 0;
+    do { loop.push_back(y); y = S.e_next[y]; } while (y != e && ++steps <= S.ecap);
+    const int32_t m = int32_t(loop.size());
+    if (m < 4) return false;
+    // diagonal (i, j): between the heads of loop[i] and loop[j], i < j, not adjacent corners.
+    // loop[0] = e ends at the edge's head, loop[m-1] at its tail: diagonals from those first.
+    std::vector<std::pair<int32_t, int32_t>> diag;
+    for (int32_t j = 2; j < m - 1; ++j) diag.emplace_back(0, j);
+    for (int32_t i = 1; i < m - 2; ++i) diag.emplace_back(i, m - 1);
+    for (int32_t i = 1; i < m - 1 && int32_t(diag.size()) < kSplitTries; ++i)
+      for (int32_t j = i + 2; j < m - 1 && int32_t(diag.size()) < kSplitTries; ++j) diag.emplace_back(i, j);
+    if (int32_t(diag.size()) > kSplitTries) diag.resize(size_t(kSplitTries));
+    for (const auto& d : diag) {
+      if (!nb_budget()) return false;
+      if (try_split(x, loop[size_t(d.first)], loop[size_t(d.second)], S.opposite_face(e))) return true;
+      if (S.error) return false;
+    }
+    return false;
+  }
+
+  // One split trial: face x cut along the diagonal from head(ea) to head(eb) (edges of x, not
+  // adjacent corners). x keeps the piece from head(ea) to head(eb), a new face the other.
+  bool try_split(int32_t x, int32_t ea, int32_t eb, int32_t g) {
+    ++trials_;
+    collect_ring(x, g);
+    int32_t before = 0;
+    bool concave_before = false;
+    count_edges(ring_.data(), int32_t(ring_.size()), before, concave_before);
+    verts_.clear();
+    face_vertices(ring_.data(), int32_t(ring_.size()), &verts_, ++S.stamp);
+    if (S.efree.bump + 2 > S.efree.cap || S.ffree.bump + 1 > S.ffree.cap) return false;
+    undo_.begin(S);
+    S.norph = 0;
+    ++S.wstamp;
+    S.nwork = 0;
+    const int32_t u = S.e_head[ea], w = S.e_head[eb];
+    const int32_t a1 = S.e_next[ea], b1 = S.e_next[eb];
+    // new slots from the bump pointers (TrialUndo restores them)
+    const int32_t d = S.efree.bump++, dt = S.efree.bump++, x2 = S.ffree.bump++;
+    S.e_alive[d] = 1; S.e_alive[dt] = 1;
+    S.e_head[d] = u; S.e_head[dt] = w;
+    S.e_twin[d] = dt; S.e_twin[dt] = d;
+    S.f_ver[x2] = 0;
+    S.f_alive[x2] = 1; S.f_seg[x2] = 0; S.f_cnt[x2] = 0; S.f_far[x2] = -1; S.f_fardist[x2] = T(0);
+    S.f_visit[x2] = -1; S.f_nvis[x2] = -1; S.f_work[x2] = -1;
+    for (int32_t* t = S.f_tri + 3 * size_t(x2); t != S.f_tri + 3 * size_t(x2) + 3; ++t) *t = -1;
+    journal_face(S, x);
+    for (int32_t q : {ea, eb, a1, b1}) journal_edge(S, q);
+    // piece of x: a1 .. eb (u to w), closed by d (w -> u)
+    S.e_next[eb] = d; S.e_prev[d] = eb; S.e_next[d] = a1; S.e_prev[a1] = d; S.e_face[d] = x;
+    // new face: b1 .. ea (w to u), closed by dt (u -> w)
+    S.e_next[ea] = dt; S.e_prev[dt] = ea; S.e_next[dt] = b1; S.e_prev[b1] = dt; S.e_face[dt] = x2;
+    int32_t q = b1, guard = 0;
+    do { journal_edge(S, q); S.e_face[q] = x2; q = S.e_next[q]; } while (q != dt && ++guard <= S.ecap);
+    S.f_edge[x] = d;
+    S.f_edge[x2] = dt;
+    compute_plane(S, x);
+    compute_plane(S, x2);
+    // x's points (coplanar records) go to whichever piece or neighbour they are above
+    S.dump_conflicts(x);
+    S.add_work(x);
+    S.add_work(x2);
+    bool ok = !S.error && guard <= S.ecap && S.f_area[x] > T(0) && S.f_area[x2] > T(0);
+    if (ok) {
+      const int32_t nprimary = S.nwork;
+      for (int32_t r : ring_)
+        if (S.f_alive[r]) S.add_work(r);
+      undo_.log_work(S);
+      resolve_orphans(S, S.work, S.nwork, nprimary);
+      ok = !S.error;
+    }
+    return settle(ok, before, true);
   }
 
   // The group trials of edge e (see run_groups); true when one was kept.
@@ -720,6 +843,13 @@ class CoplanarPass {
       resolve_orphans(S, S.work, S.nwork, nprimary);
       ok = !S.error;
     }
+    return settle(ok, before);
+  }
+
+  // Judges the trial on the real state (the bounds in the header) and keeps it or rolls it back;
+  // ok: the trial itself succeeded; before: the coplanar edges of ring_ before it (count_edges).
+  bool settle(bool ok, int32_t before, bool split = false) {
+    const double eps = double(S.eps);
     std::string msg;
     for (int32_t k = 0; ok && k < S.nwork; ++k)
       ok = flat_enough(S.work[k], msg) &&
@@ -769,7 +899,7 @@ class CoplanarPass {
       return false;
     }
     undo_.keep(S);
-    ++S.count.coplanar_merges;
+    ++(split ? S.count.coplanar_splits : S.count.coplanar_merges);
     if (absorbed_.empty()) absorbed_.assign(size_t(S.n), 0);
     for (size_t k = 0; k < drop_f_.size(); ++k)
       S.drop_point(drop_f_[k], drop_i_[k], [this](int32_t ff, int32_t i, T& d) { return outside(S, ff, i, d); });

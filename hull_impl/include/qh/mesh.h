@@ -25,7 +25,8 @@ struct Counters {
           max_horizon = 0, orphans = 0, plane_tests = 0, exact_tests = 0,
           prefiltered = 0,     // points the Akl-Toussaint throw-away kept out of the conflict lists
           merges_refused = 0,  // coplanar merges undone because their repairs reached a dead end (merge.h)
-          coplanar_merges = 0;  // merges the coplanar pass kept (coplanar_pass.h)
+          coplanar_merges = 0,  // merges the coplanar pass kept (coplanar_pass.h)
+          coplanar_splits = 0;  // polygon splits the coplanar pass kept (coplanar_pass.h run_splits)
 };
 
 // A visible face holding more records than this has its coplanar points dropped when it is
