@@ -81,28 +81,49 @@ struct InputPoints {
   }
 };
 
-// Largest distance of face f's corners from the plane the planarity oracle fits to the points
-// at(v) (oracles/geometry.py face_planes + refit_bent_faces: Newell about the centroid, least
-// squares when that is flatter for a polygon bent more than eps); 0 for triangles and
-// zero-area faces.
+// Face f's plane as the oracles fit it (oracles/geometry.py face_planes + refit_bent_faces), on
+// the points at(v): a triangle's normal from the cross product of its two shortest sides (the
+// oracles round it exactly; this is within a few ulps for any triangle that is not a sliver),
+// a polygon's Newell normal about its centroid, replaced by the least-squares one when the
+// polygon is bent more than eps off it and that one is flatter. Unit normal n, centroid c; false
+// for a zero-area face. (newell.h double_plane is the same on the working coordinates.)
 template <class T, class At>
-double planar_deviation(const State<T>& S, int32_t f, double eps, const At& at) {
+bool fit_plane(const State<T>& S, int32_t f, double eps, const At& at, Vec3<double>& n, Vec3<double>& c) {
   const int32_t e0 = S.f_edge[f];
-  Vec3<double> c{0, 0, 0};
+  c = {0, 0, 0};
   int32_t k = 0, e = e0;
   do { c = c + at(S.e_head[e]); ++k; e = S.e_next[e]; } while (e != e0 && k <= S.ecap);
-  if (k <= 3 || k > S.ecap) return 0;
+  if (k < 3 || k > S.ecap) return false;
   c = c * (1.0 / double(k));
-  Vec3<double> n{0, 0, 0}, a = at(S.e_head[S.e_prev[e0]]) - c;
-  e = e0;
-  do { const Vec3<double> b = at(S.e_head[e]) - c; newell_step(n, a, b); a = b; e = S.e_next[e]; } while (e != e0);
+  if (k == 3) {
+    const Vec3<double> v0 = at(S.e_head[e0]), v1 = at(S.e_head[S.e_next[e0]]), v2 = at(S.e_head[S.e_prev[e0]]);
+    const Vec3<double> d0 = v1 - v0, d1 = v2 - v1, d2 = v0 - v2;
+    const double l0 = length2(d0), l1 = length2(d1), l2 = length2(d2);
+    n = (l0 >= l1 && l0 >= l2) ? cross(d1, d2) : (l1 >= l2 ? cross(d2, d0) : cross(d0, d1));
+  } else {
+    n = {0, 0, 0};
+    Vec3<double> a = at(S.e_head[S.e_prev[e0]]) - c;
+    e = e0;
+    do { const Vec3<double> b = at(S.e_head[e]) - c; newell_step(n, a, b); a = b; e = S.e_next[e]; } while (e != e0);
+  }
   const double l = length(n);
-  if (!(l > 0)) return 0;
+  if (!(l > 0)) return false;
   n = n * (1.0 / l);
-  auto corners = [&](auto fn) { int32_t x = e0; do { fn(at(S.e_head[x])); x = S.e_next[x]; } while (x != e0); };
-  refit_bent(n, c, eps, corners);
+  if (k > 3) refit_bent(n, c, eps, [&](auto fn) { int32_t x = e0; do { fn(at(S.e_head[x])); x = S.e_next[x]; } while (x != e0); });
+  return true;
+}
+
+// Largest distance of face f's corners from its fit_plane on the points at(v) (the planarity
+// oracle's measure); 0 for triangles and zero-area faces.
+template <class T, class At>
+double planar_deviation(const State<T>& S, int32_t f, double eps, const At& at) {
+  Vec3<double> n, c;
+  const int32_t e0 = S.f_edge[f];
+  int32_t k = 0, x = e0;
+  do { ++k; x = S.e_next[x]; } while (x != e0 && k <= S.ecap);
+  if (k <= 3 || !fit_plane(S, f, eps, at, n, c)) return 0;
   double dev = 0;
-  corners([&](Vec3<double> p) { dev = std::max(dev, std::fabs(dot(n, p - c))); });
+  do { dev = std::max(dev, std::fabs(dot(n, at(S.e_head[x]) - c))); x = S.e_next[x]; } while (x != e0);
   return dev;
 }
 // An edge is a candidate when its worse centroid lies above -kCoplanarBand eps of the other
@@ -112,6 +133,7 @@ constexpr double kCoplanarBand = 0.75;
 constexpr double kConcaveGuard = 0.9;
 // The strict convexity oracle's error band (centre above -eps/2), with a margin; see count_edges.
 constexpr double kStrictBand = 0.55;
+constexpr double kStrictBandInput = 0.52;
 constexpr int32_t kStrictWeight = 1 << 16;
 // ... and no touched polygon with a corner reflex by more than this (see min_turn).
 constexpr double kReflexGuard = 1.0;
@@ -372,6 +394,23 @@ class CoplanarPass {
   // kThickPlanarInput). Without it the pass keeps kThickPlanar on the working coordinates.
   void set_input(InputPoints in) { in_ = in; }
 
+  // Face f's plane for the edge measures: the oracles' fit on the input when it is at hand
+  // (fit_plane), else on the working coordinates (double_plane).
+  bool plane_of(int32_t f, Vec3<double>& n, Vec3<double>& c) const {
+    return in_ ? fit_plane(S, f, double(S.eps), in_, n, c) : double_plane(S, f, n, c);
+  }
+  // The strict convexity oracle's measure of the edge f-g (see edge_measure) on plane_of's planes.
+  bool measure(int32_t f, int32_t g, double& s) const {
+    Vec3<double> nf, cf, ng, cg;
+    if (!plane_of(f, nf, cf) || !plane_of(g, ng, cg)) return false;
+    s = std::max(dot(nf, cg - cf), dot(ng, cf - cg));
+    return true;
+  }
+  // The strict band count_edges weighs: kStrictBand on the working coordinates, kStrictBandInput
+  // when measured on the input (then only the small difference between our fit and the oracle's
+  // own rounding separates the two).
+  double strict_band() const { return in_ ? kStrictBandInput : kStrictBand; }
+
   // Runs the pass; returns the number of merges accepted.
   int run() {
     if (S.exact || !S.safety_nets || S.error) return 0;
@@ -388,7 +427,7 @@ class CoplanarPass {
         if (!S.e_alive[e] || !S.f_alive[S.e_face[e]]) continue;
         const int32_t f = S.e_face[e], g = S.opposite_face(e);
         double s;
-        if (f == g || !edge_measure(S, f, g, s) || s < -kCoplanarBand * double(S.eps)) continue;
+        if (f == g || !measure(f, g, s) || s < -kCoplanarBand * double(S.eps)) continue;
         // Either face may absorb the other: merge_adjacent keeps the first one's loop start and
         // its repairs walk from it, so when g-into-f fails the bounds, f-into-g (the twin) is
         // a different merge and repair chain on the same edge (tried only within the budget)
@@ -444,7 +483,7 @@ class CoplanarPass {
         if (!S.e_alive[e] || !S.f_alive[S.e_face[e]]) continue;
         const int32_t f = S.e_face[e], g = S.opposite_face(e);
         double s;
-        if (f == g || !edge_measure(S, f, g, s) || s < -kCoplanarBand * double(S.eps)) continue;
+        if (f == g || !measure(f, g, s) || s < -kCoplanarBand * double(S.eps)) continue;
         if (try_neighbours(f, g) || (S.f_alive[f] && S.f_alive[g] && try_neighbours(g, f))) { ++accepted; ++here; fresh_ = false; }
         if (S.error) return accepted;
       }
@@ -474,7 +513,7 @@ class CoplanarPass {
         if (!S.e_alive[e] || !S.f_alive[S.e_face[e]]) continue;
         const int32_t f = S.e_face[e], g = S.opposite_face(e);
         double s;
-        if (f == g || !edge_measure(S, f, g, s) || s < -kCoplanarBand * double(S.eps)) continue;
+        if (f == g || !measure(f, g, s) || s < -kCoplanarBand * double(S.eps)) continue;
         if (try_group(e)) { ++accepted; ++here; fresh_ = false; }
         if (S.error) return accepted;
       }
@@ -508,7 +547,7 @@ class CoplanarPass {
         if (!S.e_alive[e] || !S.f_alive[S.e_face[e]]) continue;
         const int32_t f = S.e_face[e], g = S.opposite_face(e);
         double s;
-        if (f == g || !edge_measure(S, f, g, s) || s < -kCoplanarBand * double(S.eps)) continue;
+        if (f == g || !measure(f, g, s) || s < -kCoplanarBand * double(S.eps)) continue;
         if (try_splits(e) || (S.e_alive[e] && S.f_alive[S.e_face[e]] && !S.error && try_splits(S.e_twin[e]))) { ++accepted; ++here; fresh_ = false; }
         if (S.error) return accepted;
       }
@@ -552,6 +591,17 @@ class CoplanarPass {
     verts_.clear();
     face_vertices(ring_.data(), int32_t(ring_.size()), &verts_, ++S.stamp);
     if (S.efree.bump + 2 > S.efree.cap || S.ffree.bump + 1 > S.ffree.cap) return false;
+    {
+      // the corners must not be joined already: a second edge between the same two vertices is
+      // no polyhedron (a later merge across one of them collapsed a face: Euler 1, fuzz)
+      const int32_t u0 = S.e_head[ea], w0 = S.e_head[eb];
+      int32_t in = ea, steps = 0;
+      do {
+        const int32_t out = S.e_next[in];
+        if (S.e_head[out] == w0) return false;
+        in = S.e_twin[out];
+      } while (in != ea && S.e_head[in] == u0 && ++steps <= S.ecap);
+    }
     undo_.begin(S);
     S.norph = 0;
     ++S.wstamp;
@@ -605,7 +655,7 @@ class CoplanarPass {
       do {
         const int32_t h = S.opposite_face(y);
         double s;
-        if (h != f && h != g && edge_measure(S, x, h, s) && s >= -kNeighbourBand * double(S.eps)) nb.emplace_back(s, h);
+        if (h != f && h != g && measure(x, h, s) && s >= -kNeighbourBand * double(S.eps)) nb.emplace_back(s, h);
         y = S.e_next[y];
       } while (y != e0 && ++steps <= S.ecap);
     }
@@ -634,7 +684,7 @@ class CoplanarPass {
     do {
       const int32_t y = S.opposite_face(e);
       double s;
-      if (y != x && y != other && edge_measure(S, x, y, s) && s >= -kNeighbourBand * double(S.eps)) nb.emplace_back(s, e);
+      if (y != x && y != other && measure(x, y, s) && s >= -kNeighbourBand * double(S.eps)) nb.emplace_back(s, e);
       e = S.e_next[e];
     } while (e != e0 && ++steps <= S.ecap);
     std::sort(nb.begin(), nb.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
@@ -667,7 +717,7 @@ class CoplanarPass {
     pc_.resize(size_t(F));
     pok_.assign(size_t(F), 2);  // 2: not fitted yet
     auto plane = [&](size_t f) {
-      if (pok_[f] == 2) pok_[f] = double_plane(S, int32_t(f), pn_[f], pc_[f]) ? 1 : 0;
+      if (pok_[f] == 2) pok_[f] = plane_of(int32_t(f), pn_[f], pc_[f]) ? 1 : 0;
       return pok_[f] == 1;
     };
     const T pre = T(-3.0 * eps);
@@ -692,7 +742,7 @@ class CoplanarPass {
     coplanar = 0;
     concave = false;
     const double band = -kCoplanarBand * double(S.eps), guard = kConcaveGuard * double(S.eps),
-                 strict = -kStrictBand * double(S.eps);
+                 strict = -strict_band() * double(S.eps);
     const int32_t st = ++S.wstamp;  // f_work marks: faces already counted
     for (int32_t k = 0; k < nf; ++k) {
       const int32_t f = faces[k];
@@ -703,7 +753,7 @@ class CoplanarPass {
       do {
         const int32_t g = S.opposite_face(e);
         double s;
-        if (S.f_work[g] != st && g != f && edge_measure(S, f, g, s)) {
+        if (S.f_work[g] != st && g != f && measure(f, g, s)) {
           if (s >= band) coplanar += s >= strict ? kStrictWeight : 1;
           if (s > guard) concave = true;
         }
