@@ -104,6 +104,7 @@ py::dict build(py::array_t<double, py::array::c_style | py::array::forcecast> pt
   st["merges_refused"] = R.count.merges_refused;
   st["coplanar_merges"] = R.count.coplanar_merges;
   st["coplanar_splits"] = R.count.coplanar_splits;
+  st["coplanar_groups"] = R.count.coplanar_groups;
   st["pool_bytes"] = R.pool_bytes;
   st["scale_exponent"] = R.scale_exponent;
   st["seconds"] = R.seconds;

@@ -893,12 +893,12 @@ class CoplanarPass {
       resolve_orphans(S, S.work, S.nwork, nprimary);
       ok = !S.error;
     }
-    return settle(ok, before);
+    return settle(ok, before, false, h >= 0);
   }
 
   // Judges the trial on the real state (the bounds in the header) and keeps it or rolls it back;
   // ok: the trial itself succeeded; before: the coplanar edges of ring_ before it (count_edges).
-  bool settle(bool ok, int32_t before, bool split = false) {
+  bool settle(bool ok, int32_t before, bool split = false, bool group = false) {
     const double eps = double(S.eps);
     std::string msg;
     for (int32_t k = 0; ok && k < S.nwork; ++k)
@@ -950,6 +950,7 @@ class CoplanarPass {
     }
     undo_.keep(S);
     ++(split ? S.count.coplanar_splits : S.count.coplanar_merges);
+    if (group) ++S.count.coplanar_groups;
     if (absorbed_.empty()) absorbed_.assign(size_t(S.n), 0);
     for (size_t k = 0; k < drop_f_.size(); ++k)
       S.drop_point(drop_f_[k], drop_i_[k], [this](int32_t ff, int32_t i, T& d) { return outside(S, ff, i, d); });

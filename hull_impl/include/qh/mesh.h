@@ -26,6 +26,7 @@ struct Counters {
           prefiltered = 0,     // points the Akl-Toussaint throw-away kept out of the conflict lists
           merges_refused = 0,  // coplanar merges undone because their repairs reached a dead end (merge.h)
           coplanar_merges = 0,  // merges the coplanar pass kept (coplanar_pass.h)
+          coplanar_groups = 0,  // of those, merges of three faces in one trial (coplanar_pass.h run_groups)
           coplanar_splits = 0;  // polygon splits the coplanar pass kept (coplanar_pass.h run_splits)
 };
 
