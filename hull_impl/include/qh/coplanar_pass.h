@@ -65,8 +65,8 @@ constexpr double kThickOutside = 1.75;
 // kThickPlanarWork eps on the working coordinates (validate()'s final check, kPlanarFinal = 2,
 // measures those). Fuzz, talk/float32: a pairwise merge bent 1.76-1.98 eps, which the oracles
 // accept, was the only thing between ~15 hulls and a clean result.
-constexpr double kThickPlanarInput = 1.9;
-constexpr double kThickPlanarWork = 1.95;
+constexpr double kThickPlanarInput = 1.96;
+constexpr double kThickPlanarWork = 1.98;
 
 // The input coordinates, rescaled like the working ones (State::p) but not rounded to T.
 struct InputPoints {
@@ -441,6 +441,7 @@ class CoplanarPass {
     accepted += run_neighbours();
     if (!S.error) accepted += run_groups();
     if (!S.error) accepted += run_splits();
+    if (!S.error) accepted += run_split_merges();
     return accepted;
   }
 
@@ -580,35 +581,28 @@ class CoplanarPass {
     return false;
   }
 
-  // One split trial: face x cut along the diagonal from head(ea) to head(eb) (edges of x, not
-  // adjacent corners). x keeps the piece from head(ea) to head(eb), a new face the other.
-  bool try_split(int32_t x, int32_t ea, int32_t eb, int32_t g) {
-    ++trials_;
-    collect_ring(x, g);
-    int32_t before = 0;
-    bool concave_before = false;
-    count_edges(ring_.data(), int32_t(ring_.size()), before, concave_before);
-    verts_.clear();
-    face_vertices(ring_.data(), int32_t(ring_.size()), &verts_, ++S.stamp);
+  // Whether face x may be cut from head(ea) to head(eb): room for the new slots, and the corners
+  // not joined already (a second edge between the same two vertices is no polyhedron: a later
+  // merge across one of them collapsed a face, Euler 1, fuzz).
+  bool can_split(int32_t ea, int32_t eb) const {
     if (S.efree.bump + 2 > S.efree.cap || S.ffree.bump + 1 > S.ffree.cap) return false;
-    {
-      // the corners must not be joined already: a second edge between the same two vertices is
-      // no polyhedron (a later merge across one of them collapsed a face: Euler 1, fuzz)
-      const int32_t u0 = S.e_head[ea], w0 = S.e_head[eb];
-      int32_t in = ea, steps = 0;
-      do {
-        const int32_t out = S.e_next[in];
-        if (S.e_head[out] == w0) return false;
-        in = S.e_twin[out];
-      } while (in != ea && S.e_head[in] == u0 && ++steps <= S.ecap);
-    }
-    undo_.begin(S);
-    S.norph = 0;
-    ++S.wstamp;
-    S.nwork = 0;
+    const int32_t u0 = S.e_head[ea], w0 = S.e_head[eb];
+    int32_t in = ea, steps = 0;
+    do {
+      const int32_t out = S.e_next[in];
+      if (S.e_head[out] == w0) return false;
+      in = S.e_twin[out];
+    } while (in != ea && S.e_head[in] == u0 && ++steps <= S.ecap);
+    return true;
+  }
+
+  // Cuts face x along the diagonal from head(ea) to head(eb) (edges of x, corners not adjacent,
+  // can_split): x keeps the piece from head(ea) to head(eb), a new face the other; both are put
+  // on the work list, x's points go to the orphans. Inside a trial (undo_.begin): the new slots
+  // come from the bump pointers, which TrialUndo restores. False when a piece has no area.
+  bool split_face(int32_t x, int32_t ea, int32_t eb) {
     const int32_t u = S.e_head[ea], w = S.e_head[eb];
     const int32_t a1 = S.e_next[ea], b1 = S.e_next[eb];
-    // new slots from the bump pointers (TrialUndo restores them)
     const int32_t d = S.efree.bump++, dt = S.efree.bump++, x2 = S.ffree.bump++;
     S.e_alive[d] = 1; S.e_alive[dt] = 1;
     S.e_head[d] = u; S.e_head[dt] = w;
@@ -633,14 +627,108 @@ class CoplanarPass {
     S.dump_conflicts(x);
     S.add_work(x);
     S.add_work(x2);
-    bool ok = !S.error && guard <= S.ecap && S.f_area[x] > T(0) && S.f_area[x2] > T(0);
+    return !S.error && guard <= S.ecap && S.f_area[x] > T(0) && S.f_area[x2] > T(0);
+  }
+
+  // Repartitions the trial's orphans over the work list and ring_ (as try_merge does).
+  bool repartition() {
+    const int32_t nprimary = S.nwork;
+    for (int32_t r : ring_)
+      if (S.f_alive[r]) S.add_work(r);
+    undo_.log_work(S);
+    resolve_orphans(S, S.work, S.nwork, nprimary);
+    return !S.error;
+  }
+
+  // One split trial: face x cut from head(ea) to head(eb) (split_face); g: the face across the
+  // coplanar edge, whose neighbourhood is counted too.
+  bool try_split(int32_t x, int32_t ea, int32_t eb, int32_t g) {
+    ++trials_;
+    if (!can_split(ea, eb)) return false;
+    collect_ring(x, g);
+    int32_t before = 0;
+    bool concave_before = false;
+    count_edges(ring_.data(), int32_t(ring_.size()), before, concave_before);
+    verts_.clear();
+    face_vertices(ring_.data(), int32_t(ring_.size()), &verts_, ++S.stamp);
+    undo_.begin(S);
+    S.norph = 0;
+    ++S.wstamp;
+    S.nwork = 0;
+    bool ok = split_face(x, ea, eb);
+    if (ok) ok = repartition();
+    return settle(ok, before, true);
+  }
+
+  // Fifth phase: split, then merge. Merging f and g across e leaves a vertex v at an end of the
+  // edge with two faces when its only other face h is a polygon holding both of v's remaining
+  // edges; the repair then deletes v (which sticks out, or bends the merged face). Cutting h
+  // along a diagonal from v first keeps v on three faces, and the merge deletes nothing (fuzz:
+  // fans and polygon rings a few eps thick, whose only clean hulls Qhull's and an exhaustive
+  // search find this way). Each end v of degree 3 whose third face has four corners or more,
+  // at most kSplitTries diagonals from v; one trial each, same acceptance.
+  int run_split_merges() {
+    int accepted = 0;
+    nb_end_ = trials_ + kSplitTrials;
+    collect_candidates();
+    pending_.clear();
+    for (const auto& c : cand_) pending_.push_back(c.second);
+    for (const int32_t e : pending_) {
+      if (!nb_budget()) break;
+      if (!S.e_alive[e] || !S.f_alive[S.e_face[e]]) continue;
+      const int32_t f = S.e_face[e], g = S.opposite_face(e);
+      double s;
+      if (f == g || !measure(f, g, s) || s < -kCoplanarBand * double(S.eps)) continue;
+      if (try_split_merges(e)) { ++accepted; fresh_ = false; }
+      if (S.error) return accepted;
+    }
+    return accepted;
+  }
+
+  bool try_split_merges(int32_t e) {
+    const int32_t f = S.e_face[e], g = S.opposite_face(e);
+    // the two ends: head(e) (the third face lies across e_next[e]) and tail(e) (across e_prev[e])
+    for (int end = 0; end < 2; ++end) {
+      const int32_t side = end == 0 ? S.e_next[e] : S.e_prev[e];
+      const int32_t h = S.opposite_face(side);
+      if (h == f || h == g) continue;
+      // v of degree 3: the twin of `side` in h continues into g
+      const int32_t t = S.e_twin[side];
+      const int32_t in_h = end == 0 ? t : S.e_prev[t];  // h's edge whose head is v
+      const int32_t other = end == 0 ? S.e_next[t] : S.e_prev[t];  // h's other edge at v
+      if (S.opposite_face(other) != g) continue;
+      int32_t m = 0, y = in_h;
+      do { ++m; y = S.e_next[y]; } while (y != in_h && m <= S.ecap);
+      if (m < 4) continue;
+      int32_t eb = S.e_next[S.e_next[in_h]];  // corners two and more steps from v
+      for (int k = 0; k < kSplitTries && k < m - 3; ++k, eb = S.e_next[eb]) {
+        if (!nb_budget()) return false;
+        if (try_split_merge(e, h, in_h, eb)) return true;
+        if (S.error || !S.e_alive[e]) return false;
+      }
+    }
+    return false;
+  }
+
+  bool try_split_merge(int32_t e, int32_t h, int32_t ea, int32_t eb) {
+    ++trials_;
+    if (!can_split(ea, eb)) return false;
+    const int32_t f = S.e_face[e], g = S.opposite_face(e);
+    collect_ring(f, g, h);
+    int32_t before = 0;
+    bool concave_before = false;
+    count_edges(ring_.data(), int32_t(ring_.size()), before, concave_before);
+    verts_.clear();
+    face_vertices(ring_.data(), int32_t(ring_.size()), &verts_, ++S.stamp);
+    undo_.begin(S);
+    S.norph = 0;
+    ++S.wstamp;
+    S.nwork = 0;
+    bool ok = split_face(h, ea, eb);
     if (ok) {
-      const int32_t nprimary = S.nwork;
-      for (int32_t r : ring_)
-        if (S.f_alive[r]) S.add_work(r);
-      undo_.log_work(S);
-      resolve_orphans(S, S.work, S.nwork, nprimary);
-      ok = !S.error;
+      merge_adjacent(S, f, e);
+      if (!S.error) merge_faces(S);
+      ok = !S.error && repartition();
     }
     return settle(ok, before, true);
   }
