@@ -176,3 +176,56 @@ def test_curved_cap_coplanar_edge_is_resolved_by_a_neighbour_merge(index, precis
     assert h.status == "ok", h.message
     check_ok_hull(p, h)
     assert errors(p, h) == []
+
+
+# Minimized from seed-7 talk/float32 campaign cases that ended `ok` with a coplanar (unmerged)
+# edge: greedy point removal kept each input `ok`, clean under the strict oracles, and needing the
+# trial named (its stats counter > 0). Before these trials existed each ended with the edge.
+# (fixture, stats counter of the trial that resolves it)
+REPARTITIONED = [
+    # 6 of 105 points (case 1395): a bent polygon whose centroid sits within eps/2 of its
+    # neighbour's plane; cut along a diagonal, both pieces are clearly convex to it and each other
+    ("talk-float32-bent-polygon-split-triangle_fan", "coplanar_splits"),
+    # 7 of 52 points (case 3207): merging the two faces leaves their common vertex with two
+    # faces and notches the merged polygon; the third face at that vertex merged with them is flat
+    ("talk-float32-three-face-group-lens", "coplanar_groups"),
+    # 7 of 8 points (case 5640): the merge would delete a vertex whose third face is a quad; the
+    # quad cut from that vertex keeps it, then the merge is clean
+    ("talk-float32-split-then-merge-polygon_ring", "coplanar_splits"),
+]
+
+
+@pytest.mark.parametrize("name, counter", REPARTITIONED)
+@pytest.mark.parametrize("trace", [False, True])
+def test_coplanar_edge_resolved_by_repartition(name, counter, trace):
+    """Group merges and polygon splits (coplanar_pass.h run_groups, run_splits,
+    run_split_merges) leave a hull the strict oracles accept, in plain and trace mode alike."""
+    p = np.load(REPROS / f"{name}.npy")
+    h = quickhull(p, epsilon="talk", precision="float32", trace=trace)
+    check_ok_hull(p, h)
+    assert h.stats[counter] > 0
+    assert errors(p, h) == []
+
+
+def test_flatness_is_judged_on_the_input():
+    """Seed 7, case 518 (a 20-point polygon ring in float32): merging the coplanar pair bends the
+    merged hexagon 1.81 eps off its plane on the input -- within the planarity oracle's 2 eps,
+    refused by the old 1.75-eps bound on the rounded coordinates, which left the edge."""
+    p = draw_case(7, 518).points
+    h = quickhull(p, epsilon="talk", precision="float32")
+    check_ok_hull(p, h)
+    assert h.stats["coplanar_merges"] > 0
+    assert errors(p, h) == []
+
+
+def test_split_trials_roll_back_cleanly():
+    """Rejected split trials allocate face and edge slots past the bump pointers; the undo must
+    return them: plain and trace builds (trace validates after every iteration) agree and the
+    hull stays valid on inputs where many split trials are rejected (seed 7, cases 1395, 251)."""
+    for index in (1395, 251):
+        p = draw_case(7, index).points
+        plain = quickhull(p, epsilon="talk", precision="float32")
+        traced = quickhull(p, epsilon="talk", precision="float32", trace=True)
+        assert plain.status == traced.status == "ok", (plain.message, traced.message)
+        assert [f.tolist() for f in plain.faces] == [f.tolist() for f in traced.faces]
+        check_ok_hull(p, plain)

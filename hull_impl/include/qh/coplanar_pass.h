@@ -58,6 +58,7 @@ namespace qh {
 constexpr double kThickPlanar = 1.75;
 constexpr double kThickOutside = 1.75;
 // With the unrounded input at hand (CoplanarPass::set_input), a merged face's flatness is
+// (float32 only: see CoplanarPass::fine_input)
 // measured as the planarity oracle measures it -- its plane fitted to the input coordinates
 // (Newell about the centroid, least squares when flatter) -- so the margin kThickPlanar keeps for
 // the rounding of the working coordinates (float32: up to ~0.3 eps per point along a normal) is
@@ -397,7 +398,7 @@ class CoplanarPass {
   // Face f's plane for the edge measures: the oracles' fit on the input when it is at hand
   // (fit_plane), else on the working coordinates (double_plane).
   bool plane_of(int32_t f, Vec3<double>& n, Vec3<double>& c) const {
-    return in_ ? fit_plane(S, f, double(S.eps), in_, n, c) : double_plane(S, f, n, c);
+    return fine_input() ? fit_plane(S, f, double(S.eps), in_, n, c) : double_plane(S, f, n, c);
   }
   // The strict convexity oracle's measure of the edge f-g (see edge_measure) on plane_of's planes.
   bool measure(int32_t f, int32_t g, double& s) const {
@@ -409,7 +410,15 @@ class CoplanarPass {
   // The strict band count_edges weighs: kStrictBand on the working coordinates, kStrictBandInput
   // when measured on the input (then only the small difference between our fit and the oracle's
   // own rounding separates the two).
-  double strict_band() const { return in_ ? kStrictBandInput : kStrictBand; }
+  double strict_band() const { return fine_input() ? kStrictBandInput : kStrictBand; }
+  // The input is at hand and the working precision is float: only then are the oracles' own
+  // measures (double, on the input) fine against eps. With double working coordinates eps is a
+  // few DBL_EPSILON of the coordinates, the oracles evaluate n . v - d on coordinates of that
+  // size (a fuzz case 65686 units from the origin: ~0.2 eps of rounding) and a needle polygon's
+  // least-squares normal from a scatter matrix (newell.h refit_bent) is not accurate to eps:
+  // with the bounds near 2 eps, talk/float64 got three faces the planarity oracle measured at
+  // 2.01-2.17 eps. There the working coordinates are the input anyway, and the margins stay.
+  bool fine_input() const { return in_ && sizeof(T) == 4; }
 
   // Runs the pass; returns the number of merges accepted.
   int run() {
@@ -871,7 +880,7 @@ class CoplanarPass {
   // the input at hand kThickPlanarWork there and kThickPlanarInput on the input (the oracle's
   // own measure).
   bool flat_enough(int32_t f, std::string& msg) {
-    if (!in_) return face_shape_ok(S, f, msg, kThickPlanar);
+    if (!fine_input()) return face_shape_ok(S, f, msg, kThickPlanar);
     if (!face_shape_ok(S, f, msg, kThickPlanarWork)) return false;
     return !S.f_alive[f] || planar_deviation(S, f, double(S.eps), in_) <= kThickPlanarInput * double(S.eps);
   }
