@@ -179,11 +179,12 @@ def test_curved_cap_coplanar_edge_is_resolved_by_a_neighbour_merge(index, precis
 
 
 # Minimized from seed-7 talk/float32 campaign cases that ended `ok` with a coplanar (unmerged)
-# edge: greedy point removal kept each input `ok`, clean under the strict oracles, and needing the
-# trial named (its stats counter > 0). Before these trials existed each ended with the edge.
+# edge: greedy point removal kept each input `ok` and clean under the strict oracles with the
+# trial named (its stats counter > 0), and `ok` with a coplanar edge on the build before these
+# trials (a84d878).
 # (fixture, stats counter of the trial that resolves it)
 REPARTITIONED = [
-    # 6 of 105 points (case 1395): a bent polygon whose centroid sits within eps/2 of its
+    # 12 of 105 points (case 1395): a bent polygon whose centroid sits within eps/2 of its
     # neighbour's plane; cut along a diagonal, both pieces are clearly convex to it and each other
     ("talk-float32-bent-polygon-split-triangle_fan", "coplanar_splits"),
     # 7 of 52 points (case 3207): merging the two faces leaves their common vertex with two
