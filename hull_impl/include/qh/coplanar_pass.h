@@ -513,7 +513,7 @@ class CoplanarPass {
     int accepted = 0;
     nb_end_ = trials_ + kGroupTrials;
     for (int round = 0; round < 2 && nb_budget(); ++round) {
-      collect_candidates();
+      if (!fresh_) collect_candidates();  // unchanged since the last phase: its list stands
       if (cand_.empty()) break;
       pending_.clear();
       for (const auto& c : cand_) pending_.push_back(c.second);
@@ -547,7 +547,7 @@ class CoplanarPass {
     int accepted = 0;
     nb_end_ = trials_ + kSplitTrials;
     for (int round = 0; round < 2 && nb_budget(); ++round) {
-      collect_candidates();
+      if (!fresh_) collect_candidates();
       if (cand_.empty()) break;
       pending_.clear();
       for (const auto& c : cand_) pending_.push_back(c.second);
@@ -679,7 +679,7 @@ class CoplanarPass {
   int run_split_merges() {
     int accepted = 0;
     nb_end_ = trials_ + kSplitTrials;
-    collect_candidates();
+    if (!fresh_) collect_candidates();
     pending_.clear();
     for (const auto& c : cand_) pending_.push_back(c.second);
     for (const int32_t e : pending_) {
