@@ -41,6 +41,7 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstring>
 #include <utility>
 #include <vector>
@@ -68,6 +69,8 @@ constexpr double kThickOutside = 1.75;
 // accept, was the only thing between ~15 hulls and a clean result.
 constexpr double kThickPlanarInput = 1.96;
 constexpr double kThickPlanarWork = 1.98;
+// ... where eps is at most this many float ulps of the largest coordinate (CoplanarPass::fine_input).
+constexpr double kFineEps = 32;
 
 // The input coordinates, rescaled like the working ones (State::p) but not rounded to T.
 struct InputPoints {
@@ -418,7 +421,22 @@ class CoplanarPass {
   // least-squares normal from a scatter matrix (newell.h refit_bent) is not accurate to eps:
   // with the bounds near 2 eps, talk/float64 got three faces the planarity oracle measured at
   // 2.01-2.17 eps. There the working coordinates are the input anyway, and the margins stay.
-  bool fine_input() const { return in_ && sizeof(T) == 4; }
+  // And only where that rounding is a sizeable part of eps (eps within kFineEps float ulps of
+  // the largest coordinate: the talk's and Qhull's formulas, 3-9 ulps): with a merge radius far
+  // above it (`absolute` 0.02 on a unit sphere) there is nothing to win from the input, and a
+  // face kept bent near 2 eps leaves later merges no room (a 2000-point sphere then failed, a
+  // face 6.4 eps bent in a later iteration).
+  bool fine_input() const {
+    if (!in_ || sizeof(T) != 4) return false;
+    if (coord_max_ < 0) {
+      double m = 0;
+      for (int32_t i = 0; i < S.n; ++i)
+        m = std::max(m, std::max(std::fabs(double(S.p[i].x)), std::max(std::fabs(double(S.p[i].y)), std::fabs(double(S.p[i].z)))));
+      coord_max_ = m;
+    }
+    return double(S.eps) <= kFineEps * coord_max_ * double(std::numeric_limits<float>::epsilon());
+  }
+  mutable double coord_max_ = -1;  // fine_input: max |coordinate| of the working points
 
   // Runs the pass; returns the number of merges accepted.
   int run() {
