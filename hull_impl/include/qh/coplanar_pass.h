@@ -27,7 +27,12 @@
 // Each edge is tried both ways (g into f, then f into g: a different repair chain). An edge no
 // merge across it resolves -- typical of a gently curved cap, where merging the two faces
 // deletes a vertex 2-3 eps above the merged plane -- is then resolved by merging f or g with
-// another nearly coplanar neighbour (run_neighbours: the merged face's centre moves off the edge).
+// another nearly coplanar neighbour (run_neighbours: the merged face's centre moves off the edge),
+// then by re-partitioning the patch: f, g and a third face merged in one trial (run_groups), a
+// bent polygon of the edge cut along a diagonal (run_splits), or the polygon at an end vertex
+// cut from that vertex before f and g merge (run_split_merges). With float32 working coordinates
+// flatness and the edge measures are taken on the unrounded input, as the oracles take them
+// (fine_input, kThickPlanarInput).
 // Points are measured against the plane the oracles fit (support_plane: Newell, or least squares
 // when flatter, through the highest corner).
 // Left with coplanar edges, a hull whose input lies within kThinVerdict eps of a point, a line or
@@ -36,8 +41,9 @@
 // A merge is tried on the real state and rolled back when it fails these tests: the merge and its
 // repairs change faces beyond the two merged ones, and predicting that outcome is what let the
 // in-loop test be wrong. The rollback replays an undo log of what the trial wrote (TrialUndo),
-// so a trial costs what it touches; trials are bounded (kMaxTrials), and every accepted trial
-// removes a face, so the pass always ends.
+// so a trial costs what it touches; trials are bounded (kMaxTrials per pass, and each phase by
+// its own budget), so the pass always ends (a kept split adds a face, so face counts do not
+// bound it).
 #pragma once
 #include <algorithm>
 #include <cmath>
