@@ -27,7 +27,12 @@
 // Each edge is tried both ways (g into f, then f into g: a different repair chain). An edge no
 // merge across it resolves -- typical of a gently curved cap, where merging the two faces
 // deletes a vertex 2-3 eps above the merged plane -- is then resolved by merging f or g with
-// another nearly coplanar neighbour (run_neighbours: the merged face's centre moves off the edge).
+// another nearly coplanar neighbour (run_neighbours: the merged face's centre moves off the edge),
+// then by re-partitioning the patch: f, g and a third face merged in one trial (run_groups), a
+// bent polygon of the edge cut along a diagonal (run_splits), or the polygon at an end vertex
+// cut from that vertex before f and g merge (run_split_merges). With float32 working coordinates
+// flatness and the edge measures are taken on the unrounded input, as the oracles take them
+// (fine_input, kThickPlanarInput).
 // Points are measured against the plane the oracles fit (support_plane: Newell, or least squares
 // when flatter, through the highest corner).
 // Left with coplanar edges, a hull whose input lies within kThinVerdict eps of a point, a line or
@@ -36,11 +41,13 @@
 // A merge is tried on the real state and rolled back when it fails these tests: the merge and its
 // repairs change faces beyond the two merged ones, and predicting that outcome is what let the
 // in-loop test be wrong. The rollback replays an undo log of what the trial wrote (TrialUndo),
-// so a trial costs what it touches; trials are bounded (kMaxTrials), and every accepted trial
-// removes a face, so the pass always ends.
+// so a trial costs what it touches; trials are bounded (kMaxTrials per pass, and each phase by
+// its own budget), so the pass always ends (a kept split adds a face, so face counts do not
+// bound it).
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstring>
 #include <utility>
 #include <vector>
@@ -57,6 +64,78 @@ namespace qh {
 // recomputation of planes in double from the unrounded input).
 constexpr double kThickPlanar = 1.75;
 constexpr double kThickOutside = 1.75;
+// With the unrounded input at hand (CoplanarPass::set_input), a merged face's flatness is
+// (float32 only: see CoplanarPass::fine_input)
+// measured as the planarity oracle measures it -- its plane fitted to the input coordinates
+// (Newell about the centroid, least squares when flatter) -- so the margin kThickPlanar keeps for
+// the rounding of the working coordinates (float32: up to ~0.3 eps per point along a normal) is
+// not needed there: the face must be within kThickPlanarInput eps on the input and within
+// kThickPlanarWork eps on the working coordinates (validate()'s final check, kPlanarFinal = 2,
+// measures those). Fuzz, talk/float32: a pairwise merge bent 1.76-1.98 eps, which the oracles
+// accept, was the only thing between ~15 hulls and a clean result.
+constexpr double kThickPlanarInput = 1.96;
+constexpr double kThickPlanarWork = 1.98;
+// ... where eps is at most this many float ulps of the largest coordinate (CoplanarPass::fine_input).
+constexpr double kFineEps = 32;
+
+// The input coordinates, rescaled like the working ones (State::p) but not rounded to T.
+struct InputPoints {
+  const double* x = nullptr;
+  double k = 0;  // 2^-ex when a normal double (the product is exact), else 0: ldexp
+  int ex = 0;
+  explicit operator bool() const { return x != nullptr; }
+  Vec3<double> operator()(int32_t i) const {
+    const double* q = x + 3 * size_t(i);
+    if (k > 0) return {q[0] * k, q[1] * k, q[2] * k};
+    return {std::ldexp(q[0], -ex), std::ldexp(q[1], -ex), std::ldexp(q[2], -ex)};
+  }
+};
+
+// Face f's plane as the oracles fit it (oracles/geometry.py face_planes + refit_bent_faces), on
+// the points at(v): a triangle's normal from the cross product of its two shortest sides (the
+// oracles round it exactly; this is within a few ulps for any triangle that is not a sliver),
+// a polygon's Newell normal about its centroid, replaced by the least-squares one when the
+// polygon is bent more than eps off it and that one is flatter. Unit normal n, centroid c; false
+// for a zero-area face. (newell.h double_plane is the same on the working coordinates.)
+template <class T, class At>
+bool fit_plane(const State<T>& S, int32_t f, double eps, const At& at, Vec3<double>& n, Vec3<double>& c) {
+  const int32_t e0 = S.f_edge[f];
+  c = {0, 0, 0};
+  int32_t k = 0, e = e0;
+  do { c = c + at(S.e_head[e]); ++k; e = S.e_next[e]; } while (e != e0 && k <= S.ecap);
+  if (k < 3 || k > S.ecap) return false;
+  c = c * (1.0 / double(k));
+  if (k == 3) {
+    const Vec3<double> v0 = at(S.e_head[e0]), v1 = at(S.e_head[S.e_next[e0]]), v2 = at(S.e_head[S.e_prev[e0]]);
+    const Vec3<double> d0 = v1 - v0, d1 = v2 - v1, d2 = v0 - v2;
+    const double l0 = length2(d0), l1 = length2(d1), l2 = length2(d2);
+    n = (l0 >= l1 && l0 >= l2) ? cross(d1, d2) : (l1 >= l2 ? cross(d2, d0) : cross(d0, d1));
+  } else {
+    n = {0, 0, 0};
+    Vec3<double> a = at(S.e_head[S.e_prev[e0]]) - c;
+    e = e0;
+    do { const Vec3<double> b = at(S.e_head[e]) - c; newell_step(n, a, b); a = b; e = S.e_next[e]; } while (e != e0);
+  }
+  const double l = length(n);
+  if (!(l > 0)) return false;
+  n = n * (1.0 / l);
+  if (k > 3) refit_bent(n, c, eps, [&](auto fn) { int32_t x = e0; do { fn(at(S.e_head[x])); x = S.e_next[x]; } while (x != e0); });
+  return true;
+}
+
+// Largest distance of face f's corners from its fit_plane on the points at(v) (the planarity
+// oracle's measure); 0 for triangles and zero-area faces.
+template <class T, class At>
+double planar_deviation(const State<T>& S, int32_t f, double eps, const At& at) {
+  Vec3<double> n, c;
+  const int32_t e0 = S.f_edge[f];
+  int32_t k = 0, x = e0;
+  do { ++k; x = S.e_next[x]; } while (x != e0 && k <= S.ecap);
+  if (k <= 3 || !fit_plane(S, f, eps, at, n, c)) return 0;
+  double dev = 0;
+  do { dev = std::max(dev, std::fabs(dot(n, at(S.e_head[x]) - c))); x = S.e_next[x]; } while (x != e0);
+  return dev;
+}
 // An edge is a candidate when its worse centroid lies above -kCoplanarBand eps of the other
 // face's double Newell plane (the strict oracle's error band is -eps/2; wider for the oracle's
 // own rounding). An accepted trial must leave no touched edge above +kConcaveGuard eps.
@@ -64,6 +143,7 @@ constexpr double kCoplanarBand = 0.75;
 constexpr double kConcaveGuard = 0.9;
 // The strict convexity oracle's error band (centre above -eps/2), with a margin; see count_edges.
 constexpr double kStrictBand = 0.55;
+constexpr double kStrictBandInput = 0.52;
 constexpr int32_t kStrictWeight = 1 << 16;
 // ... and no touched polygon with a corner reflex by more than this (see min_turn).
 constexpr double kReflexGuard = 1.0;
@@ -79,6 +159,12 @@ constexpr int kNeighbourTries = 4;
 // ... and at most this many of their trials per pass (the pass runs after every main loop, and
 // hulls that end `failed` after many containment rounds would pay it each time).
 constexpr int kNeighbourTrials = 48;
+// Group trials (run_groups): third faces per coplanar edge, trials per pass.
+constexpr int kGroupTries = 4;
+constexpr int kGroupTrials = 48;
+// Split trials (run_splits): diagonals per polygon, trials per pass.
+constexpr int kSplitTries = 12;
+constexpr int kSplitTrials = 64;
 // Rollback of one trial: the trial log (mesh.h TrialLog) holds every edge and face record the
 // merge and its repairs wrote, in order, each as it was before the write (the hooks are the
 // main loop's own journal_* calls, so nothing a merge writes escapes them), plus the faces the
@@ -87,7 +173,8 @@ constexpr int kNeighbourTrials = 48;
 // what it touches, not the hull's size (the whole-state copy it replaces made the pass too dear
 // to run beyond ~30k vertices: a 1e5-point sphere kept its coplanar edges).
 // What the log does not hold, and why that is enough:
-// - the free lists: a merge only releases slots, so the saved stack tops restore them;
+// - the free lists: a merge only releases slots, so the saved stack tops restore them (a split
+//   allocates from the bump pointers only, which are saved too);
 // - the conflict segments: resolve_orphans only appends (old records stay where they were)
 //   unless it compacts, which begin() rules out by leaving room for every live record;
 // - the eye heap: empty when the main loop ends, so its saved size restores it;
@@ -104,6 +191,8 @@ class TrialUndo {
     log_.verts.clear();
     etop_ = S.efree.top;
     ftop_ = S.ffree.top;
+    ebump_ = S.efree.bump;
+    fbump_ = S.ffree.bump;
     segbump_ = S.segbump;
     seglimit_ = S.seglimit;
     nheap_ = S.nheap;
@@ -135,6 +224,10 @@ class TrialUndo {
     for (size_t k = log_.verts.size(); k-- > 0;) S.v_readded[log_.verts[k].first] = log_.verts[k].second;
     S.efree.top = etop_;
     S.ffree.top = ftop_;
+    // a split takes its new slots from the bump pointers only (never the free stacks, whose
+    // entries a later release in the same trial would overwrite), so restoring them frees those
+    S.efree.bump = ebump_;
+    S.ffree.bump = fbump_;
     S.segbump = segbump_;
     S.seglimit = seglimit_;
     S.nheap = nheap_;
@@ -146,7 +239,7 @@ class TrialUndo {
 
  private:
   typename State<T>::TrialLog log_;
-  int32_t etop_ = 0, ftop_ = 0, nheap_ = 0;
+  int32_t etop_ = 0, ftop_ = 0, ebump_ = 0, fbump_ = 0, nheap_ = 0;
   int64_t segbump_ = 0, seglimit_ = 0;
   Counters count_;
 };
@@ -307,6 +400,50 @@ class CoplanarPass {
     return !cand_.empty();
   }
 
+  // The unrounded input (Quickhull::input_point's data): flatness is then judged on it (see
+  // kThickPlanarInput). Without it the pass keeps kThickPlanar on the working coordinates.
+  void set_input(InputPoints in) { in_ = in; }
+
+  // Face f's plane for the edge measures: the oracles' fit on the input when it is at hand
+  // (fit_plane), else on the working coordinates (double_plane).
+  bool plane_of(int32_t f, Vec3<double>& n, Vec3<double>& c) const {
+    return fine_input() ? fit_plane(S, f, double(S.eps), in_, n, c) : double_plane(S, f, n, c);
+  }
+  // The strict convexity oracle's measure of the edge f-g (see edge_measure) on plane_of's planes.
+  bool measure(int32_t f, int32_t g, double& s) const {
+    Vec3<double> nf, cf, ng, cg;
+    if (!plane_of(f, nf, cf) || !plane_of(g, ng, cg)) return false;
+    s = std::max(dot(nf, cg - cf), dot(ng, cf - cg));
+    return true;
+  }
+  // The strict band count_edges weighs: kStrictBand on the working coordinates, kStrictBandInput
+  // when measured on the input (then only the small difference between our fit and the oracle's
+  // own rounding separates the two).
+  double strict_band() const { return fine_input() ? kStrictBandInput : kStrictBand; }
+  // The input is at hand and the working precision is float: only then are the oracles' own
+  // measures (double, on the input) fine against eps. With double working coordinates eps is a
+  // few DBL_EPSILON of the coordinates, the oracles evaluate n . v - d on coordinates of that
+  // size (a fuzz case 65686 units from the origin: ~0.2 eps of rounding) and a needle polygon's
+  // least-squares normal from a scatter matrix (newell.h refit_bent) is not accurate to eps:
+  // with the bounds near 2 eps, talk/float64 got three faces the planarity oracle measured at
+  // 2.01-2.17 eps. There the working coordinates are the input anyway, and the margins stay.
+  // And only where that rounding is a sizeable part of eps (eps within kFineEps float ulps of
+  // the largest coordinate: the talk's and Qhull's formulas, 3-9 ulps): with a merge radius far
+  // above it (`absolute` 0.02 on a unit sphere) there is nothing to win from the input, and a
+  // face kept bent near 2 eps leaves later merges no room (a 2000-point sphere then failed, a
+  // face 6.4 eps bent in a later iteration).
+  bool fine_input() const {
+    if (!in_ || sizeof(T) != 4) return false;
+    if (coord_max_ < 0) {
+      double m = 0;
+      for (int32_t i = 0; i < S.n; ++i)
+        m = std::max(m, std::max(std::fabs(double(S.p[i].x)), std::max(std::fabs(double(S.p[i].y)), std::fabs(double(S.p[i].z)))));
+      coord_max_ = m;
+    }
+    return double(S.eps) <= kFineEps * coord_max_ * double(std::numeric_limits<float>::epsilon());
+  }
+  mutable double coord_max_ = -1;  // fine_input: max |coordinate| of the working points
+
   // Runs the pass; returns the number of merges accepted.
   int run() {
     if (S.exact || !S.safety_nets || S.error) return 0;
@@ -323,7 +460,7 @@ class CoplanarPass {
         if (!S.e_alive[e] || !S.f_alive[S.e_face[e]]) continue;
         const int32_t f = S.e_face[e], g = S.opposite_face(e);
         double s;
-        if (f == g || !edge_measure(S, f, g, s) || s < -kCoplanarBand * double(S.eps)) continue;
+        if (f == g || !measure(f, g, s) || s < -kCoplanarBand * double(S.eps)) continue;
         // Either face may absorb the other: merge_adjacent keeps the first one's loop start and
         // its repairs walk from it, so when g-into-f fails the bounds, f-into-g (the twin) is
         // a different merge and repair chain on the same edge (tried only within the budget)
@@ -335,6 +472,9 @@ class CoplanarPass {
       if (here == 0) break;
     }
     accepted += run_neighbours();
+    if (!S.error) accepted += run_groups();
+    if (!S.error) accepted += run_splits();
+    if (!S.error) accepted += run_split_merges();
     return accepted;
   }
 
@@ -343,6 +483,7 @@ class CoplanarPass {
   std::vector<uint8_t>& absorbed_;
   std::vector<int32_t>& ids_;
   TrialUndo<T> undo_;
+  InputPoints in_;
   int trials_ = 0;
   bool ran_ = false;
   bool fresh_ = false;  // cand_ describes the current hull
@@ -376,13 +517,283 @@ class CoplanarPass {
         if (!S.e_alive[e] || !S.f_alive[S.e_face[e]]) continue;
         const int32_t f = S.e_face[e], g = S.opposite_face(e);
         double s;
-        if (f == g || !edge_measure(S, f, g, s) || s < -kCoplanarBand * double(S.eps)) continue;
+        if (f == g || !measure(f, g, s) || s < -kCoplanarBand * double(S.eps)) continue;
         if (try_neighbours(f, g) || (S.f_alive[f] && S.f_alive[g] && try_neighbours(g, f))) { ++accepted; ++here; fresh_ = false; }
         if (S.error) return accepted;
       }
       if (here == 0) break;
     }
     return accepted;
+  }
+
+  // Third phase, for coplanar edges neither a merge across them nor a neighbour merge resolves:
+  // merge f, g and a third face h in one trial (h a neighbour of f or g within kNeighbourBand eps
+  // of coplanar with it, most coplanar first, at most kGroupTries per edge, both orders of f and
+  // g). The typical case is a vertex v at an end of the edge f-g with three faces f, g, h: merging
+  // f and g alone leaves v with two faces, its repair bends the merged polygon or notches it (a
+  // reflex corner 10^2-10^4 eps deep on lens caps), while f, g and h together absorb v as one
+  // flat face. Same acceptance as every trial (try_merge), kGroupTrials trials per pass.
+  int run_groups() {
+    int accepted = 0;
+    nb_end_ = trials_ + kGroupTrials;
+    for (int round = 0; round < 2 && nb_budget(); ++round) {
+      if (!fresh_) collect_candidates();  // unchanged since the last phase: its list stands
+      if (cand_.empty()) break;
+      pending_.clear();
+      for (const auto& c : cand_) pending_.push_back(c.second);
+      int here = 0;
+      for (const int32_t e : pending_) {
+        if (!nb_budget()) break;
+        if (!S.e_alive[e] || !S.f_alive[S.e_face[e]]) continue;
+        const int32_t f = S.e_face[e], g = S.opposite_face(e);
+        double s;
+        if (f == g || !measure(f, g, s) || s < -kCoplanarBand * double(S.eps)) continue;
+        if (try_group(e)) { ++accepted; ++here; fresh_ = false; }
+        if (S.error) return accepted;
+      }
+      if (here == 0) break;
+    }
+    return accepted;
+  }
+
+  // Fourth phase, for coplanar edges no merge resolves: split a polygon instead. A merged face
+  // bent 1-2 eps (the main loop's and this pass's merges keep faces up to that) has its centroid
+  // where the bend puts it; cut along a diagonal, each piece is flat and has its own centroid, so
+  // a piece next to g can lie clearly below g's plane (and g's centroid below the piece's) while
+  // the two pieces meet at a clearly convex fold -- the re-partition of a nearly flat patch that
+  // no merge reaches (fuzz, talk/float32: lens caps and fans whose every merge bends or notches
+  // the merged face). For the coplanar edge f-g each polygon x of f, g (four corners or more) is
+  // cut along its diagonals, those from the edge's two ends first, at most kSplitTries per
+  // polygon; same acceptance as every trial (a split deletes no vertex; the new edge counts
+  // among the touched ones, so a fold within the strict band is refused), kSplitTrials trials
+  // per pass, counted in stats["coplanar_splits"].
+  int run_splits() {
+    int accepted = 0;
+    nb_end_ = trials_ + kSplitTrials;
+    for (int round = 0; round < 2 && nb_budget(); ++round) {
+      if (!fresh_) collect_candidates();
+      if (cand_.empty()) break;
+      pending_.clear();
+      for (const auto& c : cand_) pending_.push_back(c.second);
+      int here = 0;
+      for (const int32_t e : pending_) {
+        if (!nb_budget()) break;
+        if (!S.e_alive[e] || !S.f_alive[S.e_face[e]]) continue;
+        const int32_t f = S.e_face[e], g = S.opposite_face(e);
+        double s;
+        if (f == g || !measure(f, g, s) || s < -kCoplanarBand * double(S.eps)) continue;
+        if (try_splits(e) || (S.e_alive[e] && S.f_alive[S.e_face[e]] && !S.error && try_splits(S.e_twin[e]))) { ++accepted; ++here; fresh_ = false; }
+        if (S.error) return accepted;
+      }
+      if (here == 0) break;
+    }
+    return accepted;
+  }
+
+  // Split trials of the polygon that owns half-edge e (see run_splits); true when one was kept.
+  bool try_splits(int32_t e) {
+    const int32_t x = S.e_face[e];
+    std::vector<int32_t> loop;  // x's edges from e on
+    int32_t y = e, steps = 0;
+    do { loop.push_back(y); y = S.e_next[y]; } while (y != e && ++steps <= S.ecap);
+    const int32_t m = int32_t(loop.size());
+    if (m < 4) return false;
+    // diagonal (i, j): between the heads of loop[i] and loop[j], i < j, not adjacent corners.
+    // loop[0] = e ends at the edge's head, loop[m-1] at its tail: diagonals from those first.
+    std::vector<std::pair<int32_t, int32_t>> diag;
+    for (int32_t j = 2; j < m - 1; ++j) diag.emplace_back(0, j);
+    for (int32_t i = 1; i < m - 2; ++i) diag.emplace_back(i, m - 1);
+    for (int32_t i = 1; i < m - 1 && int32_t(diag.size()) < kSplitTries; ++i)
+      for (int32_t j = i + 2; j < m - 1 && int32_t(diag.size()) < kSplitTries; ++j) diag.emplace_back(i, j);
+    if (int32_t(diag.size()) > kSplitTries) diag.resize(size_t(kSplitTries));
+    for (const auto& d : diag) {
+      if (!nb_budget()) return false;
+      if (try_split(x, loop[size_t(d.first)], loop[size_t(d.second)], S.opposite_face(e))) return true;
+      if (S.error) return false;
+    }
+    return false;
+  }
+
+  // Whether face x may be cut from head(ea) to head(eb): room for the new slots, and the corners
+  // not joined already (a second edge between the same two vertices is no polyhedron: a later
+  // merge across one of them collapsed a face, Euler 1, fuzz).
+  bool can_split(int32_t ea, int32_t eb) const {
+    if (S.efree.bump + 2 > S.efree.cap || S.ffree.bump + 1 > S.ffree.cap) return false;
+    const int32_t u0 = S.e_head[ea], w0 = S.e_head[eb];
+    int32_t in = ea, steps = 0;
+    do {
+      const int32_t out = S.e_next[in];
+      if (S.e_head[out] == w0) return false;
+      in = S.e_twin[out];
+    } while (in != ea && S.e_head[in] == u0 && ++steps <= S.ecap);
+    return true;
+  }
+
+  // Cuts face x along the diagonal from head(ea) to head(eb) (edges of x, corners not adjacent,
+  // can_split): x keeps the piece from head(ea) to head(eb), a new face the other; both are put
+  // on the work list, x's points go to the orphans. Inside a trial (undo_.begin): the new slots
+  // come from the bump pointers, which TrialUndo restores. False when a piece has no area.
+  bool split_face(int32_t x, int32_t ea, int32_t eb) {
+    const int32_t u = S.e_head[ea], w = S.e_head[eb];
+    const int32_t a1 = S.e_next[ea], b1 = S.e_next[eb];
+    const int32_t d = S.efree.bump++, dt = S.efree.bump++, x2 = S.ffree.bump++;
+    S.e_alive[d] = 1; S.e_alive[dt] = 1;
+    S.e_head[d] = u; S.e_head[dt] = w;
+    S.e_twin[d] = dt; S.e_twin[dt] = d;
+    S.f_ver[x2] = 0;
+    S.f_alive[x2] = 1; S.f_seg[x2] = 0; S.f_cnt[x2] = 0; S.f_far[x2] = -1; S.f_fardist[x2] = T(0);
+    S.f_visit[x2] = -1; S.f_nvis[x2] = -1; S.f_work[x2] = -1;
+    for (int32_t* t = S.f_tri + 3 * size_t(x2); t != S.f_tri + 3 * size_t(x2) + 3; ++t) *t = -1;
+    journal_face(S, x);
+    for (int32_t q : {ea, eb, a1, b1}) journal_edge(S, q);
+    // piece of x: a1 .. eb (u to w), closed by d (w -> u)
+    S.e_next[eb] = d; S.e_prev[d] = eb; S.e_next[d] = a1; S.e_prev[a1] = d; S.e_face[d] = x;
+    // new face: b1 .. ea (w to u), closed by dt (u -> w)
+    S.e_next[ea] = dt; S.e_prev[dt] = ea; S.e_next[dt] = b1; S.e_prev[b1] = dt; S.e_face[dt] = x2;
+    int32_t q = b1, guard = 0;
+    do { journal_edge(S, q); S.e_face[q] = x2; q = S.e_next[q]; } while (q != dt && ++guard <= S.ecap);
+    S.f_edge[x] = d;
+    S.f_edge[x2] = dt;
+    compute_plane(S, x);
+    compute_plane(S, x2);
+    // x's points (coplanar records) go to whichever piece or neighbour they are above
+    S.dump_conflicts(x);
+    S.add_work(x);
+    S.add_work(x2);
+    return !S.error && guard <= S.ecap && S.f_area[x] > T(0) && S.f_area[x2] > T(0);
+  }
+
+  // Repartitions the trial's orphans over the work list and ring_ (as try_merge does).
+  bool repartition() {
+    const int32_t nprimary = S.nwork;
+    for (int32_t r : ring_)
+      if (S.f_alive[r]) S.add_work(r);
+    undo_.log_work(S);
+    resolve_orphans(S, S.work, S.nwork, nprimary);
+    return !S.error;
+  }
+
+  // One split trial: face x cut from head(ea) to head(eb) (split_face); g: the face across the
+  // coplanar edge, whose neighbourhood is counted too.
+  bool try_split(int32_t x, int32_t ea, int32_t eb, int32_t g) {
+    ++trials_;
+    if (!can_split(ea, eb)) return false;
+    collect_ring(x, g);
+    int32_t before = 0;
+    bool concave_before = false;
+    count_edges(ring_.data(), int32_t(ring_.size()), before, concave_before);
+    verts_.clear();
+    face_vertices(ring_.data(), int32_t(ring_.size()), &verts_, ++S.stamp);
+    undo_.begin(S);
+    S.norph = 0;
+    ++S.wstamp;
+    S.nwork = 0;
+    bool ok = split_face(x, ea, eb);
+    if (ok) ok = repartition();
+    return settle(ok, before, true);
+  }
+
+  // Fifth phase: split, then merge. Merging f and g across e leaves a vertex v at an end of the
+  // edge with two faces when its only other face h is a polygon holding both of v's remaining
+  // edges; the repair then deletes v (which sticks out, or bends the merged face). Cutting h
+  // along a diagonal from v first keeps v on three faces, and the merge deletes nothing (fuzz:
+  // fans and polygon rings a few eps thick, whose only clean hulls Qhull's and an exhaustive
+  // search find this way). Each end v of degree 3 whose third face has four corners or more,
+  // at most kSplitTries diagonals from v; one trial each, same acceptance.
+  int run_split_merges() {
+    int accepted = 0;
+    nb_end_ = trials_ + kSplitTrials;
+    if (!fresh_) collect_candidates();
+    pending_.clear();
+    for (const auto& c : cand_) pending_.push_back(c.second);
+    for (const int32_t e : pending_) {
+      if (!nb_budget()) break;
+      if (!S.e_alive[e] || !S.f_alive[S.e_face[e]]) continue;
+      const int32_t f = S.e_face[e], g = S.opposite_face(e);
+      double s;
+      if (f == g || !measure(f, g, s) || s < -kCoplanarBand * double(S.eps)) continue;
+      if (try_split_merges(e)) { ++accepted; fresh_ = false; }
+      if (S.error) return accepted;
+    }
+    return accepted;
+  }
+
+  bool try_split_merges(int32_t e) {
+    const int32_t f = S.e_face[e], g = S.opposite_face(e);
+    // the two ends: head(e) (the third face lies across e_next[e]) and tail(e) (across e_prev[e])
+    for (int end = 0; end < 2; ++end) {
+      const int32_t side = end == 0 ? S.e_next[e] : S.e_prev[e];
+      const int32_t h = S.opposite_face(side);
+      if (h == f || h == g) continue;
+      // v of degree 3: the twin of `side` in h continues into g
+      const int32_t t = S.e_twin[side];
+      const int32_t in_h = end == 0 ? t : S.e_prev[t];  // h's edge whose head is v
+      const int32_t other = end == 0 ? S.e_next[t] : S.e_prev[t];  // h's other edge at v
+      if (S.opposite_face(other) != g) continue;
+      int32_t m = 0, y = in_h;
+      do { ++m; y = S.e_next[y]; } while (y != in_h && m <= S.ecap);
+      if (m < 4) continue;
+      int32_t eb = S.e_next[S.e_next[in_h]];  // corners two and more steps from v
+      for (int k = 0; k < kSplitTries && k < m - 3; ++k, eb = S.e_next[eb]) {
+        if (!nb_budget()) return false;
+        if (try_split_merge(e, h, in_h, eb)) return true;
+        if (S.error || !S.e_alive[e]) return false;
+      }
+    }
+    return false;
+  }
+
+  bool try_split_merge(int32_t e, int32_t h, int32_t ea, int32_t eb) {
+    ++trials_;
+    if (!can_split(ea, eb)) return false;
+    const int32_t f = S.e_face[e], g = S.opposite_face(e);
+    collect_ring(f, g, h);
+    int32_t before = 0;
+    bool concave_before = false;
+    count_edges(ring_.data(), int32_t(ring_.size()), before, concave_before);
+    verts_.clear();
+    face_vertices(ring_.data(), int32_t(ring_.size()), &verts_, ++S.stamp);
+    undo_.begin(S);
+    S.norph = 0;
+    ++S.wstamp;
+    S.nwork = 0;
+    bool ok = split_face(h, ea, eb);
+    if (ok) {
+      merge_adjacent(S, f, e);
+      if (!S.error) merge_faces(S);
+      ok = !S.error && repartition();
+    }
+    return settle(ok, before, true);
+  }
+
+  // The group trials of edge e (see run_groups); true when one was kept.
+  bool try_group(int32_t e) {
+    const int32_t f = S.e_face[e], g = S.opposite_face(e);
+    std::vector<std::pair<double, int32_t>> nb;  // (measure, third face)
+    for (int32_t x : {f, g}) {
+      const int32_t e0 = S.f_edge[x];
+      int32_t y = e0, steps = 0;
+      do {
+        const int32_t h = S.opposite_face(y);
+        double s;
+        if (h != f && h != g && measure(x, h, s) && s >= -kNeighbourBand * double(S.eps)) nb.emplace_back(s, h);
+        y = S.e_next[y];
+      } while (y != e0 && ++steps <= S.ecap);
+    }
+    std::sort(nb.begin(), nb.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    std::vector<int32_t> seen;
+    for (const auto& c : nb) {
+      const int32_t h = c.second;
+      if (std::find(seen.begin(), seen.end(), h) != seen.end()) continue;
+      seen.push_back(h);
+      if (int(seen.size()) > kGroupTries || !nb_budget()) break;
+      if (!S.e_alive[e] || !S.f_alive[f] || !S.f_alive[g] || !S.f_alive[h]) return false;
+      if (try_merge(e, h)) return true;
+      if (S.error || !nb_budget()) return false;
+      if (try_merge(S.e_twin[e], h)) return true;
+      if (S.error) return false;
+    }
+    return false;
   }
 
   // Merges face x with one of its neighbours other than `other` (see run_neighbours); true when
@@ -394,7 +805,7 @@ class CoplanarPass {
     do {
       const int32_t y = S.opposite_face(e);
       double s;
-      if (y != x && y != other && edge_measure(S, x, y, s) && s >= -kNeighbourBand * double(S.eps)) nb.emplace_back(s, e);
+      if (y != x && y != other && measure(x, y, s) && s >= -kNeighbourBand * double(S.eps)) nb.emplace_back(s, e);
       e = S.e_next[e];
     } while (e != e0 && ++steps <= S.ecap);
     std::sort(nb.begin(), nb.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
@@ -427,7 +838,7 @@ class CoplanarPass {
     pc_.resize(size_t(F));
     pok_.assign(size_t(F), 2);  // 2: not fitted yet
     auto plane = [&](size_t f) {
-      if (pok_[f] == 2) pok_[f] = double_plane(S, int32_t(f), pn_[f], pc_[f]) ? 1 : 0;
+      if (pok_[f] == 2) pok_[f] = plane_of(int32_t(f), pn_[f], pc_[f]) ? 1 : 0;
       return pok_[f] == 1;
     };
     const T pre = T(-3.0 * eps);
@@ -452,7 +863,7 @@ class CoplanarPass {
     coplanar = 0;
     concave = false;
     const double band = -kCoplanarBand * double(S.eps), guard = kConcaveGuard * double(S.eps),
-                 strict = -kStrictBand * double(S.eps);
+                 strict = -strict_band() * double(S.eps);
     const int32_t st = ++S.wstamp;  // f_work marks: faces already counted
     for (int32_t k = 0; k < nf; ++k) {
       const int32_t f = faces[k];
@@ -463,7 +874,7 @@ class CoplanarPass {
       do {
         const int32_t g = S.opposite_face(e);
         double s;
-        if (S.f_work[g] != st && g != f && edge_measure(S, f, g, s)) {
+        if (S.f_work[g] != st && g != f && measure(f, g, s)) {
           if (s >= band) coplanar += s >= strict ? kStrictWeight : 1;
           if (s > guard) concave = true;
         }
@@ -473,17 +884,29 @@ class CoplanarPass {
   }
 
   // f, g and every face sharing an edge with either: the faces a merge and its repairs can change.
-  void collect_ring(int32_t f, int32_t g) {
+  // (h >= 0: a third face merged in the same trial, see run_groups; its neighbours too.)
+  void collect_ring(int32_t f, int32_t g, int32_t h = -1) {
     ring_.clear();
     ring_.push_back(f);
     ring_.push_back(g);
-    for (int32_t h : {f, g}) {
-      const int32_t e0 = S.f_edge[h];
+    if (h >= 0) ring_.push_back(h);
+    for (int32_t x : {f, g, h}) {
+      if (x < 0) continue;
+      const int32_t e0 = S.f_edge[x];
       int32_t e = e0, steps = 0;
       do { ring_.push_back(S.opposite_face(e)); e = S.e_next[e]; } while (e != e0 && ++steps <= S.ecap);
     }
     std::sort(ring_.begin(), ring_.end());
     ring_.erase(std::unique(ring_.begin(), ring_.end()), ring_.end());
+  }
+
+  // Face f is flat enough for a thick face: kThickPlanar eps on the working coordinates, or with
+  // the input at hand kThickPlanarWork there and kThickPlanarInput on the input (the oracle's
+  // own measure).
+  bool flat_enough(int32_t f, std::string& msg) {
+    if (!fine_input()) return face_shape_ok(S, f, msg, kThickPlanar);
+    if (!face_shape_ok(S, f, msg, kThickPlanarWork)) return false;
+    return !S.f_alive[f] || planar_deviation(S, f, double(S.eps), in_) <= kThickPlanarInput * double(S.eps);
   }
 
   // Appends the distinct vertices of the live faces in faces[0..nf) to out (marks: v_mark).
@@ -548,11 +971,14 @@ class CoplanarPass {
     return best;
   }
 
-  bool try_merge(int32_t e) {
+  // One trial: g (across e) merged into f -- and, with h >= 0, the face h merged into the result
+  // in the same trial (run_groups) -- kept when the thick-face bounds hold (see the header).
+  bool try_merge(int32_t e, int32_t h = -1) {
     ++trials_;
     const int32_t f = S.e_face[e], g = S.opposite_face(e);
     const double eps = double(S.eps);
-    collect_ring(f, g);
+    if (h == f || h == g) h = -1;
+    collect_ring(f, g, h);
     int32_t before = 0;
     bool concave_before = false;  // not used: a trial may never leave a near-concave edge
     count_edges(ring_.data(), int32_t(ring_.size()), before, concave_before);
@@ -565,6 +991,19 @@ class CoplanarPass {
     ++S.wstamp;
     S.nwork = 0;
     merge_adjacent(S, f, e);
+    if (!S.error && h >= 0) {
+      // the merged face is the last one merge_adjacent put on the work list (a repair may have
+      // carried on with a neighbour); h must still border it, else this trial is not a group
+      const int32_t m = S.nwork > 0 ? S.work[S.nwork - 1] : -1;
+      int32_t eh = -1;
+      if (m >= 0 && S.f_alive[m] && S.f_alive[h] && m != h) {
+        const int32_t e0 = S.f_edge[m];
+        int32_t x = e0, steps = 0;
+        do { if (S.opposite_face(x) == h) { eh = x; break; } x = S.e_next[x]; } while (x != e0 && ++steps <= S.ecap);
+      }
+      if (eh < 0) { undo_.undo(S); return false; }
+      merge_adjacent(S, m, eh);
+    }
     if (!S.error) merge_faces(S);
     bool ok = !S.error;
     if (ok) {
@@ -575,9 +1014,16 @@ class CoplanarPass {
       resolve_orphans(S, S.work, S.nwork, nprimary);
       ok = !S.error;
     }
+    return settle(ok, before, false, h >= 0);
+  }
+
+  // Judges the trial on the real state (the bounds in the header) and keeps it or rolls it back;
+  // ok: the trial itself succeeded; before: the coplanar edges of ring_ before it (count_edges).
+  bool settle(bool ok, int32_t before, bool split = false, bool group = false) {
+    const double eps = double(S.eps);
     std::string msg;
     for (int32_t k = 0; ok && k < S.nwork; ++k)
-      ok = face_shape_ok(S, S.work[k], msg, kThickPlanar) &&
+      ok = flat_enough(S.work[k], msg) &&
            !(min_turn(S.work[k]) < -kReflexGuard * eps && max_reflex(S, S.work[k]) > kReflexAccept * eps);
     // points now outside a touched face: absorbed when within the thick bound
     drop_f_.clear();
@@ -624,7 +1070,8 @@ class CoplanarPass {
       return false;
     }
     undo_.keep(S);
-    ++S.count.coplanar_merges;
+    ++(split ? S.count.coplanar_splits : S.count.coplanar_merges);
+    if (group) ++S.count.coplanar_groups;
     if (absorbed_.empty()) absorbed_.assign(size_t(S.n), 0);
     for (size_t k = 0; k < drop_f_.size(); ++k)
       S.drop_point(drop_f_[k], drop_i_[k], [this](int32_t ff, int32_t i, T& d) { return outside(S, ff, i, d); });

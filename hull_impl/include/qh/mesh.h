@@ -28,7 +28,9 @@ struct Counters {
           prefiltered = 0,     // points the Akl-Toussaint throw-away kept out of the conflict lists
           merges_refused = 0,  // coplanar merges undone because their repairs reached a dead end (merge.h)
           coplanar_merges = 0,  // merges the coplanar pass kept (coplanar_pass.h)
-          folds_removed = 0;    // folded vertices collapsed away (vertex_removal.h)
+          folds_removed = 0,    // folded vertices collapsed away (vertex_removal.h)
+          coplanar_groups = 0,  // of those, merges of three faces in one trial (coplanar_pass.h run_groups)
+          coplanar_splits = 0;  // polygon splits the coplanar pass kept (coplanar_pass.h run_splits)
 };
 
 // A visible face holding more records than this has its coplanar points dropped when it is
