@@ -103,6 +103,7 @@ py::dict build(py::array_t<double, py::array::c_style | py::array::forcecast> pt
   st["prefiltered"] = R.count.prefiltered;
   st["merges_refused"] = R.count.merges_refused;
   st["coplanar_merges"] = R.count.coplanar_merges;
+  st["horizons_widened"] = R.count.horizons_widened;
   st["pool_bytes"] = R.pool_bytes;
   st["scale_exponent"] = R.scale_exponent;
   st["seconds"] = R.seconds;

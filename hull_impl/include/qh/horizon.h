@@ -28,8 +28,9 @@ inline bool visible_from(State<T>& S, int32_t f, int32_t eye) {
 
 // Fills S.vis (visible faces) and S.hz/hz_a/hz_b/hz_t (horizon edges in CCW order, their tails,
 // heads and outside twins). Returns false with a message when the horizon is not one simple loop.
+// A face whose f_force stamp is `forced` counts as visible whatever its plane test says.
 template <class T>
-bool build_horizon(State<T>& S, int32_t eye, int32_t f0, std::string& msg) {
+bool horizon_search(State<T>& S, int32_t eye, int32_t f0, int32_t forced, std::string& msg) {
   const int32_t st = ++S.stamp;
   S.nvis = 0;
   S.nhz = 0;
@@ -52,7 +53,7 @@ bool build_horizon(State<T>& S, int32_t eye, int32_t f0, std::string& msg) {
     if (S.f_visit[g] == st) continue;
     bool vis = false;
     if (S.f_nvis[g] != st) {
-      vis = visible_from(S, g, eye);
+      vis = S.f_force[g] == forced || visible_from(S, g, eye);
       if (!vis) S.f_nvis[g] = st;
     }
     if (vis) {
@@ -94,8 +95,71 @@ bool build_horizon(State<T>& S, int32_t eye, int32_t f0, std::string& msg) {
     S.hz_b[k] = b;
     S.hz_t[k] = S.e_twin[e];
   }
-  S.count.horizon_edges += n;
-  if (n > S.count.max_horizon) S.count.max_horizon = n;
+  return true;
+}
+
+// Beyond the talk: a fan triangle (a, b, eye) must face outward. With fat planes it need not: an
+// eye a little over eps above its face, beyond the edge a -> b in projection and within eps of
+// the plane of the face g across that edge (so g tests "not visible"), makes a triangle folded
+// back over g, its normal pointing into the hull. Its edges can pass every local convexity test
+// (a centroid test sees a nearly flat pair), so the merges keep it, and the points it should
+// cover are judged against an inverted plane from then on: dropped as inside when they are above
+// it, assigned to it when they are inside (fuzz, seed 7, a 79k-point float32 cone 0.004 across,
+// draw_large_case(11, 307): at iteration 6253 an eye 1.35 eps above a long sliver face gave two
+// such triangles, and by the end 93% of the input lay up to 8e4 eps outside). A folded triangle
+// means the eye sees g within the tolerance: g joins the visible set and the search runs again,
+// as Qhull merges a coplanar horizon facet into the new cone (C. B. Barber et al. 1996, sec. 4:
+// "coplanar horizon facets"). Folded: the initial tetrahedron's centroid, strictly inside every
+// face of a valid hull (thousands of eps inside on solid input), not strictly below the
+// triangle's plane, decided in double from the rounded coordinates. A few rounds at most; if one
+// of them pinches the horizon, or folds remain after kMaxForce rounds, the talk's horizon is used.
+constexpr int kMaxForce = 8;
+
+// Marks the faces across folded fan edges (f_force = forced) and returns how many folds there
+// are, or -1 when a fold lies over a face the eye is more than eps below: that face is not
+// visible within the tolerance either, and widening over it puts the eye's cone below it and
+// folds the fan over its other edges in turn (seen: a float32 torus, an eye 393 eps above its
+// face and 0.16 eps above the neighbour that folded, cascading into faces 1e4 eps above it).
+template <class T>
+int32_t folded_fan_edges(State<T>& S, int32_t eye, int32_t forced) {
+  const Vec3<double> q = convert<double>(S.p[eye]), c = convert<double>(S.interior);
+  int32_t folded = 0;
+  for (int32_t k = 0; k < S.nhz; ++k) {
+    const Vec3<double> a = convert<double>(S.p[S.hz_a[k]]), b = convert<double>(S.p[S.hz_b[k]]);
+    const Vec3<double> n = cross(b - a, q - a);
+    if (dot(n, c - a) >= 0) {
+      const int32_t g = S.e_face[S.hz_t[k]];
+      if (!(S.dist(g, eye) > -S.eps)) return -1;
+      S.f_force[g] = forced;
+      ++folded;
+    }
+  }
+  return folded;
+}
+
+template <class T>
+bool build_horizon(State<T>& S, int32_t eye, int32_t f0, std::string& msg) {
+  const int32_t forced = ++S.stamp;  // f_force stamp of this search (none yet)
+  bool ok = horizon_search(S, eye, f0, forced, msg);
+  if (ok && S.safety_nets && !S.exact && S.mutant == 0) {
+    int round = 0, folds = 0;
+    while (round < kMaxForce && (folds = folded_fan_edges(S, eye, forced)) > 0) {
+      ++round;
+      std::string m2;
+      if (!horizon_search(S, eye, f0, forced, m2)) { round = kMaxForce + 1; break; }
+    }
+    if (round > 0) {
+      if (round > kMaxForce || folds != 0) {
+        // no clean horizon: back to the talk's (nothing is forced under a fresh stamp)
+        ok = horizon_search(S, eye, f0, ++S.stamp, msg);
+      } else {
+        ++S.count.horizons_widened;
+      }
+    }
+  }
+  if (!ok) return false;
+  S.count.horizon_edges += S.nhz;
+  if (S.nhz > S.count.max_horizon) S.count.max_horizon = S.nhz;
   return true;
 }
 

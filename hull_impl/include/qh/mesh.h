@@ -25,7 +25,8 @@ struct Counters {
           max_horizon = 0, orphans = 0, plane_tests = 0, exact_tests = 0,
           prefiltered = 0,     // points the Akl-Toussaint throw-away kept out of the conflict lists
           merges_refused = 0,  // coplanar merges undone because their repairs reached a dead end (merge.h)
-          coplanar_merges = 0;  // merges the coplanar pass kept (coplanar_pass.h)
+          coplanar_merges = 0,  // merges the coplanar pass kept (coplanar_pass.h)
+          horizons_widened = 0;  // horizons widened over faces a folded fan triangle covered (horizon.h)
 };
 
 // A visible face holding more records than this has its coplanar points dropped when it is
@@ -57,6 +58,7 @@ struct State {
   int32_t fcap = 0;
   int32_t *f_edge = nullptr, *f_far = nullptr;
   int32_t *f_visit = nullptr, *f_nvis = nullptr, *f_work = nullptr, *f_tri = nullptr;  // f_tri: 3 per face
+  int32_t* f_force = nullptr;  // stamp: a face the horizon search must treat as visible (horizon.h)
   Vec3<T>*f_n = nullptr, *f_c = nullptr;
   T *f_area = nullptr, *f_fardist = nullptr;
   uint8_t* f_alive = nullptr;
@@ -174,6 +176,7 @@ struct State {
     efree.stack = a.take<int32_t>(ecap); efree.cap = ecap;
     f_edge = a.take<int32_t>(fcap); f_seg = a.take<int32_t>(fcap); f_cnt = a.take<int32_t>(fcap); f_far = a.take<int32_t>(fcap);
     f_visit = a.take<int32_t>(fcap); f_nvis = a.take<int32_t>(fcap); f_work = a.take<int32_t>(fcap);
+    f_force = a.take<int32_t>(fcap);
     f_tri = a.take<int32_t>(3 * size_t(fcap));
     f_n = a.take<Vec3<T>>(fcap); f_c = a.take<Vec3<T>>(fcap);
     f_area = a.take<T>(fcap); f_fardist = a.take<T>(fcap);
@@ -221,7 +224,7 @@ struct State {
     if (f < 0) { exhausted = true; return -1; }
     if (fresh) f_ver[f] = 0;  // versions keep growing across reuse of the slot
     f_alive[f] = 1; f_seg[f] = 0; f_cnt[f] = 0; f_far[f] = -1; f_fardist[f] = T(0);
-    f_visit[f] = -1; f_nvis[f] = -1; f_work[f] = -1;
+    f_visit[f] = -1; f_nvis[f] = -1; f_work[f] = -1; f_force[f] = -1;
     return f;
   }
 
