@@ -177,3 +177,18 @@ def test_exact_ulp_near_collinear_kettner_has_the_exact_vertices():
     h = quickhull(p, epsilon="exact", precision="float64")
     assert h.status == "ok", h.message
     assert sorted(int(i) for i in h.vertex_ids) == sorted(int(i) for i in exact_hull(p).vertex_ids)
+
+
+@pytest.mark.parametrize("name", ["talk-float32-containment-cycle-cone_disk",
+                                  "talk-float32-containment-cycle-clustered"])
+def test_containment_is_judged_on_the_unrounded_input(name):
+    """An 11-point cone and a 24-point cluster (campaign seed 7, cases 349 and 5100): the loop
+    deleted the same points in every containment round, and the last round let one stay 1.97 eps
+    outside by its float-rounded coordinates -- 2.0-2.07 eps by the input's, which the
+    containment oracle measures. The pass now measures the unrounded input point, so the point
+    is protected from optional merges (past 2 eps) and ends inside."""
+    p = repro(name)
+    h = quickhull(p)
+    check_ok_hull(p, h)
+    bad = [f for f in check(p, h.faces, hull=h, epsilon=h.epsilon) if f.severity == "error"]
+    assert not bad, [f.message for f in bad]

@@ -603,7 +603,10 @@ class Quickhull {
       const bool sampled = i == next_sample;
       if (sampled) next_sample += stride;
       if (S.v_mark[i] == st || (!all && !S.v_readded[i] && !sampled)) continue;
-      const Vec3<double> q = convert<double>(S.p[i]);
+      // the unrounded input point, as the containment oracle measures it (float32 rounding moves
+      // a point by up to ~0.2 eps: an 11-point cone came out ok with a point 1.97 eps outside
+      // in the rounded coordinates and 2.007 in the input's)
+      const Vec3<double> q = in_ ? input_point(i) : convert<double>(S.p[i]);
       // the largest height first (a max reduction the compiler vectorises), the face only for
       // the rare point that is outside
       double best = -INFINITY;
