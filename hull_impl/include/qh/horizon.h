@@ -28,9 +28,9 @@ inline bool visible_from(State<T>& S, int32_t f, int32_t eye) {
 
 // Fills S.vis (visible faces) and S.hz/hz_a/hz_b/hz_t (horizon edges in CCW order, their tails,
 // heads and outside twins). Returns false with a message when the horizon is not one simple loop.
-// A face whose f_force stamp is `forced` counts as visible whatever its plane test says.
+// A face in S.forced counts as visible whatever its plane test says.
 template <class T>
-bool horizon_search(State<T>& S, int32_t eye, int32_t f0, int32_t forced, std::string& msg) {
+bool horizon_search(State<T>& S, int32_t eye, int32_t f0, std::string& msg) {
   const int32_t st = ++S.stamp;
   S.nvis = 0;
   S.nhz = 0;
@@ -53,7 +53,7 @@ bool horizon_search(State<T>& S, int32_t eye, int32_t f0, int32_t forced, std::s
     if (S.f_visit[g] == st) continue;
     bool vis = false;
     if (S.f_nvis[g] != st) {
-      vis = S.f_force[g] == forced || visible_from(S, g, eye);
+      vis = (S.nforced > 0 && S.is_forced(g)) || visible_from(S, g, eye);
       if (!vis) S.f_nvis[g] = st;
     }
     if (vis) {
@@ -115,13 +115,13 @@ bool horizon_search(State<T>& S, int32_t eye, int32_t f0, int32_t forced, std::s
 // of them pinches the horizon, or folds remain after kMaxForce rounds, the talk's horizon is used.
 constexpr int kMaxForce = 8;
 
-// Marks the faces across folded fan edges (f_force = forced) and returns how many folds there
-// are, or -1 when a fold lies over a face the eye is more than eps below: that face is not
+// Adds the faces across folded fan edges to S.forced and returns how many folds there are, or
+// -1 when the list is full or a fold lies over a face the eye is more than eps below: that face is not
 // visible within the tolerance either, and widening over it puts the eye's cone below it and
 // folds the fan over its other edges in turn (seen: a float32 torus, an eye 393 eps above its
 // face and 0.16 eps above the neighbour that folded, cascading into faces 1e4 eps above it).
 template <class T>
-int32_t folded_fan_edges(State<T>& S, int32_t eye, int32_t forced) {
+int32_t folded_fan_edges(State<T>& S, int32_t eye) {
   const Vec3<double> q = convert<double>(S.p[eye]), c = convert<double>(S.interior);
   int32_t folded = 0;
   for (int32_t k = 0; k < S.nhz; ++k) {
@@ -130,7 +130,10 @@ int32_t folded_fan_edges(State<T>& S, int32_t eye, int32_t forced) {
     if (dot(n, c - a) >= 0) {
       const int32_t g = S.e_face[S.hz_t[k]];
       if (!(S.dist(g, eye) > -S.eps)) return -1;
-      S.f_force[g] = forced;
+      if (!S.is_forced(g)) {
+        if (S.nforced >= State<T>::kMaxForced) return -1;
+        S.forced[S.nforced++] = g;
+      }
       ++folded;
     }
   }
@@ -139,19 +142,20 @@ int32_t folded_fan_edges(State<T>& S, int32_t eye, int32_t forced) {
 
 template <class T>
 bool build_horizon(State<T>& S, int32_t eye, int32_t f0, std::string& msg) {
-  const int32_t forced = ++S.stamp;  // f_force stamp of this search (none yet)
-  bool ok = horizon_search(S, eye, f0, forced, msg);
+  S.nforced = 0;
+  bool ok = horizon_search(S, eye, f0, msg);
   if (ok && S.safety_nets && !S.exact && S.mutant == 0) {
     int round = 0, folds = 0;
-    while (round < kMaxForce && (folds = folded_fan_edges(S, eye, forced)) > 0) {
+    while (round < kMaxForce && (folds = folded_fan_edges(S, eye)) > 0) {
       ++round;
       std::string m2;
-      if (!horizon_search(S, eye, f0, forced, m2)) { round = kMaxForce + 1; break; }
+      if (!horizon_search(S, eye, f0, m2)) { round = kMaxForce + 1; break; }
     }
     if (round > 0) {
       if (round > kMaxForce || folds != 0) {
-        // no clean horizon: back to the talk's (nothing is forced under a fresh stamp)
-        ok = horizon_search(S, eye, f0, ++S.stamp, msg);
+        // no clean horizon: back to the talk's
+        S.nforced = 0;
+        ok = horizon_search(S, eye, f0, msg);
       } else {
         ++S.count.horizons_widened;
       }

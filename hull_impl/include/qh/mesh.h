@@ -58,7 +58,6 @@ struct State {
   int32_t fcap = 0;
   int32_t *f_edge = nullptr, *f_far = nullptr;
   int32_t *f_visit = nullptr, *f_nvis = nullptr, *f_work = nullptr, *f_tri = nullptr;  // f_tri: 3 per face
-  int32_t* f_force = nullptr;  // stamp: a face the horizon search must treat as visible (horizon.h)
   Vec3<T>*f_n = nullptr, *f_c = nullptr;
   T *f_area = nullptr, *f_fardist = nullptr;
   uint8_t* f_alive = nullptr;
@@ -115,6 +114,16 @@ struct State {
   int32_t *vis = nullptr, nvis = 0;
   int32_t *hz = nullptr, *hz_a = nullptr, *hz_b = nullptr, *hz_t = nullptr, nhz = 0;
   int32_t *work = nullptr, nwork = 0;
+  // faces the horizon search treats as visible whatever their plane test (horizon.h
+  // build_horizon: a folded fan triangle covered them); a few at most, so a short list
+  static constexpr int32_t kMaxForced = 64;
+  int32_t forced[kMaxForced];
+  int32_t nforced = 0;
+  bool is_forced(int32_t f) const {
+    for (int32_t k = 0; k < nforced; ++k)
+      if (forced[k] == f) return true;
+    return false;
+  }
   int32_t *shared = nullptr;
   int32_t stamp = 0, wstamp = 0;
 
@@ -176,7 +185,6 @@ struct State {
     efree.stack = a.take<int32_t>(ecap); efree.cap = ecap;
     f_edge = a.take<int32_t>(fcap); f_seg = a.take<int32_t>(fcap); f_cnt = a.take<int32_t>(fcap); f_far = a.take<int32_t>(fcap);
     f_visit = a.take<int32_t>(fcap); f_nvis = a.take<int32_t>(fcap); f_work = a.take<int32_t>(fcap);
-    f_force = a.take<int32_t>(fcap);
     f_tri = a.take<int32_t>(3 * size_t(fcap));
     f_n = a.take<Vec3<T>>(fcap); f_c = a.take<Vec3<T>>(fcap);
     f_area = a.take<T>(fcap); f_fardist = a.take<T>(fcap);
@@ -224,7 +232,7 @@ struct State {
     if (f < 0) { exhausted = true; return -1; }
     if (fresh) f_ver[f] = 0;  // versions keep growing across reuse of the slot
     f_alive[f] = 1; f_seg[f] = 0; f_cnt[f] = 0; f_far[f] = -1; f_fardist[f] = T(0);
-    f_visit[f] = -1; f_nvis[f] = -1; f_work[f] = -1; f_force[f] = -1;
+    f_visit[f] = -1; f_nvis[f] = -1; f_work[f] = -1;
     return f;
   }
 
