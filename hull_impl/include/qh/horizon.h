@@ -107,17 +107,20 @@ bool horizon_search(State<T>& S, int32_t eye, int32_t f0, std::string& msg) {
 // it, assigned to it when they are inside (fuzz, seed 7, a 79k-point float32 cone 0.004 across,
 // draw_large_case(11, 307): at iteration 6253 an eye 1.35 eps above a long sliver face gave two
 // such triangles, and by the end 93% of the input lay up to 8e4 eps outside). A folded triangle
-// means the eye sees g within the tolerance: g joins the visible set and the search runs again,
-// as Qhull merges a coplanar horizon facet into the new cone (C. B. Barber et al. 1996, sec. 4:
-// "coplanar horizon facets"). Folded: the initial tetrahedron's centroid, strictly inside every
-// face of a valid hull (thousands of eps inside on solid input), not strictly below the
-// triangle's plane, decided in double from the rounded coordinates. A few rounds at most; if one
-// of them pinches the horizon, or folds remain after kMaxForce rounds, the talk's horizon is used.
+// means the eye sees g within the tolerance: g joins the visible set and the search runs again.
+// (Qhull's qh_findhorizon marks a horizon facet with the point above -MAXcoplanar "coplanar
+// horizon" and merges the new facets into it afterwards, qh_premerge -> qh_mergecycle; here the
+// eye's cone covers it instead, so the fan over its far edges replaces it.) Folded: the initial
+// tetrahedron's centroid, strictly inside every face of a valid hull (thousands of eps inside
+// on solid input), not strictly below the triangle's plane, decided in double from the rounded
+// coordinates. A few rounds at most; if one of them pinches the horizon, or folds remain after
+// kMaxForce rounds, the talk's horizon is used.
 constexpr int kMaxForce = 8;
 
 // Adds the faces across folded fan edges to S.forced and returns how many folds there are, or
-// -1 when the list is full or a fold lies over a face the eye is more than eps below: that face is not
-// visible within the tolerance either, and widening over it puts the eye's cone below it and
+// -1 when the list is full or a fold lies over a face the eye is more than eps below (Qhull's
+// coplanar-horizon bound, MAXcoplanar, is the same kind of test): that face is not visible
+// within the tolerance either, and widening over it puts the eye's cone below it and
 // folds the fan over its other edges in turn (seen: a float32 torus, an eye 393 eps above its
 // face and 0.16 eps above the neighbour that folded, cascading into faces 1e4 eps above it).
 template <class T>
