@@ -111,10 +111,13 @@ bool horizon_search(State<T>& S, int32_t eye, int32_t f0, std::string& msg) {
 // (Qhull's qh_findhorizon marks a horizon facet with the point above -MAXcoplanar "coplanar
 // horizon" and merges the new facets into it afterwards, qh_premerge -> qh_mergecycle; here the
 // eye's cone covers it instead, so the fan over its far edges replaces it.) Folded: the initial
-// tetrahedron's centroid, strictly inside every face of a valid hull (thousands of eps inside
-// on solid input), not strictly below the triangle's plane, decided in double from the rounded
-// coordinates. A few rounds at most; if one of them pinches the horizon, or folds remain after
-// kMaxForce rounds, the talk's horizon is used.
+// tetrahedron's centroid, inside every face of a valid hull (thousands of eps inside on solid
+// input), more than eps above the triangle's plane, decided in double from the rounded
+// coordinates (a fold by rounding alone would leave it within a few eps; so would any plane of
+// a hull a few eps across, where the test says nothing: a 378-point gaussian cluster, case
+// 1764, had folds with the centroid 0.2 eps above and ended failed with an inverted face when
+// they were widened). A few rounds at most; if one of them pinches the horizon, or folds remain
+// after kMaxForce rounds, the talk's horizon is used.
 constexpr int kMaxForce = 8;
 
 // Adds the faces across folded fan edges to S.forced and returns how many folds there are, or
@@ -126,11 +129,12 @@ constexpr int kMaxForce = 8;
 template <class T>
 int32_t folded_fan_edges(State<T>& S, int32_t eye) {
   const Vec3<double> q = convert<double>(S.p[eye]), c = convert<double>(S.interior);
+  const double eps = double(S.eps);
   int32_t folded = 0;
   for (int32_t k = 0; k < S.nhz; ++k) {
     const Vec3<double> a = convert<double>(S.p[S.hz_a[k]]), b = convert<double>(S.p[S.hz_b[k]]);
     const Vec3<double> n = cross(b - a, q - a);
-    if (dot(n, c - a) >= 0) {
+    if (dot(n, c - a) > eps * length(n)) {
       const int32_t g = S.e_face[S.hz_t[k]];
       if (!(S.dist(g, eye) > -S.eps)) return -1;
       if (!S.is_forced(g)) {
@@ -147,7 +151,8 @@ template <class T>
 bool build_horizon(State<T>& S, int32_t eye, int32_t f0, std::string& msg) {
   S.nforced = 0;
   bool ok = horizon_search(S, eye, f0, msg);
-  if (ok && S.safety_nets && !S.exact && S.mutant == 0) {
+  bool nowide = false;
+  if (ok && S.safety_nets && !S.exact && S.mutant == 0 && !nowide) {
     int round = 0, folds = 0;
     while (round < kMaxForce && (folds = folded_fan_edges(S, eye)) > 0) {
       ++round;
