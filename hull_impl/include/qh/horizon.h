@@ -151,8 +151,7 @@ template <class T>
 bool build_horizon(State<T>& S, int32_t eye, int32_t f0, std::string& msg) {
   S.nforced = 0;
   bool ok = horizon_search(S, eye, f0, msg);
-  bool nowide = false;
-  if (ok && S.safety_nets && !S.exact && S.mutant == 0 && !nowide) {
+  if (ok && S.safety_nets && !S.exact && S.mutant == 0) {
     int round = 0, folds = 0;
     while (round < kMaxForce && (folds = folded_fan_edges(S, eye)) > 0) {
       ++round;
