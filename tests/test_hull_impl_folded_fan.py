@@ -53,3 +53,22 @@ def test_a_fold_over_a_face_the_eye_is_far_below_is_not_widened():
     h = quickhull(p)
     assert h.status == "ok", h.message
     assert worst_outside_eps(p, h) <= 2.0
+
+
+def test_folds_on_a_hull_a_few_eps_across_are_not_widened():
+    """A 378-point float32 gaussian cluster (campaign seed 7, case 1764) is a few eps across:
+    every fan triangle's plane passes within a fraction of eps of the interior point, so the fold
+    test says nothing there (the centroid was 0.2 eps above); widening on it ended the build with
+    an inverted face. A fold needs the interior point more than eps above the triangle."""
+    import os
+    import sys
+
+    from qhlab.generators.cases import draw_case
+
+    sys.path.insert(0, os.path.dirname(__file__))
+    from test_hull_impl_checks import check_ok_hull
+
+    p = draw_case(7, 1764).points
+    h = quickhull(p)
+    check_ok_hull(p, h)
+    assert not [f for f in check(p, h.faces, hull=h, epsilon=h.epsilon) if f.severity == "error"]
