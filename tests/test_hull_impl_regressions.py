@@ -208,3 +208,18 @@ def test_exact_coplanar_outline_is_the_exact_polygon(seed, index, precision):
     corners = lambda ids: sorted(set(map(tuple, p[list(ids)].tolist())))  # noqa: E731
     assert corners(h.vertex_ids) == corners(x.vertex_ids)
     assert len(h.vertex_ids) == len(corners(h.vertex_ids))  # one index per corner
+
+
+@pytest.mark.parametrize("name", ["talk-float32-containment-cycle-cone_disk",
+                                  "talk-float32-containment-cycle-clustered"])
+def test_containment_is_judged_on_the_unrounded_input(name):
+    """An 11-point cone and a 24-point cluster (campaign seed 7, cases 349 and 5100): the loop
+    deleted the same points in every containment round, and the last round let one stay 1.97 eps
+    outside by its float-rounded coordinates -- 2.0-2.07 eps by the input's, which the
+    containment oracle measures. The pass now measures the unrounded input point, so the point
+    is protected from optional merges (past 2 eps) and ends inside."""
+    p = repro(name)
+    h = quickhull(p)
+    check_ok_hull(p, h)
+    bad = [f for f in check(p, h.faces, hull=h, epsilon=h.epsilon) if f.severity == "error"]
+    assert not bad, [f.message for f in bad]

@@ -30,7 +30,8 @@ struct Counters {
           coplanar_merges = 0,  // merges the coplanar pass kept (coplanar_pass.h)
           folds_removed = 0,    // folded vertices collapsed away (vertex_removal.h)
           coplanar_groups = 0,  // of those, merges of three faces in one trial (coplanar_pass.h run_groups)
-          coplanar_splits = 0;  // polygon splits the coplanar pass kept (coplanar_pass.h run_splits)
+          coplanar_splits = 0,  // polygon splits the coplanar pass kept (coplanar_pass.h run_splits)
+          horizons_widened = 0;  // horizons widened over faces a folded fan triangle covered (horizon.h)
 };
 
 // A visible face holding more records than this has its coplanar points dropped when it is
@@ -125,6 +126,16 @@ struct State {
   int32_t *vis = nullptr, nvis = 0;
   int32_t *hz = nullptr, *hz_a = nullptr, *hz_b = nullptr, *hz_t = nullptr, nhz = 0;
   int32_t *work = nullptr, nwork = 0;
+  // faces the horizon search treats as visible whatever their plane test (horizon.h
+  // build_horizon: a folded fan triangle covered them); a few at most, so a short list
+  static constexpr int32_t kMaxForced = 64;
+  int32_t forced[kMaxForced];
+  int32_t nforced = 0;
+  bool is_forced(int32_t f) const {
+    for (int32_t k = 0; k < nforced; ++k)
+      if (forced[k] == f) return true;
+    return false;
+  }
   int32_t *shared = nullptr;
   int32_t stamp = 0, wstamp = 0;
 
