@@ -606,8 +606,16 @@ class Quickhull {
       if (S.v_mark[i] == st || (!all && !S.v_readded[i] && !sampled)) continue;
       // the unrounded input point, as the containment oracle measures it (float32 rounding moves
       // a point by up to ~0.2 eps: an 11-point cone came out ok with a point 1.97 eps outside
-      // in the rounded coordinates and 2.007 in the input's)
-      const Vec3<double> q = in_ ? input_point(i) : convert<double>(S.p[i]);
+      // in the rounded coordinates and 2.007 in the input's) -- unless rounding moved it by more
+      // than a quarter eps: re-inserting the rounded point cannot bring the input's inside, and
+      // with `absolute` far off the origin (eps below float32 rounding) every point re-inserted,
+      // round after round, until "conflict buffer full" (fuzz: 23 of 1500 such builds)
+      const Vec3<double> qr = convert<double>(S.p[i]);
+      Vec3<double> q = qr;
+      if (in_) {
+        const Vec3<double> qi = input_point(i);
+        if (std::max(std::fabs(qi.x - qr.x), std::max(std::fabs(qi.y - qr.y), std::fabs(qi.z - qr.z))) <= 0.25 * eps) q = qi;
+      }
       // the largest height first (a max reduction the compiler vectorises), the face only for
       // the rare point that is outside
       double best = -INFINITY;
