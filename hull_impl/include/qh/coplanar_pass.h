@@ -46,6 +46,7 @@
 // bound it).
 #pragma once
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <cstring>
@@ -75,6 +76,23 @@ constexpr double kThickOutside = 1.75;
 // accept, was the only thing between ~15 hulls and a clean result.
 constexpr double kThickPlanarInput = 1.96;
 constexpr double kThickPlanarWork = 1.98;
+// With the input at hand (fine_input), a point a thick face absorbs is measured as the
+// containment oracle measures it (the input point against the input-fitted supporting plane) and
+// as the final containment pass does (against the output planes); both must be within this many
+// eps, and the containment pass then leaves it as it is (Quickhull::containment_pass). The
+// oracle and the final check are at 2 eps; the two measures here are theirs up to a few ulps.
+// Fuzz, talk/float32: trials rejected for a point 1.75-1.95 eps out on the rounded coordinates
+// were the most frequent near miss on the hulls left with coplanar edges.
+constexpr double kThickOutsideInput = 1.9;
+// Double working coordinates (CoplanarPass::fine_double): the oracles measure the working
+// coordinates themselves, but round by ~0.2 eps on their own (and a needle's least-squares
+// normal is not accurate to eps), so the float32 bounds near 2 eps do not hold there.
+// Their rounding is a fraction of an ulp of the largest coordinate per evaluation, so the
+// margin below 2 eps is kRound64 such ulps (DBL_EPSILON times the largest coordinate), bounded
+// to [kThickPlanar, kThick64]: eps 3.3 ulps gets 1.75 eps (fuzz, talk/float64: a fan face kept
+// at 1.8 eps by our fit measured 2.005 eps in the planarity oracle's), eps 9 ulps 1.86.
+constexpr double kRound64 = 1.25;
+constexpr double kThick64 = 1.9;
 // ... where eps is at most this many float ulps of the largest coordinate (CoplanarPass::fine_input).
 constexpr double kFineEps = 32;
 
@@ -434,15 +452,35 @@ class CoplanarPass {
   // face 6.4 eps bent in a later iteration).
   bool fine_input() const {
     if (!in_ || sizeof(T) != 4) return false;
+    return fine_eps(std::numeric_limits<float>::epsilon());
+  }
+  // Double working coordinates with eps within kFineEps double ulps of the largest coordinate
+  // (the talk's and Qhull's formulas): the oracles measure these very coordinates, with their own
+  // rounding of ~0.2 eps (see fine_input), so the bounds go up to thick64() (kRound64) --
+  // not to the float32 ones near 2 eps.
+  bool fine_double() const { return sizeof(T) == 8 && fine_eps(std::numeric_limits<double>::epsilon()); }
+  bool fine_eps(double ulp) const {
     if (coord_max_ < 0) {
       double m = 0;
       for (int32_t i = 0; i < S.n; ++i)
         m = std::max(m, std::max(std::fabs(double(S.p[i].x)), std::max(std::fabs(double(S.p[i].y)), std::fabs(double(S.p[i].z)))));
       coord_max_ = m;
     }
-    return double(S.eps) <= kFineEps * coord_max_ * double(std::numeric_limits<float>::epsilon());
+    return double(S.eps) <= kFineEps * coord_max_ * ulp;
   }
   mutable double coord_max_ = -1;  // fine_input: max |coordinate| of the working points
+
+  // How far above a face, in eps, a thick face may hold a point (see height_of): the final
+  // containment pass leaves absorbed points that are within it where they are.
+  double thick_outside() const { return fine_input() ? kThickOutsideInput : fine_double() ? thick64() : kThickOutside; }
+  // Flatness bound on the working coordinates (without fine_input).
+  double thick_planar() const { return fine_double() ? thick64() : kThickPlanar; }
+  // The float64 bound of both (see kRound64).
+  double thick64() const {
+    (void)fine_double();  // sets coord_max_
+    const double ulps = double(S.eps) / (coord_max_ * std::numeric_limits<double>::epsilon());
+    return std::max(kThickPlanar, std::min(kThick64, 2.0 - kRound64 / ulps));
+  }
 
   // Runs the pass; returns the number of merges accepted.
   int run() {
@@ -494,6 +532,7 @@ class CoplanarPass {
   std::vector<Vec3<double>> pn_, pc_;  // collect_candidates: plane of each face slot
   std::vector<uint8_t> pok_;
   std::vector<int32_t> ring_, verts_, drop_f_, drop_i_, pending_;
+  std::vector<std::array<double, 8>> hp_;  // cache_planes
 
   // Second phase, for coplanar edges no merge across them resolves (a gently curved cap: merging
   // f and g deletes a vertex 2-3 eps above the merged plane, or bends it past the bound): merge
@@ -904,7 +943,7 @@ class CoplanarPass {
   // the input at hand kThickPlanarWork there and kThickPlanarInput on the input (the oracle's
   // own measure).
   bool flat_enough(int32_t f, std::string& msg) {
-    if (!fine_input()) return face_shape_ok(S, f, msg, kThickPlanar);
+    if (!fine_input()) return face_shape_ok(S, f, msg, thick_planar());
     if (!face_shape_ok(S, f, msg, kThickPlanarWork)) return false;
     return !S.f_alive[f] || planar_deviation(S, f, double(S.eps), in_) <= kThickPlanarInput * double(S.eps);
   }
@@ -958,17 +997,61 @@ class CoplanarPass {
     o[0] = n.x; o[1] = n.y; o[2] = n.z; o[3] = d;
   }
 
-  // Largest distance of q above the supporting planes of the live faces in faces[0..nf).
-  double height_above(Vec3<double> q, const int32_t* faces, int32_t nf) {
-    double best = -INFINITY;
-    for (int32_t k = 0; k < nf; ++k) {
-      const int32_t f = faces[k];
+  // The input-fitted supporting plane (fit_plane on the input, moved out to the face's highest
+  // input corner): the containment oracle's plane (oracles/containment.py output_planes).
+  void input_support_plane(int32_t f, double o[4]) {
+    Vec3<double> n, c;
+    if (!fit_plane(S, f, double(S.eps), in_, n, c)) { output_plane(S, f, o); return; }
+    double d = dot(n, c);
+    const int32_t e0 = S.f_edge[f];
+    int32_t e = e0, steps = 0;
+    do { d = std::max(d, dot(n, in_(S.e_head[e]))); e = S.e_next[e]; } while (e != e0 && ++steps <= S.ecap);
+    o[0] = n.x; o[1] = n.y; o[2] = n.z; o[3] = d;
+  }
+
+  // The planes a trial's heights are measured against, once per settle (not once per point and
+  // face): per live touched face, the supporting plane (support_plane) on the working
+  // coordinates, or with fine_input the containment oracle's (input_support_plane) and the
+  // containment pass's (output_plane).
+  void cache_planes() {
+    hp_.clear();
+    const bool fine = fine_input();
+    for (int32_t k = 0; k < S.nwork; ++k) {
+      const int32_t f = S.work[k];
       if (!S.f_alive[f]) continue;
-      double o[4];
-      support_plane(f, o);
-      best = std::max(best, o[0] * q.x + o[1] * q.y + o[2] * q.z - o[3]);
+      std::array<double, 8> o{};
+      if (fine) input_support_plane(f, o.data());
+      else support_plane(f, o.data());
+      output_plane(S, f, o.data() + 4);
+      hp_.push_back(o);
     }
-    return best;
+  }
+
+  // Height of point i above the touched faces (cache_planes), in eps: on the working
+  // coordinates; with fine_input the larger of the containment oracle's measure (the input
+  // point against the input-fitted planes) and the containment pass's (the point it measures --
+  // the input one unless rounding moved it by more than eps/4 -- against the output planes),
+  // so a point absorbed within thick_outside() is neither reported nor re-inserted.
+  double height_of(int32_t i) {
+    const double eps = double(S.eps);
+    const Vec3<double> w = convert<double>(S.p[i]);
+    double best = -INFINITY;
+    if (!fine_input()) {
+      // with the higher float64 bound, the final containment pass's planes too
+      const bool out = fine_double();
+      for (const auto& o : hp_) {
+        best = std::max(best, o[0] * w.x + o[1] * w.y + o[2] * w.z - o[3]);
+        if (out) best = std::max(best, o[4] * w.x + o[5] * w.y + o[6] * w.z - o[7]);
+      }
+      return best / eps;
+    }
+    const Vec3<double> qi = in_(i);
+    const Vec3<double> qc = std::max(std::fabs(qi.x - w.x), std::max(std::fabs(qi.y - w.y), std::fabs(qi.z - w.z))) <= 0.25 * eps ? qi : w;
+    for (const auto& o : hp_) {
+      best = std::max(best, o[0] * qi.x + o[1] * qi.y + o[2] * qi.z - o[3]);
+      best = std::max(best, o[4] * qc.x + o[5] * qc.y + o[6] * qc.z - o[7]);
+    }
+    return best / eps;
   }
 
   // One trial: g (across e) merged into f -- and, with h >= 0, the face h merged into the result
@@ -1026,6 +1109,7 @@ class CoplanarPass {
       ok = flat_enough(S.work[k], msg) &&
            !(min_turn(S.work[k]) < -kReflexGuard * eps && max_reflex(S, S.work[k]) > kReflexAccept * eps);
     // points now outside a touched face: absorbed when within the thick bound
+    if (ok) cache_planes();
     drop_f_.clear();
     drop_i_.clear();
     for (int32_t k = 0; ok && k < S.nwork; ++k) {
@@ -1035,8 +1119,8 @@ class CoplanarPass {
       for (int32_t j = 0; ok && j < S.f_cnt[w]; ++j) {
         T d;
         if (!outside(S, w, r[j].i, d)) continue;
-        const double h = height_above(convert<double>(S.p[r[j].i]), S.work, S.nwork);
-        if (h > kThickOutside * eps) ok = false;
+        const double h = height_of(r[j].i);
+        if (h > thick_outside()) ok = false;
         drop_f_.push_back(w);
         drop_i_.push_back(r[j].i);
       }
@@ -1048,13 +1132,14 @@ class CoplanarPass {
       face_vertices(ring_.data(), int32_t(ring_.size()), nullptr, st);
       for (int32_t v : verts_) {
         if (S.v_mark[v] == st) continue;
-        if (height_above(convert<double>(S.p[v]), S.work, S.nwork) > kThickOutside * eps) { ok = false; break; }
+        const double hv = height_of(v);
+        if (hv > thick_outside()) { ok = false; break; }
         drop_i_.push_back(v);  // absorbed (drop_f_ is shorter: no conflict record to drop)
       }
     }
     // points absorbed by earlier merges must stay within the bound of the faces that moved
     for (size_t k = 0; ok && k < ids_.size(); ++k)
-      if (height_above(convert<double>(S.p[ids_[k]]), S.work, S.nwork) > kThickOutside * eps) ok = false;
+      if (height_of(ids_[k]) > thick_outside()) ok = false;
     if (ok) {
       int32_t after = 0;
       bool concave_after = false;

@@ -83,6 +83,7 @@ class Quickhull {
     Result R;
     absorbed_.clear();
     absorbed_ids_.clear();
+    thick_outside_ = kThickOutside;
     reinserted_.clear();
     built_3d_ = false;
     flat_verdict_ = opt.flat_verdict;
@@ -102,6 +103,7 @@ class Quickhull {
   // Points a thick face absorbed in the coplanar pass (coplanar_pass.h), or empty.
   std::vector<uint8_t> absorbed_;
   std::vector<int32_t> absorbed_ids_;
+  double thick_outside_ = kThickOutside;  // CoplanarPass::thick_outside: the absorbed points' bound
   // How often the containment pass re-inserted each point (empty until the first), see there.
   std::vector<uint8_t> reinserted_;
   static constexpr uint8_t kProtectAfter = 2;
@@ -277,6 +279,7 @@ class Quickhull {
     CoplanarPass<T> pass(S, absorbed_, absorbed_ids_);
     pass.set_input(InputPoints{in_, in_k_, in_ex_});
     pass.run();
+    thick_outside_ = pass.thick_outside();
     if (S.error) { R.message = std::string("coplanar pass: ") + S.error; return false; }
     // a hull left with coplanar edges may be thin input: a blob, a needle or a slab within the
     // thick bound of a point, a line or a plane (coplanar_pass.h kThinVerdict)
@@ -647,7 +650,7 @@ class Quickhull {
       }
       best = bd;
       // absorbed by a thick face (coplanar_pass.h): re-inserting it would recreate the gray zone
-      if (reinsert && !absorbed_.empty() && absorbed_[size_t(i)] && best <= kThickOutside * eps) continue;
+      if (reinsert && !absorbed_.empty() && absorbed_[size_t(i)] && best <= thick_outside_ * eps) continue;
       // outside the extended plane but next to a corner (a cluster at a vertex): within eps of
       // the hull's surface, which is what containment means (the oracles judge the same way)
       if (near_vertex(q, faces[bf], reinsert ? eps : 2 * eps)) continue;
