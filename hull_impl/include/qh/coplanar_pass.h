@@ -525,6 +525,9 @@ class CoplanarPass {
   int trials_ = 0;
   bool ran_ = false;
   bool fresh_ = false;  // cand_ describes the current hull
+  bool scanned_ = false;  // collect_candidates scanned every edge once
+  std::vector<int32_t> touched_, redo_;  // faces kept trials wrote since; collect_candidates' edges
+  std::vector<uint8_t> dirty_;
   bool within_budget() const { return trials_ < kMaxTrials; }
   int nb_end_ = 0;  // run_neighbours: trial count at which it stops
   bool nb_budget() const { return within_budget() && trials_ < nb_end_; }
@@ -864,35 +867,69 @@ class CoplanarPass {
     return false;
   }
 
-  // Every coplanar edge of the hull (one half-edge each), worst first.
+  // Every coplanar edge of the hull (one half-edge each: the lower id of the two), worst first
+  // (ties by edge id). The first call scans every edge; later ones only the edges of the faces
+  // kept trials touched since (touched_) and the earlier list: a trial changes the geometry of
+  // its work-list faces only (the rest of its writes are conflict records), so an edge between
+  // two untouched faces keeps its measure -- the same list as a full scan, at the cost of what
+  // changed (on a 1e5-point sphere each full scan of its 540k edges cost ~30 ms, once per round
+  // and phase).
   void collect_candidates() {
-    cand_.clear();
     fresh_ = true;
     const double eps = double(S.eps), band = -kCoplanarBand * eps;
     // A float prefilter with the hull's own planes (normals rounded once from double), 3 eps
     // wide: the oracles' planes differ from them by rounding and, for a bent polygon, by its
     // bend (< 2 eps). Each face's double plane is fitted once, when first needed.
     const int32_t F = S.ffree.bump;
+    const bool full = !scanned_;
+    if (full) pok_.assign(size_t(F), 2);  // 2: not fitted yet
+    else pok_.resize(size_t(F), 2);
     pn_.resize(size_t(F));
     pc_.resize(size_t(F));
-    pok_.assign(size_t(F), 2);  // 2: not fitted yet
     auto plane = [&](size_t f) {
       if (pok_[f] == 2) pok_[f] = plane_of(int32_t(f), pn_[f], pc_[f]) ? 1 : 0;
       return pok_[f] == 1;
     };
     const T pre = T(-3.0 * eps);
-    for (int32_t e = 0; e < S.efree.bump; ++e) {
-      if (!S.e_alive[e]) continue;
+    auto consider = [&](int32_t e) {
       const int32_t t = S.e_twin[e];
-      if (t < e) continue;
       const size_t f = size_t(S.e_face[e]), g = size_t(S.e_face[t]);
-      if (f == g) continue;
+      if (f == g) return;
       const bool near = !(S.dist_point(int32_t(f), S.f_c[g]) < pre) || !(S.dist_point(int32_t(g), S.f_c[f]) < pre);
-      if (!near || !plane(f) || !plane(g)) continue;
+      if (!near || !plane(f) || !plane(g)) return;
       const double s = std::max(dot(pn_[f], pc_[g] - pc_[f]), dot(pn_[g], pc_[f] - pc_[g]));
       if (s >= band) cand_.emplace_back(s, e);
+    };
+    if (full) {
+      cand_.clear();
+      for (int32_t e = 0; e < S.efree.bump; ++e)
+        if (S.e_alive[e] && S.e_twin[e] > e) consider(e);
+    } else {
+      dirty_.assign(size_t(F), 0);
+      for (int32_t f : touched_) { dirty_[size_t(f)] = 1; pok_[size_t(f)] = 2; }
+      // the earlier candidates between untouched faces stand as they are
+      size_t m = 0;
+      for (const auto& c : cand_) {
+        const int32_t e = c.second;
+        if (S.e_alive[e] && !dirty_[size_t(S.e_face[e])] && !dirty_[size_t(S.e_face[S.e_twin[e]])]) cand_[m++] = c;
+      }
+      cand_.resize(m);
+      // every edge of a touched face again (an edge between two touched ones once)
+      redo_.clear();
+      for (int32_t f : touched_) {
+        if (!S.f_alive[f]) continue;
+        const int32_t e0 = S.f_edge[f];
+        int32_t e = e0, steps = 0;
+        do { redo_.push_back(std::min(e, S.e_twin[e])); e = S.e_next[e]; } while (e != e0 && ++steps <= S.ecap);
+      }
+      std::sort(redo_.begin(), redo_.end());
+      redo_.erase(std::unique(redo_.begin(), redo_.end()), redo_.end());
+      for (int32_t e : redo_)
+        if (S.e_alive[e]) consider(e);
     }
-    std::sort(cand_.begin(), cand_.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    scanned_ = true;
+    touched_.clear();
+    std::sort(cand_.begin(), cand_.end(), [](const auto& a, const auto& b) { return a.first > b.first || (a.first == b.first && a.second < b.second); });
   }
 
   // Coplanar (and near-concave) edges among the edges of the faces in `faces`, each edge once;
@@ -1155,6 +1192,7 @@ class CoplanarPass {
       return false;
     }
     undo_.keep(S);
+    for (int32_t k = 0; k < S.nwork; ++k) touched_.push_back(S.work[k]);
     ++(split ? S.count.coplanar_splits : S.count.coplanar_merges);
     if (group) ++S.count.coplanar_groups;
     if (absorbed_.empty()) absorbed_.assign(size_t(S.n), 0);
