@@ -230,3 +230,43 @@ def test_split_trials_roll_back_cleanly():
         assert plain.status == traced.status == "ok", (plain.message, traced.message)
         assert [f.tolist() for f in plain.faces] == [f.tolist() for f in traced.faces]
         check_ok_hull(p, plain)
+
+
+# talk campaign cases (seed 7, case index, precision) the pass left with a coplanar edge while
+# every trial that resolved it held a point 1.75-1.9 eps above a merged face on the rounded
+# float32 coordinates (float32), or bent a face or held a point past 1.75 eps (float64).
+# Measured as the containment oracle and the final containment pass measure them (the input
+# point against the input-fitted and the output planes, coplanar_pass.h kThickOutsideInput),
+# such points may stay within 1.9 eps; float64 bounds follow eps in ulps (kRound64).
+NEAR_TWO = [(1306, "float32"), (4686, "float32"), (4408, "float32"), (2287, "float32"),
+            (5064, "float32"), (6709, "float32"), (3560, "float32"), (27, "float64"),
+            (838, "float64")]
+
+
+def outside_eps(points, h):
+    """Largest height of an input point above the reported planes, in eps (the final
+    containment pass's measure)."""
+    pl = np.asarray(h.planes)
+    return float((np.asarray(points) @ pl[:, :3].T - pl[:, 3]).max() / h.epsilon)
+
+
+@pytest.mark.parametrize("index, precision", NEAR_TWO)
+def test_coplanar_edge_resolved_within_the_oracles_measures(index, precision):
+    case = draw_case(7, index)
+    h = quickhull(case.points, epsilon="talk", precision=precision)
+    assert h.status == "ok", h.message
+    check_ok_hull(case.points, h)
+    assert errors(case.points, h) == [], case.generator
+    assert outside_eps(case.points, h) <= 2
+
+
+def test_absorbed_point_beyond_the_rounded_bound_stays_absorbed():
+    """1306 (a 36-point triangle fan): the merge that resolves its coplanar edge leaves a point
+    1.9 eps above the merged face in the output planes' measure (beyond the old 1.75 eps of the
+    rounded coordinates); the containment pass leaves it absorbed instead of re-inserting it
+    (which recreated the coplanar edge)."""
+    case = draw_case(7, 1306)
+    h = quickhull(case.points, epsilon="talk", precision="float32")
+    assert h.stats["coplanar_merges"] >= 1
+    assert 1.75 < outside_eps(case.points, h) <= 1.9 + 1e-6
+    assert errors(case.points, h) == []
