@@ -12,16 +12,18 @@
 // merge anyway when the merged face can absorb the points it covers within a bounded thickness.
 // In our terms a merge is accepted when, measured in double on the hull that results (not a
 // prediction), every face it touched
-//   - is planar within kThickPlanar eps of its Newell plane (the oracles' bound is 2 eps),
-//   - keeps every point it deleted or that is now outside it within kThickOutside eps of its
-//     supporting plane (the plane the hull reports, newell.h output_plane; the oracles' bound is
-//     2 eps), and
+//   - is planar within kThickPlanar eps of its Newell plane (the oracles' bound is 2 eps;
+//     thick_planar(), flat_enough: higher where the oracles' own measure is taken),
+//   - keeps every point it deleted or that is now outside it within thick_outside() eps of its
+//     supporting plane (kThickOutside on the working coordinates; on the input and against the
+//     reported planes kThickOutsideInput, or the float64 thick64(); see height_of; the oracles'
+//     bound is 2 eps), and
 //   - is a convex polygon (no corner reflex by more than kReflexGuard eps in min_turn's measure,
 //     unless the oracle's own measure, max_reflex, keeps it within kReflexAccept eps), and
 //   - leaves fewer coplanar edges around it than before, no edge near concave and every touched
 //     face facing outward.
 // Such points are the facet's "outside" points, as Qhull's maxoutside: they stay non-vertices and
-// the final containment pass does not re-insert them while they are within kThickOutside eps
+// the final containment pass does not re-insert them while they are within thick_outside() eps
 // (it still fails the build for anything more than 2 eps out).
 //
 // Each edge is tried both ways (g into f, then f into g: a different repair chain). An edge no
