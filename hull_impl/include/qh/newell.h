@@ -11,6 +11,7 @@
 // unit normal and the centroid it passes through, so distances are n . (x - c) and stay accurate
 // for points near the face even far from the origin.
 #pragma once
+#include <vector>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -225,6 +226,51 @@ inline Vec3<double> smallest_eigenvector(double a[3][3]) {
   return {v[0][m], v[1][m], v[2][m]};
 }
 
+// Unit right singular vector of the smallest singular value of the m x 3 matrix whose rows are
+// r (one-sided Jacobi, M. R. Hestenes 1958; J. Demmel, K. Veselic, "Jacobi's method is more
+// accurate than QR", SIAM J. Matrix Anal. Appl. 13(4), 1992): plane rotations of column pairs
+// until the columns are orthogonal; the singular values are then the column norms and V the
+// accumulated rotations. Unlike an eigenvector of r^T r it is backward stable on the rows
+// themselves, so the plane it gives is the best fit of rows perturbed by a few ulps.
+inline Vec3<double> smallest_right_singular_vector(std::vector<Vec3<double>> a) {
+  double v[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  auto col = [](Vec3<double>& r, int k) -> double& { return k == 0 ? r.x : (k == 1 ? r.y : r.z); };
+  for (int sweep = 0; sweep < 32; ++sweep) {
+    bool rotated = false;
+    for (int p = 0; p < 2; ++p)
+      for (int q = p + 1; q < 3; ++q) {
+        double al = 0, be = 0, ga = 0;
+        for (Vec3<double>& r : a) {
+          const double x = col(r, p), y = col(r, q);
+          al += x * x; be += y * y; ga += x * y;
+        }
+        if (!(std::fabs(ga) > 1e-17 * std::sqrt(al * be))) continue;
+        rotated = true;
+        const double ze = (be - al) / (2 * ga);
+        const double t = (ze >= 0 ? 1.0 : -1.0) / (std::fabs(ze) + std::sqrt(1 + ze * ze));
+        const double cs = 1 / std::sqrt(1 + t * t), sn = cs * t;
+        for (Vec3<double>& r : a) {
+          const double x = col(r, p), y = col(r, q);
+          col(r, p) = cs * x - sn * y;
+          col(r, q) = sn * x + cs * y;
+        }
+        for (int k = 0; k < 3; ++k) {
+          const double x = v[k][p], y = v[k][q];
+          v[k][p] = cs * x - sn * y;
+          v[k][q] = sn * x + cs * y;
+        }
+      }
+    if (!rotated) break;
+  }
+  double nrm[3] = {0, 0, 0};
+  for (Vec3<double>& r : a)
+    for (int k = 0; k < 3; ++k) nrm[k] += col(r, k) * col(r, k);
+  int m = 0;
+  for (int k = 1; k < 3; ++k)
+    if (nrm[k] < nrm[m]) m = k;
+  return {v[0][m], v[1][m], v[2][m]};
+}
+
 // a += r r^T
 inline void add_outer(double a[3][3], Vec3<double> r) {
   const double x[3] = {r.x, r.y, r.z};
@@ -250,17 +296,31 @@ Scatter scatter_of(int64_t m, Point point) {
 // The planarity oracle's refit (oracles/geometry.py refit_bent_faces): a polygon with a corner
 // more than tol off its unit normal n through c gets its least-squares normal instead when that
 // one is flatter, oriented along n. corners(fn) calls fn(p) for each corner p (twice at most).
+//
+// The least-squares normal is the smallest right singular vector of the centred corner matrix,
+// as the oracle computes it (np.linalg.svd), by one-sided Jacobi (smallest_right_singular_vector
+// below). It used to be the smallest eigenvector of the scatter matrix sum r r^T, which squares
+// the matrix's condition: on a needle of width w and length L the scatter matrix's two small
+// eigenvalues differ by ~w^2, below its rounding DBL_EPSILON L^2 once w < 1e-8 L, and its
+// eigenvector tilts by ~DBL_EPSILON (L/w)^2. With float32 working coordinates eps is ~2^29 double
+// ulps and that was invisible; in float64 eps is 3 ulps of the coordinates and a flat quad on a
+// cylinder's side (1.1 long, 4e-4 wide, 0.64 eps off the two triangles' area-weighted plane)
+// measured 5-8 eps bent, so builds failed with "a face vertex lies N eps off its face plane"
+// (fuzz seed 7, talk/float64: 14 of its 15 failed builds).
 template <class Corners>
 void refit_bent(Vec3<double>& n, Vec3<double> c, double tol, Corners corners) {
-  double dev = 0, a[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  double dev = 0;
+  std::vector<Vec3<double>> rows;
   corners([&](Vec3<double> p) {
     const Vec3<double> r = p - c;
     dev = std::max(dev, std::fabs(dot(n, r)));
-    add_outer(a, r);
+    rows.push_back(r);
   });
   if (!(dev > tol)) return;
-  Vec3<double> w = smallest_eigenvector(a);
-  w = w * (1.0 / length(w));
+  Vec3<double> w = smallest_right_singular_vector(rows);
+  const double lw = length(w);
+  if (!(lw > 0)) return;
+  w = w * (1.0 / lw);
   if (dot(w, n) < 0) w = w * -1.0;
   double dw = 0;
   corners([&](Vec3<double> p) { dw = std::max(dw, std::fabs(dot(w, p - c))); });

@@ -1,0 +1,69 @@
+"""Face planes in double (hull_impl/include/qh/newell.h): the least-squares refit of a bent
+polygon, which the per-iteration shape check and the final check measure faces by.
+
+The refit took the smallest eigenvector of the scatter matrix sum r r^T, which squares the
+condition of the corner matrix: on needles and long slivers (ulp-near clusters, a cylinder's
+side) its plane tilted by many eps in float64, where eps is a few ulps of the coordinates, and
+flat faces failed the build as "a face vertex lies N eps off its face plane". It is now the
+smallest right singular vector of the corner matrix (one-sided Jacobi), as the planarity oracle
+computes it with np.linalg.svd. Each repro below failed before (fuzz seed 7, talk/float64)."""
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from qhlab.hull_impl import quickhull
+from qhlab.oracles import check
+
+REPROS = Path(__file__).resolve().parent / "fixtures" / "hull_repros"
+
+
+def oracle_errors(p: np.ndarray, h) -> list[str]:
+    return [f"{f.oracle}: {f.message}" for f in check(p, epsilon=h.epsilon, hull=h)
+            if f.severity == "error"]
+
+
+@pytest.mark.parametrize("generator,n", [("ulp_near_coplanar", 10), ("duplicates", 35),
+                                         ("ulp_near_collinear", 260), ("cylinder", 798)])
+def test_float64_needle_faces_are_measured_flat(generator, n):
+    p = np.load(REPROS / f"talk-float64-needle-plane-fit-{generator}.npy")
+    assert p.shape == (n, 3)
+    h = quickhull(p, epsilon="talk", precision="float64")
+    assert h.status == "ok", h.message
+    assert not oracle_errors(p, h)
+
+
+def test_float64_lattice_concave_merge_is_measured_flat():
+    """A concave merge on a lattice made a quad the old fit measured 3.3e4 eps bent; it is flat.
+    The build is ok now, but two coplanar edges stay unmerged (the convexity oracle's error
+    band: known, see hull_impl/README.md), so only the planarity and containment verdicts are
+    asserted clean."""
+    p = np.load(REPROS / "talk-float64-needle-plane-fit-lattice.npy")
+    assert p.shape == (729, 3)
+    h = quickhull(p, epsilon="talk", precision="float64")
+    assert h.status == "ok", h.message
+    assert not [e for e in oracle_errors(p, h) if not e.startswith("convexity")]
+
+
+def test_trace_mode_checks_the_same_faces():
+    """trace=True validates the hull after every iteration with the same plane fit."""
+    p = np.load(REPROS / "talk-float64-needle-plane-fit-ulp_near_coplanar.npy")
+    h = quickhull(p, epsilon="talk", precision="float64", trace=True)
+    assert h.status == "ok", h.message
+    assert all(t["valid"] for t in h.trace)
+
+
+def test_long_thin_flat_polygon_is_one_face():
+    """A long thin rectangle of points (a needle 1e-9 wide, 1 long) in an exactly representable
+    plane, over a far apex: the rectangle's face is flat and is reported so (no corner more
+    than 2 eps off the face's plane); float64 needs the backward-stable fit."""
+    rng = np.random.default_rng(5)
+    t = np.sort(rng.random(40))
+    side = np.concatenate([np.stack([t, np.zeros(40), np.zeros(40)], axis=1),
+                           np.stack([t, np.full(40, 1e-9), np.zeros(40)], axis=1)])
+    c, s = np.cos(0.3), np.sin(0.3)  # rotate off the axes: the plane is no longer z = 0
+    rot = np.array([[c, -s, 0.0], [s * c, c * c, -s], [s * s, s * c, c]])
+    p = np.vstack([side, [[0.5, 0.3, 0.7], [0.5, -0.3, 0.7]]]) @ rot.T
+    h = quickhull(p, epsilon="talk", precision="float64")
+    assert h.status == "ok", h.message
+    assert not oracle_errors(p, h)
