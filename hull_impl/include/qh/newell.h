@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "mesh.h"
 #include "predicates.h"
@@ -86,8 +87,22 @@ void compute_plane(State<T>& S, int32_t f) {
     if (loop_plane<T>(S, f, nt, ct) == 0) { S.set_error("a face loop does not close (plane)"); return; }
     nn = convert<double>(nt);
     c = convert<double>(ct);
-  } else if (loop_plane<double>(S, f, nn, c) == 0) {
-    S.set_error("a face loop does not close (plane)");
+  } else {
+    // Working in double, the sums are carried in long double (x86-64: a 64-bit significand):
+    // in double the talk's eps is 3 ulps of the coordinates, and a Newell sum over k corners is
+    // off by ~sqrt(k) ulps of the polygon's radius, which tilts a big polygon's plane by eps
+    // at its rim (fuzz seed 7, talk/float64, case 1587: a 406-corner cone_disk base whose float64
+    // plane had its own corners 3.98 eps below it, so a sliver on three of them tested concave
+    // and the forced merge bent the disk 4.1 eps). With float working coordinates double has
+    // 29 bits to spare, which is why float32 never showed it.
+    using W = std::conditional_t<sizeof(T) == 8, long double, double>;
+    Vec3<W> nw, cw;
+    if (loop_plane<W>(S, f, nw, cw) == 0) { S.set_error("a face loop does not close (plane)"); return; }
+    const W lw = length(nw);
+    const double len = double(lw);
+    S.f_area[f] = T(0.5 * len);
+    S.f_n[f] = lw > 0 ? convert<T>(nw * (W(1) / lw)) : Vec3<T>{0, 0, 0};
+    S.f_c[f] = convert<T>(cw);
     return;
   }
   const double len = length(nn);
@@ -235,6 +250,7 @@ inline Vec3<double> smallest_eigenvector(double a[3][3]) {
 inline Vec3<double> smallest_right_singular_vector(std::vector<Vec3<double>> a) {
   double v[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   auto col = [](Vec3<double>& r, int k) -> double& { return k == 0 ? r.x : (k == 1 ? r.y : r.z); };
+  const double tol = std::numeric_limits<double>::epsilon() * double(std::max<size_t>(a.size(), 1));
   for (int sweep = 0; sweep < 32; ++sweep) {
     bool rotated = false;
     for (int p = 0; p < 2; ++p)
@@ -244,7 +260,9 @@ inline Vec3<double> smallest_right_singular_vector(std::vector<Vec3<double>> a) 
           const double x = col(r, p), y = col(r, q);
           al += x * x; be += y * y; ga += x * y;
         }
-        if (!(std::fabs(ga) > 1e-17 * std::sqrt(al * be))) continue;
+        // orthogonal to rounding: the dot product of two columns of m rows cannot be computed
+        // closer than ~m ulps, a tighter test never ends the sweeps
+        if (!(std::fabs(ga) > tol * std::sqrt(al * be))) continue;
         rotated = true;
         const double ze = (be - al) / (2 * ga);
         const double t = (ze >= 0 ? 1.0 : -1.0) / (std::fabs(ze) + std::sqrt(1 + ze * ze));
