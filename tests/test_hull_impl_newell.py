@@ -33,13 +33,26 @@ def test_float64_needle_faces_are_measured_flat(generator, n):
     assert not oracle_errors(p, h)
 
 
-def test_float64_lattice_concave_merge_is_measured_flat():
-    """A concave merge on a lattice made a quad the old fit measured 3.3e4 eps bent; it is flat.
-    The build is ok now, but two coplanar edges stay unmerged (the convexity oracle's error
-    band: known, see hull_impl/README.md), so only the planarity and containment verdicts are
-    asserted clean."""
-    p = np.load(REPROS / "talk-float64-needle-plane-fit-lattice.npy")
-    assert p.shape == (729, 3)
+def test_float64_wide_polygon_working_plane():
+    """Working planes in float64 are summed in long double: a double Newell sum over a big
+    polygon tilted its plane by eps at the rim, so a sliver on three of its own corners tested
+    concave and the forced merge bent the face (lattice, 64 points: 9.6e4 eps)."""
+    p = np.load(REPROS / "talk-float64-wide-polygon-plane-lattice.npy")
+    assert p.shape == (64, 3)
+    h = quickhull(p, epsilon="talk", precision="float64")
+    assert h.status == "ok", h.message
+    assert not oracle_errors(p, h)
+
+
+@pytest.mark.parametrize("name,n", [("needle-plane-fit-lattice", 729),
+                                    ("wide-polygon-plane-cone_disk", 1388)])
+def test_float64_builds_that_failed_on_plane_rounding_end_ok(name, n):
+    """A lattice (a concave merge the old fit measured 3.3e4 eps bent) and a cone_disk (a
+    406-corner base whose double plane had its own corners 4 eps below it) failed. They are ok
+    now, but keep coplanar edges unmerged (the convexity oracle's error band, a known weak spot
+    in hull_impl/README.md), so only the other oracles are asserted clean."""
+    p = np.load(REPROS / f"talk-float64-{name}.npy")
+    assert p.shape == (n, 3)
     h = quickhull(p, epsilon="talk", precision="float64")
     assert h.status == "ok", h.message
     assert not [e for e in oracle_errors(p, h) if not e.startswith("convexity")]
