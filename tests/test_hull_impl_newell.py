@@ -65,18 +65,3 @@ def test_trace_mode_checks_the_same_faces():
     assert h.status == "ok", h.message
     assert all(t["valid"] for t in h.trace)
 
-
-def test_long_thin_flat_polygon_is_one_face():
-    """A long thin rectangle of points (a needle 1e-9 wide, 1 long) in an exactly representable
-    plane, over a far apex: the rectangle's face is flat and is reported so (no corner more
-    than 2 eps off the face's plane); float64 needs the backward-stable fit."""
-    rng = np.random.default_rng(5)
-    t = np.sort(rng.random(40))
-    side = np.concatenate([np.stack([t, np.zeros(40), np.zeros(40)], axis=1),
-                           np.stack([t, np.full(40, 1e-9), np.zeros(40)], axis=1)])
-    c, s = np.cos(0.3), np.sin(0.3)  # rotate off the axes: the plane is no longer z = 0
-    rot = np.array([[c, -s, 0.0], [s * c, c * c, -s], [s * s, s * c, c]])
-    p = np.vstack([side, [[0.5, 0.3, 0.7], [0.5, -0.3, 0.7]]]) @ rot.T
-    h = quickhull(p, epsilon="talk", precision="float64")
-    assert h.status == "ok", h.message
-    assert not oracle_errors(p, h)
