@@ -313,7 +313,7 @@ Scatter scatter_of(int64_t m, Point point) {
 
 // The planarity oracle's refit (oracles/geometry.py refit_bent_faces): a polygon with a corner
 // more than tol off its unit normal n through c gets its least-squares normal instead when that
-// one is flatter, oriented along n. corners(fn) calls fn(p) for each corner p (twice at most).
+// one is flatter, oriented along n. corners(fn) calls fn(p) for each corner p (three times at most).
 //
 // The least-squares normal is the smallest right singular vector of the centred corner matrix,
 // as the oracle computes it (np.linalg.svd), by one-sided Jacobi (smallest_right_singular_vector
@@ -328,13 +328,10 @@ Scatter scatter_of(int64_t m, Point point) {
 template <class Corners>
 void refit_bent(Vec3<double>& n, Vec3<double> c, double tol, Corners corners) {
   double dev = 0;
+  corners([&](Vec3<double> p) { dev = std::max(dev, std::fabs(dot(n, p - c))); });
+  if (!(dev > tol)) return;  // the common case: no corner gathered, nothing allocated
   std::vector<Vec3<double>> rows;
-  corners([&](Vec3<double> p) {
-    const Vec3<double> r = p - c;
-    dev = std::max(dev, std::fabs(dot(n, r)));
-    rows.push_back(r);
-  });
-  if (!(dev > tol)) return;
+  corners([&](Vec3<double> p) { rows.push_back(p - c); });
   Vec3<double> w = smallest_right_singular_vector(rows);
   const double lw = length(w);
   if (!(lw > 0)) return;
