@@ -46,11 +46,7 @@ def reflex_depth(p: np.ndarray, h) -> float:
     return float(corner_reflex_depth(p, polys, face_planes(p, polys)).max() / h.epsilon)
 
 
-@pytest.mark.parametrize("name", [
-    pytest.param(FOLDED[0], marks=pytest.mark.xfail(strict=True, reason=(
-        "hull_impl: the horizon widening prevents this fold, but the hull it builds instead keeps "
-        "one coplanar (unmerged) edge (issue 2)"))),
-    *FOLDED[1:]])
+@pytest.mark.parametrize("name", FOLDED)
 @pytest.mark.parametrize("trace", [False, True])
 def test_folded_vertex_is_removed(name, trace):
     p = repro(name)
@@ -95,11 +91,7 @@ def test_exact_never_collapses(precision):
     assert not errors(p, h)
 
 
-@pytest.mark.parametrize("index", [
-    pytest.param(367, marks=pytest.mark.xfail(strict=True, reason=(
-        "hull_impl: with the horizon widening this lens (870 points) folds elsewhere and ends ok "
-        "with a reflex polygon corner that no collapse removes (issue 2)"))),
-    941, 2071, 5707])
+@pytest.mark.parametrize("index", [367, 941, 2071, 5707])
 def test_campaign_cases_end_without_reflex_corners(index):
     """Whole campaign cases (seed 7, talk/float32) that ended ``ok`` with a reflex polygon corner
     400-8000ε deep: now clean by the oracles, the fold prevented or removed."""
@@ -110,3 +102,27 @@ def test_campaign_cases_end_without_reflex_corners(index):
     assert h.status == "ok", h.message
     assert h.stats["folds_removed"] + h.stats["horizons_widened"] >= 1
     assert not errors(p, h)
+
+
+def test_fold_hidden_behind_a_coplanar_edge_is_collapsed():
+    """With the widened horizon the lens fixture makes no fold, but its last iteration leaves a
+    coplanar edge between a quad and a triangle whose merge would put their shared corner 3e4 ε
+    inside the merged outline (so merge_one undoes it) while that corner is 1.3 ε above the
+    triangle on its own. The corner is collapsed and the pair merged: no coplanar edge, no
+    reflex corner, and the collapsed point is within ε of every face plane."""
+    p = repro(FOLDED[0])
+    h = quickhull(p, epsilon="talk", precision="float32")
+    check_ok_hull(p, h)
+    assert h.stats["horizons_widened"] >= 1
+    assert h.stats["folds_removed"] >= 1
+    assert len(h.vertex_ids) < len(p)
+    assert not errors(p, h)
+    out = p @ h.planes[:, :3].T - h.planes[:, 3]
+    assert out.max() <= h.epsilon * (1 + 1e-6)
+
+
+def test_hidden_fold_collapse_is_a_safety_net():
+    """Off with safety_nets=False (like every safety net): nothing is collapsed."""
+    p = repro(FOLDED[0])
+    h = quickhull(p, epsilon="talk", precision="float32", safety_nets=False)
+    assert h.stats["folds_removed"] == 0

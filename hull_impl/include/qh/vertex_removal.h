@@ -47,6 +47,14 @@ constexpr double kFoldFlat = 1.75, kFoldReflexKeep = 1.5;
 // that leaves no coplanar edge on the changed faces (measured: collapsing them on the same terms
 // as deep folds changed later iterations into a face facing inward, fuzz 5436 case 138, capsule).
 constexpr double kFoldShallow = 1.75;
+// A hidden fold's two faces are merged after the collapse: merge.h's kMergeFlatKeep, the bound
+// merge_is_flat holds that merge to.
+constexpr double kFoldMergeFlat = 1.5;
+// A hidden fold is collapsed only when deeper than this (eps), between faces whose normals are
+// within acos(kHiddenFoldCos) (2.6 degrees) of each other.
+constexpr double kHiddenFold = 4.0, kHiddenFoldCos = 0.999;
+// Largest merged face a hidden fold's collapse judges (vertices; its list is on the stack).
+constexpr int32_t kFoldMergeMax = 64;
 // Largest vertex degree considered (the candidates' bookkeeping is on the stack).
 constexpr int32_t kFoldMaxDegree = 12;
 
@@ -123,10 +131,31 @@ void list_shape(const State<T>& S, const int32_t* vs, int32_t k, Vec3<double> n,
   }
 }
 
-// Collapses the corner vertex v = head(ein) of a face into the neighbour that leaves the best
-// faces (file comment); true when it did.
+// Vector area of a vertex list, twice the area along its normal (list_plane's unnormalised
+// normal: Newell sums about the centroid, a triangle's cross product). Additive: the vector area
+// of two faces merged along shared edges is the sum of theirs.
 template <class T>
-bool collapse_fold(State<T>& S, int32_t ein, bool shallow) {
+Vec3<double> list_area(const State<T>& S, const int32_t* vs, int32_t k) {
+  Vec3<double> c{0, 0, 0};
+  for (int32_t i = 0; i < k; ++i) c = c + convert<double>(S.p[vs[i]]);
+  c = c * (1.0 / double(k));
+  Vec3<double> n{0, 0, 0}, a = convert<double>(S.p[vs[k - 1]]) - c;
+  for (int32_t i = 0; i < k; ++i) {
+    const Vec3<double> b = convert<double>(S.p[vs[i]]) - c;
+    n = n + cross(a, b);
+    a = b;
+  }
+  return n;
+}
+
+// Collapses the corner vertex v = head(ein) of a face into the neighbour that leaves the best
+// faces (file comment); true when it did. mf, mg (optional): two faces around v across a
+// coplanar edge that is to be merged once v is gone (hidden_fold). v's height and the bend are
+// then judged on their merged face, which is what the hull keeps (v can be more than eps above
+// either of them alone: 1.3 eps in the fixture talk-float32-folded-vertex-lens), and the edge
+// between them is not tested.
+template <class T>
+bool collapse_fold(State<T>& S, int32_t ein, bool shallow, int32_t mf = -1, int32_t mg = -1) {
   const int32_t v = S.e_head[ein];
   const double eps = double(S.eps);
   // out-edges of v, in order around it; the faces around v are their faces
@@ -162,6 +191,13 @@ bool collapse_fold(State<T>& S, int32_t ein, bool shallow) {
     old_n[j] = convert<double>(S.f_n[f]);
   }
   const Vec3<double> pv = convert<double>(S.p[v]);
+  int32_t jmf = -1, jmg = -1;
+  for (int32_t j = 0; j < deg; ++j) {
+    if (face[j] == mf) jmf = j;
+    if (face[j] == mg) jmg = j;
+  }
+  if (jmf < 0 || jmg < 0) jmf = jmg = -1;
+  auto paired = [&](int32_t a, int32_t b) { return jmf >= 0 && ((a == mf && b == mg) || (a == mg && b == mf)); };
   int32_t best = -1;
   int32_t best_coplanar = 0;
   double best_flat = 0;
@@ -226,7 +262,54 @@ bool collapse_fold(State<T>& S, int32_t ein, bool shallow) {
       if (flat > std::max(kFoldFlat * eps, old_flat[j])) ok = false;               // bent
       if (reflex > kFoldReflexKeep * eps) ok = false;                               // still folded
       // v outside the plane through the face's highest corner (output_plane, the containment pass)
-      if (dot(cn[j], pv - cc[j]) - top > eps) ok = false;
+      if ((j != jmf && j != jmg) && dot(cn[j], pv - cc[j]) - top > eps) ok = false;
+    }
+    if (ok && jmf >= 0) {
+      // the merged face of mf and mg: area-weighted normal (merge_is_flat's), centroid of the
+      // distinct vertices; within merge_is_flat's bound so the passes do merge it, v within eps
+      // above the plane through its highest corner
+      if (face[jmf] == gone || face[jmg] == gone) { ok = false; }
+      else {
+        Vec3<double> nn = list_area(S, S.shared + off[jmf], off[jmf + 1] - off[jmf]) +
+                          list_area(S, S.shared + off[jmg], off[jmg + 1] - off[jmg]);
+        const double len = length(nn);
+        if (!(len > 0)) ok = false;
+        else {
+          nn = nn * (1.0 / len);
+          const int32_t st2 = ++S.stamp;
+          Vec3<double> c{0, 0, 0};
+          int32_t m = 0;
+          for (int32_t j : {jmf, jmg})
+            for (int32_t i = off[j]; i < off[j + 1]; ++i)
+              if (S.v_mark[S.shared[i]] != st2) { S.v_mark[S.shared[i]] = st2; c = c + convert<double>(S.p[S.shared[i]]); ++m; }
+          c = c * (1.0 / double(m));
+          // the merged loop: mf's list from the shared run's end round to its start, then mg's
+          // list strictly between the run's start and end (one run, or the candidate is dropped)
+          const int32_t *La = S.shared + off[jmf], *Lb = S.shared + off[jmg];
+          const int32_t na = off[jmf + 1] - off[jmf], nb = off[jmg + 1] - off[jmg];
+          auto in_b = [&](int32_t x) { for (int32_t i = 0; i < nb; ++i) if (Lb[i] == x) return i; return int32_t(-1); };
+          auto shared_edge = [&](int32_t i) {  // La[i] -> La[i+1] is g's edge La[i+1] -> La[i]
+            const int32_t ib = in_b(La[(i + 1) % na]);
+            return ib >= 0 && Lb[(ib + 1) % nb] == La[i];
+          };
+          int32_t starts = 0, ia = -1, ie = -1;
+          for (int32_t i = 0; i < na; ++i) {
+            const bool sh = shared_edge(i), shp = shared_edge((i + na - 1) % na);
+            if (sh && !shp) { ++starts; ia = i; }
+            if (!sh && shp) ie = i;
+          }
+          int32_t mlist[2 * kFoldMergeMax], mk = 0;
+          if (starts != 1 || ie < 0 || na + nb > 2 * kFoldMergeMax) ok = false;
+          else {
+            for (int32_t i = ie;; i = (i + 1) % na) { mlist[mk++] = La[i]; if (i == ia) break; }
+            const int32_t ib0 = in_b(La[ia]);
+            for (int32_t i = (ib0 + 1) % nb; Lb[i] != La[ie] && mk < 2 * kFoldMergeMax; i = (i + 1) % nb) mlist[mk++] = Lb[i];
+            double flat, top, reflex;
+            list_shape(S, mlist, mk, nn, c, flat, top, reflex);
+            if (flat > kFoldMergeFlat * eps || reflex > kFoldReflexKeep * eps || dot(nn, pv - c) > eps) ok = false;
+          }
+        }
+      }
     }
     if (!ok) continue;
     // the edges of the changed faces: none concave (fat-plane centroid test, both ways)
@@ -237,7 +320,7 @@ bool collapse_fold(State<T>& S, int32_t ein, bool shallow) {
       if (f == gone) continue;
       int32_t e = e0;
       do {
-        if (e != o && e != t) {
+        if (e != o && e != t && !paired(f, S.opposite_face(e))) {
           int32_t g = S.opposite_face(e);
           if (g == gone) g = gone_by;
           Vec3<double> gn, gc;
@@ -300,7 +383,68 @@ bool collapse_fold(State<T>& S, int32_t ein, bool shallow) {
   // v is a point on the hull's surface now; repartitioned once, as a repair's deleted vertex
   if (!S.v_readded[v]) { S.v_readded[v] = 1; S.push_orphan(v); }
   ++S.count.folds_removed;
+  if (jmf >= 0 && !S.error && S.f_alive[mf] && S.f_alive[mg]) {
+    // the pair is merged now: its planes were recomputed without v, and the edge between them
+    // may have turned convex by the centroid test, which would leave v above one of them (it was
+    // then re-inserted, folded again and collapsed again, up to ten times in fuzz 5986)
+    const int32_t e0 = S.f_edge[mf];
+    int32_t e = e0, steps = 0, shared = -1;
+    do { if (S.opposite_face(e) == mg) { shared = e; break; } e = S.e_next[e]; } while (e != e0 && ++steps <= S.ecap);
+    if (shared >= 0) merge_adjacent(S, mf, shared);
+  }
   return !S.error;
+}
+
+// A fold not merged yet: face f and its neighbour g across a coplanar edge run (the fat-plane
+// centroid test calls it non-convex but not concave) whose merge would leave one end of the run
+// as a corner more than `lim` inside the line through its new neighbours. merge_one undoes such a
+// merge (kReflexMerge), so the edge stays coplanar; the widened horizon (horizon.h) makes these
+// where the fold used to be made and merged (fixture talk-float32-folded-vertex-lens: the eye's
+// cone covers the old face, and the eye's neighbour across the new coplanar edge lies 3e4 eps
+// inside the merged outline, 1.3 eps off the merged plane). The corner is judged in the merged
+// face's plane, the area-weighted normal merge_is_flat uses. Returns the in-edge of f whose head
+// is the deepest such corner, or -1; *depth its depth.
+template <class T>
+int32_t hidden_fold(const State<T>& S, int32_t f, double lim, double* depth, int32_t* partner) {
+  const T eps = S.eps;
+  const int32_t e0 = S.f_edge[f];
+  int32_t e = e0, guard = 0, found = -1;
+  double worst = lim;
+  *partner = -1;
+  do {
+    const int32_t g = S.opposite_face(e);
+    // run starts only: the previous edge borders another face
+    if (g != f && S.opposite_face(S.e_prev[e]) != g && S.f_alive[g]) {
+      const bool nonconvex = S.dist_point(f, S.f_c[g]) > -eps || S.dist_point(g, S.f_c[f]) > -eps;
+      const bool concave = S.dist_point(f, S.f_c[g]) > eps || S.dist_point(g, S.f_c[f]) > eps;
+      if (nonconvex && !concave && dot(convert<double>(S.f_n[f]), convert<double>(S.f_n[g])) > kHiddenFoldCos) {
+        int32_t last = e, steps = 0;
+        while (S.opposite_face(S.e_next[last]) == g && ++steps <= S.ecap) last = S.e_next[last];
+        Vec3<double> nn = convert<double>(S.f_n[f]) * double(S.f_area[f]) + convert<double>(S.f_n[g]) * double(S.f_area[g]);
+        const double len = length(nn);
+        if (len > 0) {
+          nn = nn * (1.0 / len);
+          // merged loop: ... f's corner before the run, a (run start's tail), g's corner after a
+          // ... g's corner before b, b (run end's head), f's corner after the run ...
+          const int32_t te = S.e_twin[e], tl = S.e_twin[last];
+          const int32_t a = S.tail(e), b = S.e_head[last];
+          const int32_t corners[2][4] = {{S.tail(S.e_prev[e]), a, S.e_head[S.e_next[te]], S.e_prev[e]},
+                                         {S.tail(S.e_prev[tl]), b, S.e_head[S.e_next[last]], last}};
+          for (const auto& c : corners) {
+            const Vec3<double> A = convert<double>(S.p[c[0]]), V = convert<double>(S.p[c[1]]), B = convert<double>(S.p[c[2]]);
+            const double turn = dot(cross(V - A, B - A), nn);
+            if (!(turn < 0)) continue;
+            const double side = std::sqrt(std::max(length2(V - A), std::max(length2(B - V), length2(B - A))));
+            const double d = side > 0 ? -turn / side : 0;
+            if (d > worst) { worst = d; found = c[3]; *partner = g; }
+          }
+        }
+      }
+    }
+    e = S.e_next[e];
+  } while (e != e0 && ++guard <= S.ecap);
+  if (depth) *depth = worst;
+  return found;
 }
 
 // Removes the folded vertices of the work list's faces (file comment); true when it removed any.
@@ -322,6 +466,14 @@ bool remove_folds(State<T>& S, int64_t merges0) {
       const double depth = worst_corner(S, f, convert<double>(S.f_n[f]), &corner);
       if (!(depth > lim) || corner < 0) break;
       if (!collapse_fold(S, corner, depth <= kFoldShallow * double(S.eps))) break;
+      any = true;
+    }
+    // then the folds a coplanar edge of f hides (hidden_fold)
+    for (int32_t guard = 0; guard < 8 && S.f_alive[f] && !S.error; ++guard) {
+      double depth;
+      int32_t partner;
+      const int32_t corner = hidden_fold(S, f, kHiddenFold * double(S.eps), &depth, &partner);
+      if (corner < 0 || !collapse_fold(S, corner, depth <= kFoldShallow * double(S.eps), f, partner)) break;
       any = true;
     }
   }
