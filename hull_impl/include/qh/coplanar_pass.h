@@ -533,6 +533,35 @@ class CoplanarPass {
   bool within_budget() const { return trials_ < kMaxTrials; }
   int nb_end_ = 0;  // run_neighbours: trial count at which it stops
   bool nb_budget() const { return within_budget() && trials_ < nb_end_; }
+
+  // The round loop every phase after the first shares: up to `rounds` rounds over the coplanar
+  // candidates (collected afresh each round when `collect`, else only when a kept trial changed
+  // the hull since the last collection: fresh_), each still-coplanar edge e = f->g handed to
+  // trial(e, f, g) (true: a trial was kept); `budget` trials in all, and a round that keeps
+  // nothing ends the phase (the next would see the same candidates).
+  template <class Trial>
+  int run_phase(int32_t budget, int rounds, bool collect, Trial trial) {
+    int accepted = 0;
+    nb_end_ = trials_ + budget;
+    for (int round = 0; round < rounds && nb_budget(); ++round) {
+      if (collect || !fresh_) collect_candidates();
+      if (cand_.empty()) break;
+      pending_.clear();
+      for (const auto& c : cand_) pending_.push_back(c.second);
+      int here = 0;
+      for (const int32_t e : pending_) {
+        if (!nb_budget()) break;
+        if (!S.e_alive[e] || !S.f_alive[S.e_face[e]]) continue;
+        const int32_t f = S.e_face[e], g = S.opposite_face(e);
+        double s;
+        if (f == g || !measure(f, g, s) || s < -kCoplanarBand * double(S.eps)) continue;
+        if (trial(e, f, g)) { ++accepted; ++here; fresh_ = false; }
+        if (S.error) return accepted;
+      }
+      if (here == 0) break;
+    }
+    return accepted;
+  }
   std::vector<std::pair<double, int32_t>> cand_;
   std::vector<Vec3<double>> pn_, pc_;  // collect_candidates: plane of each face slot
   std::vector<uint8_t> pok_;
@@ -548,27 +577,11 @@ class CoplanarPass {
   // kNeighbourTries per face; try_merge's acceptance is unchanged (it counts the edge f-g among
   // the ring's edges, so a trial is kept only when the coplanar edges around it get fewer).
   int run_neighbours() {
-    int accepted = 0;
-    nb_end_ = trials_ + kNeighbourTrials;
-    for (int round = 0; round < 4 && nb_budget(); ++round) {
-      collect_candidates();
-      if (cand_.empty()) break;
-      pending_.clear();
-      for (const auto& c : cand_) pending_.push_back(c.second);
-      int here = 0;
-      for (const int32_t e : pending_) {
-        if (!nb_budget()) break;
-        if (!S.e_alive[e] || !S.f_alive[S.e_face[e]]) continue;
-        const int32_t f = S.e_face[e], g = S.opposite_face(e);
-        double s;
-        if (f == g || !measure(f, g, s) || s < -kCoplanarBand * double(S.eps)) continue;
-        if (try_neighbours(f, g) || (S.f_alive[f] && S.f_alive[g] && try_neighbours(g, f))) { ++accepted; ++here; fresh_ = false; }
-        if (S.error) return accepted;
-      }
-      if (here == 0) break;
-    }
-    return accepted;
+    return run_phase(kNeighbourTrials, 4, true, [&](int32_t, int32_t f, int32_t g) {
+      return try_neighbours(f, g) || (S.f_alive[f] && S.f_alive[g] && try_neighbours(g, f));
+    });
   }
+
 
   // Third phase, for coplanar edges neither a merge across them nor a neighbour merge resolves:
   // merge f, g and a third face h in one trial (h a neighbour of f or g within kNeighbourBand eps
@@ -578,27 +591,9 @@ class CoplanarPass {
   // reflex corner 10^2-10^4 eps deep on lens caps), while f, g and h together absorb v as one
   // flat face. Same acceptance as every trial (try_merge), kGroupTrials trials per pass.
   int run_groups() {
-    int accepted = 0;
-    nb_end_ = trials_ + kGroupTrials;
-    for (int round = 0; round < 2 && nb_budget(); ++round) {
-      if (!fresh_) collect_candidates();  // unchanged since the last phase: its list stands
-      if (cand_.empty()) break;
-      pending_.clear();
-      for (const auto& c : cand_) pending_.push_back(c.second);
-      int here = 0;
-      for (const int32_t e : pending_) {
-        if (!nb_budget()) break;
-        if (!S.e_alive[e] || !S.f_alive[S.e_face[e]]) continue;
-        const int32_t f = S.e_face[e], g = S.opposite_face(e);
-        double s;
-        if (f == g || !measure(f, g, s) || s < -kCoplanarBand * double(S.eps)) continue;
-        if (try_group(e)) { ++accepted; ++here; fresh_ = false; }
-        if (S.error) return accepted;
-      }
-      if (here == 0) break;
-    }
-    return accepted;
+    return run_phase(kGroupTrials, 2, false, [&](int32_t e, int32_t, int32_t) { return try_group(e); });
   }
+
 
   // Fourth phase, for coplanar edges no merge resolves: split a polygon instead. A merged face
   // bent 1-2 eps (the main loop's and this pass's merges keep faces up to that) has its centroid
@@ -612,27 +607,11 @@ class CoplanarPass {
   // among the touched ones, so a fold within the strict band is refused), kSplitTrials trials
   // per pass, counted in stats["coplanar_splits"].
   int run_splits() {
-    int accepted = 0;
-    nb_end_ = trials_ + kSplitTrials;
-    for (int round = 0; round < 2 && nb_budget(); ++round) {
-      if (!fresh_) collect_candidates();
-      if (cand_.empty()) break;
-      pending_.clear();
-      for (const auto& c : cand_) pending_.push_back(c.second);
-      int here = 0;
-      for (const int32_t e : pending_) {
-        if (!nb_budget()) break;
-        if (!S.e_alive[e] || !S.f_alive[S.e_face[e]]) continue;
-        const int32_t f = S.e_face[e], g = S.opposite_face(e);
-        double s;
-        if (f == g || !measure(f, g, s) || s < -kCoplanarBand * double(S.eps)) continue;
-        if (try_splits(e) || (S.e_alive[e] && S.f_alive[S.e_face[e]] && !S.error && try_splits(S.e_twin[e]))) { ++accepted; ++here; fresh_ = false; }
-        if (S.error) return accepted;
-      }
-      if (here == 0) break;
-    }
-    return accepted;
+    return run_phase(kSplitTrials, 2, false, [&](int32_t e, int32_t, int32_t) {
+      return try_splits(e) || (S.e_alive[e] && S.f_alive[S.e_face[e]] && !S.error && try_splits(S.e_twin[e]));
+    });
   }
+
 
   // Split trials of the polygon that owns half-edge e (see run_splits); true when one was kept.
   bool try_splits(int32_t e) {
@@ -745,22 +724,9 @@ class CoplanarPass {
   // search find this way). Each end v of degree 3 whose third face has four corners or more,
   // at most kSplitTries diagonals from v; one trial each, same acceptance.
   int run_split_merges() {
-    int accepted = 0;
-    nb_end_ = trials_ + kSplitTrials;
-    if (!fresh_) collect_candidates();
-    pending_.clear();
-    for (const auto& c : cand_) pending_.push_back(c.second);
-    for (const int32_t e : pending_) {
-      if (!nb_budget()) break;
-      if (!S.e_alive[e] || !S.f_alive[S.e_face[e]]) continue;
-      const int32_t f = S.e_face[e], g = S.opposite_face(e);
-      double s;
-      if (f == g || !measure(f, g, s) || s < -kCoplanarBand * double(S.eps)) continue;
-      if (try_split_merges(e)) { ++accepted; fresh_ = false; }
-      if (S.error) return accepted;
-    }
-    return accepted;
+    return run_phase(kSplitTrials, 1, false, [&](int32_t e, int32_t, int32_t) { return try_split_merges(e); });
   }
+
 
   bool try_split_merges(int32_t e) {
     const int32_t f = S.e_face[e], g = S.opposite_face(e);
