@@ -126,10 +126,7 @@ bool fit_plane(const State<T>& S, int32_t f, double eps, const At& at, Vec3<doub
   if (k < 3 || k > S.ecap) return false;
   c = c * (1.0 / double(k));
   if (k == 3) {
-    const Vec3<double> v0 = at(S.e_head[e0]), v1 = at(S.e_head[S.e_next[e0]]), v2 = at(S.e_head[S.e_prev[e0]]);
-    const Vec3<double> d0 = v1 - v0, d1 = v2 - v1, d2 = v0 - v2;
-    const double l0 = length2(d0), l1 = length2(d1), l2 = length2(d2);
-    n = (l0 >= l1 && l0 >= l2) ? cross(d1, d2) : (l1 >= l2 ? cross(d2, d0) : cross(d0, d1));
+    n = triangle_normal(at(S.e_head[e0]), at(S.e_head[S.e_next[e0]]), at(S.e_head[S.e_prev[e0]]));
   } else {
     n = {0, 0, 0};
     Vec3<double> a = at(S.e_head[S.e_prev[e0]]) - c;

@@ -30,6 +30,19 @@ inline void newell_step(Vec3<U>& nn, const Vec3<U>& a, const Vec3<U>& b) {
   nn.z += (a.x - b.x) * (a.y + b.y);
 }
 
+// A triangle's unnormalised normal: the cross product of its two shortest edges. Its rounding
+// error relative to the result is ~eps_m / sin(angle between them), and the angle between the
+// two shortest edges is the largest one, so this is the best-conditioned of the three choices (as
+// Jolt's ConvexHullBuilder does). Newell on a triangle equals one of the other choices.
+template <class U>
+inline Vec3<U> triangle_normal(const Vec3<U>& v0, const Vec3<U>& v1, const Vec3<U>& v2) {
+  const Vec3<U> d0 = v1 - v0, d1 = v2 - v1, d2 = v0 - v2;
+  const U l0 = length2(d0), l1 = length2(d1), l2 = length2(d2);
+  if (l0 >= l1 && l0 >= l2) return cross(d1, d2);  // d0 is the longest
+  if (l1 >= l2) return cross(d2, d0);              // d1 is the longest
+  return cross(d0, d1);                            // d2 is the longest
+}
+
 // Plane of face f's vertex loop evaluated in arithmetic U: unnormalised normal nn and centroid c.
 // Returns the vertex count (0 if the loop does not close).
 template <class U, class T>
@@ -41,17 +54,8 @@ int32_t loop_plane(const State<T>& S, int32_t f, Vec3<U>& nn, Vec3<U>& c) {
   if (k > S.ecap) return 0;
   c = c * (U(1) / U(k));
   if (k == 3) {
-    // Triangles: the cross product of the two shortest edges. Its rounding error relative to the
-    // result is ~eps_m / sin(angle between them), and the angle between the two shortest edges is
-    // the largest one, so this is the best-conditioned of the three choices (as Jolt's
-    // ConvexHullBuilder does). Newell on a triangle equals one of the other choices.
-    const Vec3<U> v0 = convert<U>(S.p[S.e_head[e0]]), v1 = convert<U>(S.p[S.e_head[S.e_next[e0]]]),
-                  v2 = convert<U>(S.p[S.e_head[S.e_prev[e0]]]);
-    const Vec3<U> d0 = v1 - v0, d1 = v2 - v1, d2 = v0 - v2;
-    const U l0 = length2(d0), l1 = length2(d1), l2 = length2(d2);
-    if (l0 >= l1 && l0 >= l2) nn = cross(d1, d2);  // d0 is the longest
-    else if (l1 >= l2) nn = cross(d2, d0);         // d1 is the longest
-    else nn = cross(d0, d1);                       // d2 is the longest
+    nn = triangle_normal(convert<U>(S.p[S.e_head[e0]]), convert<U>(S.p[S.e_head[S.e_next[e0]]]),
+                         convert<U>(S.p[S.e_head[S.e_prev[e0]]]));
     return k;
   }
   nn = {0, 0, 0};

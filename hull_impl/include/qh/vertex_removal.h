@@ -82,8 +82,8 @@ double worst_corner(const State<T>& S, int32_t f, Vec3<double> nn, int32_t* corn
   return worst;
 }
 
-// Plane of a vertex list in double: unit normal (Newell about the centroid; a triangle's cross
-// product of its two shortest sides, as loop_plane) and centroid. False for a zero normal.
+// Plane of a vertex list in double: unit normal (Newell about the centroid; a triangle's
+// triangle_normal, as loop_plane) and centroid. False for a zero normal.
 template <class T>
 bool list_plane(const State<T>& S, const int32_t* vs, int32_t k, Vec3<double>& n, Vec3<double>& c) {
   c = {0, 0, 0};
@@ -91,19 +91,12 @@ bool list_plane(const State<T>& S, const int32_t* vs, int32_t k, Vec3<double>& n
   c = c * (1.0 / double(k));
   n = {0, 0, 0};
   if (k == 3) {
-    const Vec3<double> v0 = convert<double>(S.p[vs[0]]), v1 = convert<double>(S.p[vs[1]]), v2 = convert<double>(S.p[vs[2]]);
-    const Vec3<double> d0 = v1 - v0, d1 = v2 - v1, d2 = v0 - v2;
-    const double l0 = length2(d0), l1 = length2(d1), l2 = length2(d2);
-    if (l0 >= l1 && l0 >= l2) n = cross(d1, d2);
-    else if (l1 >= l2) n = cross(d2, d0);
-    else n = cross(d0, d1);
+    n = triangle_normal(convert<double>(S.p[vs[0]]), convert<double>(S.p[vs[1]]), convert<double>(S.p[vs[2]]));
   } else {
     Vec3<double> a = convert<double>(S.p[vs[k - 1]]) - c;
     for (int32_t i = 0; i < k; ++i) {
       const Vec3<double> b = convert<double>(S.p[vs[i]]) - c;
-      n.x += (a.y - b.y) * (a.z + b.z);
-      n.y += (a.z - b.z) * (a.x + b.x);
-      n.z += (a.x - b.x) * (a.y + b.y);
+      newell_step(n, a, b);
       a = b;
     }
   }
