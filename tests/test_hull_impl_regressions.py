@@ -223,3 +223,23 @@ def test_containment_is_judged_on_the_unrounded_input(name):
     check_ok_hull(p, h)
     bad = [f for f in check(p, h.faces, hull=h, epsilon=h.epsilon) if f.severity == "error"]
     assert not bad, [f.message for f in bad]
+
+
+def test_float64_sliver_plane_is_not_all_cancellation():
+    """242 points on the edges of a rotated cube 2145 across, jittered 2.4 eps (campaign seed 7,
+    talk/float64, case 149). A triangle of three points within 4 eps of one cube edge, 563 units
+    long, had a long double Newell normal so far off that an eye on the same edge, 4.9 eps below
+    the triangle's exact plane, tested 3.6e9 eps above it; the fan over that face folded into
+    the hull and the build ended failed with a point 3e8 eps outside. Such planes now come from
+    exactly rounded cross products (stats["exact_planes"])."""
+    from qhlab.generators.cases import draw_case
+
+    p = draw_case(7, 149).points
+    h = quickhull(p, precision="float64")
+    assert h.status == "ok", h.message
+    assert h.stats["exact_planes"] > 0
+    check_ok_hull(p, h)
+    bad = [f for f in check(p, h.faces, hull=h, epsilon=h.epsilon) if f.severity == "error"]
+    assert not bad, [f.message for f in bad]
+    # float coordinates multiply exactly in double: the float32 build never needs them
+    assert quickhull(p, precision="float32").stats["exact_planes"] == 0

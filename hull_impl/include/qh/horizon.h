@@ -133,7 +133,17 @@ int32_t folded_fan_edges(State<T>& S, int32_t eye) {
   int32_t folded = 0;
   for (int32_t k = 0; k < S.nhz; ++k) {
     const Vec3<double> a = convert<double>(S.p[S.hz_a[k]]), b = convert<double>(S.p[S.hz_b[k]]);
-    const Vec3<double> n = cross(b - a, q - a);
+    Vec3<double> n = cross(b - a, q - a);
+    if constexpr (sizeof(T) == 8) {
+      // an eye nearly on the edge's line makes this all cancellation in double (float
+      // coordinates multiply exactly in double): the exactly rounded product then, as newell.h
+      // plane_ill_conditioned does for the faces
+      if (length2(n) < 0x1p-32 * length2(b - a) * length2(q - a)) {
+        double x[3];
+        exact::cross_rounded(&S.p[S.hz_a[k]].x, &S.p[S.hz_b[k]].x, &S.p[eye].x, x);
+        n = {x[0], x[1], x[2]};
+      }
+    }
     if (dot(n, c - a) > eps * length(n)) {
       const int32_t g = S.e_face[S.hz_t[k]];
       if (!(S.dist(g, eye) > -S.eps)) return -1;

@@ -31,7 +31,8 @@ struct Counters {
           folds_removed = 0,    // folded vertices collapsed away (vertex_removal.h)
           coplanar_groups = 0,  // of those, merges of three faces in one trial (coplanar_pass.h run_groups)
           coplanar_splits = 0,  // polygon splits the coplanar pass kept (coplanar_pass.h run_splits)
-          horizons_widened = 0;  // horizons widened over faces a folded fan triangle covered (horizon.h)
+          horizons_widened = 0,  // horizons widened over faces a folded fan triangle covered (horizon.h)
+          exact_planes = 0;      // float64 sliver planes taken from exact cross products (newell.h)
 };
 
 // A visible face holding more records than this has its coplanar points dropped when it is

@@ -82,6 +82,43 @@ int32_t loop_plane(const State<T>& S, int32_t f, Vec3<U>& nn, Vec3<U>& c) {
 template <class T>
 void compute_plane_exact(State<T>& S, int32_t f);
 
+// Face f's normal (twice its vector area) as a sum of exactly rounded cross products over a fan
+// from one corner, the corners read from xyz (3 doubles per point). The vector area of a closed
+// loop does not depend on the fan's apex, so this is Newell's normal with one rounding per fan
+// triangle and component, however thin the face.
+template <class T>
+Vec3<double> fan_normal_exact(const State<T>& S, int32_t f, const double* xyz) {
+  const int32_t e0 = S.f_edge[f];
+  const double* o = xyz + 3 * size_t(S.e_head[e0]);
+  Vec3<double> nn{0, 0, 0};
+  int32_t e = S.e_next[e0];
+  do {
+    double x[3];
+    exact::cross_rounded(o, xyz + 3 * size_t(S.e_head[e]), xyz + 3 * size_t(S.e_head[S.e_next[e]]), x);
+    nn = nn + Vec3<double>{x[0], x[1], x[2]};
+    e = S.e_next[e];
+  } while (S.e_next[e] != e0);
+  return nn;
+}
+
+// Working in double, a face whose long double normal cannot place a point across the hull
+// within eps/64: a sliver whose cross products are nearly all cancellation. The Newell sum's
+// rounding is at most ~k 2^-61 R^2 per component (k corners within R of the centroid, products
+// of shifted coordinates up to 4 R^2), which tilts the unit normal by that over |n|; the rescaled
+// input lies within 2 units of the centroid, so a point is misplaced by up to twice that.
+// (fuzz seed 7, talk/float64, case 149: a triangle of three points 4 eps off one cube edge, 563
+// units long, had a long double normal so far off that an eye on the same edge, 4.9 eps below
+// its exact plane, tested 3.6e9 eps above it; the fan over that "visible" face folded into the
+// hull and the final check found a point 3e8 eps outside.)
+template <class T>
+bool plane_ill_conditioned(const State<T>& S, int32_t f, int32_t k, const Vec3<double>& c, double len) {
+  double r2 = 0;
+  const int32_t e0 = S.f_edge[f];
+  int32_t e = e0;
+  do { r2 = std::max(r2, length2(convert<double>(S.p[S.e_head[e]]) - c)); e = S.e_next[e]; } while (e != e0);
+  return double(k) * r2 * 0x1p-54 > double(S.eps) * len;
+}
+
 template <class T>
 void compute_plane(State<T>& S, int32_t f) {
   if (S.pd) { compute_plane_exact(S, f); return; }
@@ -101,9 +138,29 @@ void compute_plane(State<T>& S, int32_t f) {
     // 29 bits to spare, which is why float32 never showed it.
     using W = std::conditional_t<sizeof(T) == 8, long double, double>;
     Vec3<W> nw, cw;
-    if (loop_plane<W>(S, f, nw, cw) == 0) { S.set_error("a face loop does not close (plane)"); return; }
+    const int32_t k = loop_plane<W>(S, f, nw, cw);
+    if (k == 0) { S.set_error("a face loop does not close (plane)"); return; }
     const W lw = length(nw);
     const double len = double(lw);
+    if constexpr (sizeof(T) == 8) {
+      static_assert(sizeof(Vec3<T>) == 3 * sizeof(double), "S.p read as packed doubles");
+      if (plane_ill_conditioned(S, f, k, convert<double>(cw), len)) {
+        nn = fan_normal_exact(S, f, reinterpret_cast<const double*>(S.p));
+        const double m = std::max(std::fabs(nn.x), std::max(std::fabs(nn.y), std::fabs(nn.z)));
+        if (m > 0) {
+          nn = {nn.x / m, nn.y / m, nn.z / m};  // pre-scale: a tiny sliver must not underflow
+          const double l = length(nn);
+          S.f_area[f] = T(0.5 * l * m);
+          S.f_n[f] = convert<T>(nn * (1.0 / l));
+        } else {
+          S.f_area[f] = 0;
+          S.f_n[f] = {0, 0, 0};
+        }
+        S.f_c[f] = convert<T>(cw);
+        ++S.count.exact_planes;
+        return;
+      }
+    }
     S.f_area[f] = T(0.5 * len);
     S.f_n[f] = lw > 0 ? convert<T>(nw * (W(1) / lw)) : Vec3<T>{0, 0, 0};
     S.f_c[f] = convert<T>(cw);
@@ -153,14 +210,7 @@ void compute_plane_exact(State<T>& S, int32_t f) {
     // "not representable", and the forced merges folded faces and deleted two real vertices
     // (draw_case(1000, 7893), ulp_near_collinear, exact/float64 lost a point 22 units outside).
     // For a planar convex polygon every fan triangle has the same orientation: no cancellation.
-    const double* o = S.pd + 3 * size_t(S.e_head[e0]);
-    e = S.e_next[e0];
-    do {
-      double x[3];
-      exact::cross_rounded(o, S.pd + 3 * size_t(S.e_head[e]), S.pd + 3 * size_t(S.e_head[S.e_next[e]]), x);
-      nn = nn + Vec3<double>{x[0], x[1], x[2]};
-      e = S.e_next[e];
-    } while (S.e_next[e] != e0);
+    nn = fan_normal_exact(S, f, S.pd);
   }
   const double m = std::max(std::fabs(nn.x), std::max(std::fabs(nn.y), std::fabs(nn.z)));
   double area = 0;
@@ -184,7 +234,14 @@ void compute_plane_exact(State<T>& S, int32_t f) {
 template <class T>
 void output_plane(const State<T>& S, int32_t f, double out[4]) {
   Vec3<double> nn, c;
-  loop_plane<double>(S, f, nn, c);
+  const int32_t k = loop_plane<double>(S, f, nn, c);
+  if constexpr (sizeof(T) == 8) {
+    if (!S.exact && plane_ill_conditioned(S, f, k, c, length(nn))) {
+      nn = fan_normal_exact(S, f, reinterpret_cast<const double*>(S.p));
+      const double m = std::max(std::fabs(nn.x), std::max(std::fabs(nn.y), std::fabs(nn.z)));
+      if (m > 0) nn = {nn.x / m, nn.y / m, nn.z / m};
+    }
+  }
   if (S.exact) {
     // exactly planar faces: the plane of the reference triangle, its normal computed exactly
     const int32_t* t = S.f_tri + 3 * size_t(f);
