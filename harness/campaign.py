@@ -432,7 +432,6 @@ class _Campaign:
         summary = build_summary(self.out, self.store, cfg, self.stats["new"])
         summary["interrupted"] = self.interrupted
         summary["stopped_at_case"] = self.stopped_at
-        summary["unfinished_shrinks"] = sorted(self.shrinks)
         summary["unfinished_shrinks"] = sorted({*self.shrinks, *self.unstarted})
         atomic.write_json(self.out / "summary.json", summary)
         self.store.close()

@@ -156,15 +156,20 @@ def points_3d(points: np.ndarray, faces: list[list[int]] | None, hot_points: lis
     def polys(fs):
         return [p[[i for i in f if 0 <= i < n]] for f in fs if len([i for i in f if 0 <= i < n]) >= 3]
 
+    # autolim=False: the limits are set from the points below, and matplotlib (3.11) autoscales
+    # polygons of mixed sizes over its padded face array, whose padding is uninitialised memory:
+    # NaN or inf there raised "Axis limits cannot be NaN or Inf" and took the report down with it
     if outline:
         ax.add_collection3d(Poly3DCollection(polys(outline), facecolor=(0.5, 0.5, 0.5, 0.06),
-                                             edgecolor=(0.4, 0.4, 0.4, 0.5), linewidths=0.4))
+                                             edgecolor=(0.4, 0.4, 0.4, 0.5), linewidths=0.4),
+                            autolim=False)
     if faces:
         ax.add_collection3d(Poly3DCollection(polys(faces), facecolor=(0.2, 0.4, 0.8, 0.15),
-                                             edgecolor=(0.2, 0.3, 0.6, 0.6), linewidths=0.6))
+                                             edgecolor=(0.2, 0.3, 0.6, 0.6), linewidths=0.6),
+                            autolim=False)
     if hot_faces:
         ax.add_collection3d(Poly3DCollection(polys(hot_faces), facecolor=(0.9, 0.1, 0.1, 0.35),
-                                             edgecolor="red", linewidths=1.2))
+                                             edgecolor="red", linewidths=1.2), autolim=False)
     hot = np.array([i for i in hot_points if 0 <= i < n], dtype=int)
     mask = np.ones(n, bool)
     mask[hot] = False

@@ -231,8 +231,11 @@ def _signatures(run_dir: Path, draw: bool) -> list[dict]:
             hot_p, hot_f = _element_sets(e["findings"])
             faces = e["meta"].get("faces")
             faces = faces if isinstance(faces, list) else None
-            s["figure"] = figures.points_3d(e["points"], faces, hot_p, hot_f,
-                                            f"{len(e['points'])} points", _outline(e["points"]))
+            try:
+                s["figure"] = figures.points_3d(e["points"], faces, hot_p, hot_f,
+                                                f"{len(e['points'])} points", _outline(e["points"]))
+            except Exception as err:  # an illustration: its failure must not cost the report
+                s["figure_error"] = f"figure not drawn: {type(err).__name__}: {err}"
     return out
 
 
