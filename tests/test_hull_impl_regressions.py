@@ -243,3 +243,37 @@ def test_float64_sliver_plane_is_not_all_cancellation():
     assert not bad, [f.message for f in bad]
     # float coordinates multiply exactly in double: the float32 build never needs them
     assert quickhull(p, precision="float32").stats["exact_planes"] == 0
+
+
+def test_eye_on_a_horizon_corner_is_not_a_second_vertex():
+    """A duplicated cylinder (campaign seed 8, talk/float64, case 7081): the copy of cap corner 50
+    was the eye of a 30-edge horizon through 50 itself, beyond the faces around the eye's own
+    face that the coincidence test looked at, and the "ok" hull had two vertices at one point
+    (a zero-length edge: the oracles saw a hole, Euler 1 and vertices in one face). An eye on a
+    horizon corner is now dropped like any eye on a vertex, and validate() rejects a zero-length
+    edge."""
+    from qhlab.generators.cases import draw_case
+
+    p = draw_case(8, 7081).points
+    h = quickhull(p, precision="float64")
+    assert h.status == "ok", h.message
+    check_ok_hull(p, h)
+    used = np.unique(np.concatenate([np.asarray(f) for f in h.faces]))
+    assert len(np.unique(p[used], axis=0)) == len(used)  # one vertex per point
+    bad = {f.oracle for f in check(p, h.faces, hull=h, epsilon=h.epsilon) if f.severity == "error"}
+    assert not bad & {"integrity", "euler", "vertex_degree", "polygon"}, bad
+
+
+def test_far_off_origin_polygons_are_not_called_slivers():
+    """A 483-point cone_disk 0.018 across, 6.9e5 off the origin (campaign seed 8, talk/float64,
+    case 19212). The sliver test bounded a point's distance by the coordinates' magnitude, not
+    the input's extent, so every polygon over ~50 corners took exact cross products; with the
+    coplanar pass refitting the disk's plane for every edge it measured, the build took 25 s, a
+    "hang" under the campaign's limit. (Its speed is measured, not timed here.)"""
+    from qhlab.generators.cases import draw_case
+
+    p = draw_case(8, 19212).points
+    h = quickhull(p, precision="float64")
+    assert h.status == "ok", h.message
+    assert h.stats["exact_planes"] == 0
+    check_ok_hull(p, h)

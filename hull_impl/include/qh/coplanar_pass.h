@@ -426,11 +426,30 @@ class CoplanarPass {
   bool plane_of(int32_t f, Vec3<double>& n, Vec3<double>& c) const {
     return fine_input() ? fit_plane(S, f, double(S.eps), in_, n, c) : double_plane(S, f, n, c);
   }
-  // The strict convexity oracle's measure of the edge f-g (see edge_measure) on plane_of's planes.
-  bool measure(int32_t f, int32_t g, double& s) const {
-    Vec3<double> nf, cf, ng, cg;
-    if (!plane_of(f, nf, cf) || !plane_of(g, ng, cg)) return false;
-    s = std::max(dot(nf, cg - cf), dot(ng, cf - cg));
+  // plane_of once per face and scan: a scan (new_scan) is a loop over edges that does not change
+  // the mesh, so each plane it asks for again is the same. A big polygon's fit (with its
+  // least-squares refit when bent) is O(corners), and every edge of it and of its neighbours
+  // asked for it anew (fuzz seed 8, talk/float64, case 19212: a 483-point cone_disk took 25 s,
+  // 97% of it refitting the disk's plane).
+  void new_scan() {
+    const size_t F = size_t(S.ffree.bump);
+    if (cstamp_.size() < F) { cstamp_.resize(F, 0); cn_.resize(F); cc_.resize(F); cok_.resize(F); }
+    ++ccall_;
+  }
+  bool scan_plane(int32_t x) {
+    const size_t i = size_t(x);
+    if (cstamp_[i] != ccall_) {
+      cstamp_[i] = ccall_;
+      cok_[i] = plane_of(x, cn_[i], cc_[i]) ? 1 : 0;
+    }
+    return cok_[i] == 1;
+  }
+  // The strict convexity oracle's measure of the edge f-g (see edge_measure) on plane_of's
+  // planes, within the current scan.
+  bool measure(int32_t f, int32_t g, double& s) {
+    if (!scan_plane(f) || !scan_plane(g)) return false;
+    const size_t a = size_t(f), b = size_t(g);
+    s = std::max(dot(cn_[a], cc_[b] - cc_[a]), dot(cn_[b], cc_[a] - cc_[b]));
     return true;
   }
   // The strict band count_edges weighs: kStrictBand on the working coordinates, kStrictBandInput
@@ -497,6 +516,7 @@ class CoplanarPass {
         if (!S.e_alive[e] || !S.f_alive[S.e_face[e]]) continue;
         const int32_t f = S.e_face[e], g = S.opposite_face(e);
         double s;
+        new_scan();  // the trials before this one changed the mesh
         if (f == g || !measure(f, g, s) || s < -kCoplanarBand * double(S.eps)) continue;
         // Either face may absorb the other: merge_adjacent keeps the first one's loop start and
         // its repairs walk from it, so when g-into-f fails the bounds, f-into-g (the twin) is
@@ -551,6 +571,7 @@ class CoplanarPass {
         if (!S.e_alive[e] || !S.f_alive[S.e_face[e]]) continue;
         const int32_t f = S.e_face[e], g = S.opposite_face(e);
         double s;
+        new_scan();  // the trials before this one changed the mesh
         if (f == g || !measure(f, g, s) || s < -kCoplanarBand * double(S.eps)) continue;
         if (trial(e, f, g)) { ++accepted; ++here; fresh_ = false; }
         if (S.error) return accepted;
@@ -562,6 +583,12 @@ class CoplanarPass {
   std::vector<std::pair<double, int32_t>> cand_;
   std::vector<Vec3<double>> pn_, pc_;  // collect_candidates: plane of each face slot
   std::vector<uint8_t> pok_;
+  // measure: each face's plane_of once per scan (new_scan), by face slot; cstamp_ says which
+  // scan fitted it, cok_ whether it has one
+  std::vector<Vec3<double>> cn_, cc_;
+  std::vector<int64_t> cstamp_;
+  std::vector<uint8_t> cok_;
+  int64_t ccall_ = 0;
   std::vector<int32_t> ring_, verts_, drop_f_, drop_i_, pending_;
   std::vector<std::array<double, 8>> hp_;  // cache_planes
 
@@ -777,6 +804,7 @@ class CoplanarPass {
   bool try_group(int32_t e) {
     const int32_t f = S.e_face[e], g = S.opposite_face(e);
     std::vector<std::pair<double, int32_t>> nb;  // (measure, third face)
+    new_scan();
     for (int32_t x : {f, g}) {
       const int32_t e0 = S.f_edge[x];
       int32_t y = e0, steps = 0;
@@ -807,6 +835,7 @@ class CoplanarPass {
   // a trial was kept.
   bool try_neighbours(int32_t x, int32_t other) {
     std::vector<std::pair<double, int32_t>> nb;
+    new_scan();
     const int32_t e0 = S.f_edge[x];
     int32_t e = e0, steps = 0;
     do {
@@ -906,6 +935,7 @@ class CoplanarPass {
     const double band = -kCoplanarBand * double(S.eps), guard = kConcaveGuard * double(S.eps),
                  strict = -strict_band() * double(S.eps);
     const int32_t st = ++S.wstamp;  // f_work marks: faces already counted
+    new_scan();
     for (int32_t k = 0; k < nf; ++k) {
       const int32_t f = faces[k];
       if (!S.f_alive[f] || S.f_work[f] == st) continue;

@@ -46,6 +46,7 @@ struct State {
   Vec3<T>* p = nullptr;
   const double* pd = nullptr;  // the same coordinates in double (for exact predicates), or null
   T eps = 0;
+  double diag = 0;  // the rescaled input's bounding-box diagonal (newell.h plane_ill_conditioned)
   bool exact = false;
   int mutant = 0;  // planted bug (mutants.h), 0 = none
   bool safety_nets = true;  // Options::safety_nets

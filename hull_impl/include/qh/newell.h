@@ -104,8 +104,10 @@ Vec3<double> fan_normal_exact(const State<T>& S, int32_t f, const double* xyz) {
 // Working in double, a face whose long double normal cannot place a point across the hull
 // within eps/64: a sliver whose cross products are nearly all cancellation. The Newell sum's
 // rounding is at most ~k 2^-61 R^2 per component (k corners within R of the centroid, products
-// of shifted coordinates up to 4 R^2), which tilts the unit normal by that over |n|; the rescaled
-// input lies within 2 units of the centroid, so a point is misplaced by up to twice that.
+// of shifted coordinates up to 4 R^2), which tilts the unit normal by that over |n|, and a point
+// of the input, within its bounding-box diagonal of the centroid, is misplaced by that times the
+// diagonal. (The diagonal, not the coordinates' magnitude: far off the origin every face is small
+// against the coordinates, and a bound by 2 units flagged every polygon over ~50 corners.)
 // (fuzz seed 7, talk/float64, case 149: a triangle of three points 4 eps off one cube edge, 563
 // units long, had a long double normal so far off that an eye on the same edge, 4.9 eps below
 // its exact plane, tested 3.6e9 eps above it; the fan over that "visible" face folded into the
@@ -116,7 +118,7 @@ bool plane_ill_conditioned(const State<T>& S, int32_t f, int32_t k, const Vec3<d
   const int32_t e0 = S.f_edge[f];
   int32_t e = e0;
   do { r2 = std::max(r2, length2(convert<double>(S.p[S.e_head[e]]) - c)); e = S.e_next[e]; } while (e != e0);
-  return double(k) * r2 * 0x1p-54 > double(S.eps) * len;
+  return double(k) * r2 * S.diag * 0x1p-55 > double(S.eps) * len;
 }
 
 template <class T>

@@ -197,6 +197,7 @@ class Quickhull {
     X.diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) + (hi[2] - lo[2]) * (hi[2] - lo[2]));
     const double eps_w = strategy_epsilon(opt.strategy, X, sizeof(T) == 4, opt.tolerance * scale_in);
     S.eps = T(eps_w);
+    S.diag = X.diag;
     S.mutant = opt.mutant;
     S.safety_nets = opt.safety_nets && opt.mutant == 0;
     if (S.mutant == kTinyEpsilon) S.eps = T(eps_w * 1e-3);
@@ -263,7 +264,12 @@ class Quickhull {
         S.drop_point(f0, eye, [this](int32_t f, int32_t i, T& d) { return outside(S, f, i, d); });
         continue;
       }
-      if (!add_point(eye, f0, msg)) {
+      const bool horizon_ok = build_horizon(S, eye, f0, msg);
+      if (horizon_ok && eye_on_horizon(eye)) {
+        S.drop_point(f0, eye, [this](int32_t f, int32_t i, T& d) { return outside(S, f, i, d); });
+        continue;
+      }
+      if (!horizon_ok || !add_point(eye, f0, msg)) {
         R.message = "iteration " + std::to_string(it) + ": " + msg;
         if (opt.trace) record(R, it, eye, m0, r0, false, R.message);
         return false;
@@ -501,25 +507,36 @@ class Quickhull {
   // neighbours (a coincident vertex is a corner of some face the eye is in front of, and the
   // faces around f0's corners are the ones within reach of a point eps from one of them).
   bool coincides_with_vertex(int32_t eye, int32_t f0) {
-    const Vec3<T> q = S.p[eye];
-    const double e2 = double(S.eps) * double(S.eps);
-    auto near = [&](int32_t v) {
-      if (v == eye) return true;
-      if (S.pd) {  // exact: only a true duplicate of the original doubles (float32 may merge others)
-        const double* a = S.pd + 3 * size_t(v);
-        const double* b = S.pd + 3 * size_t(eye);
-        return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
-      }
-      const Vec3<double> d = convert<double>(S.p[v]) - convert<double>(q);
-      return length2(d) <= e2;
-    };
     // rings of neighbouring corners share vertices: each is looked at once (a fresh v_mark stamp)
     const int32_t st = ++S.stamp;
     return any_ring_vertex(f0, [&](int32_t v) {
       if (S.v_mark[v] == st) return false;
       S.v_mark[v] = st;
-      return near(v);
+      return eye_at_vertex(eye, v);
     });
+  }
+
+  // Is the eye within eps (Euclidean) of vertex v? With `exact` only a true duplicate of the
+  // original doubles (float32 rounding may merge others).
+  bool eye_at_vertex(int32_t eye, int32_t v) const {
+    if (v == eye) return true;
+    if (S.pd) {
+      const double* a = S.pd + 3 * size_t(v);
+      const double* b = S.pd + 3 * size_t(eye);
+      return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
+    }
+    const double e2 = double(S.eps) * double(S.eps);
+    return length2(convert<double>(S.p[v]) - convert<double>(S.p[eye])) <= e2;
+  }
+
+  // The same for the vertices of the horizon just built: a wide visible region reaches corners
+  // beyond the rings around f0, and an eye on one of them would fan a zero-length edge (fuzz
+  // seed 8, talk/float64, case 7081: a duplicate of a cylinder's cap corner 50 was the eye of a
+  // 30-edge horizon through 50 and ended an "ok" hull with two vertices at one point).
+  bool eye_on_horizon(int32_t eye) const {
+    for (int32_t k = 0; k < S.nhz; ++k)
+      if (eye_at_vertex(eye, S.hz_a[k])) return true;
+    return false;
   }
 
   // True when q lies within r of a corner of face f or of a face around one of its corners (the
@@ -800,8 +817,9 @@ class Quickhull {
 
   // One Quickhull iteration (the talk's AddVertex: BuildHorizon, BuildNewFaces, MergeFaces,
   // ResolveOrphans).
+  // Adds the eye over the horizon build_horizon left in S (f0: the face it was picked from).
   bool add_point(int32_t eye, int32_t f0, std::string& msg) {
-    if (!build_horizon(S, eye, f0, msg)) return false;
+    (void)f0;
     // orphans: the visible faces' conflict points (not the eye, it becomes a vertex)
     S.norph = 0;
     for (int32_t k = 0; k < S.nvis; ++k) S.dump_visible(S.vis[k], eye);

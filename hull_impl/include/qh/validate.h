@@ -75,6 +75,16 @@ bool face_shape_ok(State<T>& S, int32_t f, std::string& msg, double planar_k) {
   return true;
 }
 
+// Do input points a and b coincide (the original doubles with `exact`, else the working ones)?
+template <class T>
+bool same_point(const State<T>& S, int32_t a, int32_t b) {
+  if (S.pd) {
+    const double *x = S.pd + 3 * size_t(a), *y = S.pd + 3 * size_t(b);
+    return x[0] == y[0] && x[1] == y[1] && x[2] == y[2];
+  }
+  return S.p[a].x == S.p[b].x && S.p[a].y == S.p[b].y && S.p[a].z == S.p[b].z;
+}
+
 template <class T>
 bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool final_check = false) {
   auto fail = [&](const std::string& m) { msg = m; return false; };
@@ -103,6 +113,9 @@ bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool
       if (S.e_face[t] == f) return fail("edge " + std::to_string(e) + " and its twin lie in the same face " + std::to_string(f));
       if (S.e_head[t] != S.tail(e)) return fail("edge " + std::to_string(e) + " and its twin do not run in opposite directions");
       const int32_t v = S.e_head[e];
+      // two vertices at one point: a zero-length edge, which the oracles see as a face with a
+      // repeated corner and a hole in the surface (duplicates are one vertex or none)
+      if (same_point(S, v, S.tail(e))) return fail("edge " + std::to_string(e) + " has zero length (vertices " + std::to_string(S.tail(e)) + " and " + std::to_string(v) + " coincide)");
       if (S.v_mark[v] == fst) return fail("face " + std::to_string(f) + " visits vertex " + std::to_string(v) + " twice");
       S.v_mark[v] = fst;
       ++k;
