@@ -37,7 +37,7 @@ import numpy as np
 from qhlab.harness import atomic, corpus
 from qhlab.harness.cells import HARNESS_ORACLES, Cell, signature
 from qhlab.harness.executors import make_pool
-from qhlab.harness.shrink import ShrinkJob
+from qhlab.harness.shrink import ShrinkJob, defect_kind, same_defect
 from qhlab.harness.store import Store
 from qhlab.harness.worker import DEFAULT_CHECKER, load_function
 
@@ -169,9 +169,10 @@ def _case_dict(case: object, index: int) -> dict:
             "points": points}
 
 
-def reproduces(result: dict, oracle: str) -> bool:
-    """Does a worker result show an error-severity finding of ``oracle``?"""
-    return any(f["oracle"] == oracle and f["severity"] == "error" for f in result["findings"])
+def reproduces(result: dict, oracle: str, kind: str | None = None) -> bool:
+    """Does a worker result show the same defect: an error-severity finding of ``oracle`` of
+    that ``kind`` (any kind when None)? (``shrink.same_defect``.)"""
+    return same_defect(result["findings"], oracle, kind)
 
 
 def _of_oracle(result: dict, oracle: str) -> dict:
@@ -246,6 +247,7 @@ class _Campaign:
                 **({"options": dict(cell.options)} if cell.options else {}),
                 "campaign_seed": self.cfg.seed, "case_index": case["case_index"],
                 "n": case["n_requested"], "oracle": sig.split("-", 1)[0], "role": "original"}
+        meta["kind"] = defect_kind(failing["findings"], meta["oracle"])
         if self.cfg.checker != DEFAULT_CHECKER:
             meta["checker"] = self.cfg.checker
         if self.cfg.sys_path and (cell.impl.startswith("user:") or "checker" in meta):
@@ -259,8 +261,12 @@ class _Campaign:
         job = ShrinkJob(points, float("inf"))  # bounded from its first trial (see run)
         if job.done:
             return
+        # the defect the shrink keeps: the entry's recorded kind (older entries: derived from
+        # its findings' messages)
+        kind = meta["kind"] if "kind" in meta else defect_kind(meta.get("findings", []),
+                                                               meta["oracle"])
         self.shrinks[sig] = {"job": job, "meta": meta, "outstanding": False,
-                             "cell": Cell.from_dict(meta)}
+                             "cell": Cell.from_dict(meta), "kind": kind}
 
     def _finish_shrink(self, sig: str) -> None:
         s = self.shrinks.pop(sig)
@@ -324,7 +330,7 @@ class _Campaign:
     def _handle_trial(self, sig: str, result: dict) -> None:
         s = self.shrinks[sig]
         s["outstanding"] = False
-        reproduced = reproduces(result, s["meta"]["oracle"])
+        reproduced = reproduces(result, s["meta"]["oracle"], s["kind"])
         if reproduced:
             s["best"] = _of_oracle(result, s["meta"]["oracle"])
         s["job"].feed(reproduced)

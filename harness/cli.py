@@ -360,8 +360,11 @@ def replay(
     timeout: float = typer.Option(30.0, help="Seconds per entry before it counts as a hang."),
     all_entries: bool = typer.Option(False, "--all", help="Also replay originals that have a "
                                      "minimized case beside them."),
+    executor: str = EXECUTOR_OPTION,
+    scheduler: Optional[str] = SCHEDULER_OPTION,
 ) -> None:
-    """Re-run corpus entries; print still-failing / fixed; exit 1 if any still fails."""
+    """Re-run corpus entries, each in an isolated worker (a crash or hang is that entry's
+    outcome); print still-failing / fixed; exit 1 if any still fails."""
     from qhlab.harness.replay import replay as run_replay
 
     _extend_path()
@@ -370,7 +373,8 @@ def replay(
         t.add_column(col)
     try:
         outcomes = run_replay(list(corpus), impl=impl, strategy=strategy, precision=precision,
-                              jobs=jobs, timeout=timeout, include_superseded=all_entries)
+                              jobs=jobs, timeout=timeout, include_superseded=all_entries,
+                              executor=executor, scheduler=scheduler)
     except ValueError as e:
         console.print(f"[red]error:[/red] {e}")
         raise typer.Exit(2)
@@ -406,24 +410,37 @@ def minimize(
     timeout: float = typer.Option(10.0, help="Seconds per trial before it counts as a hang."),
     out: Optional[Path] = typer.Option(None, help="Corpus folder to write into (default: the "
                                        "entry's own corpus)."),
+    jobs: int = typer.Option(1, help="Shrink candidates run at once: each ddmin round's "
+                             "candidates are tried in order, up to this many in parallel workers, "
+                             "and the first that still fails wins, so the result is the same "
+                             "for any --jobs (only the trial count grows)."),
+    executor: str = typer.Option("local", help="Where the trials run: local (worker processes "
+                                 "here) or dask (a distributed cluster; see --scheduler). Every "
+                                 "trial is isolated either way, so crash and hang cases shrink."),
+    scheduler: Optional[str] = SCHEDULER_OPTION,
 ) -> None:
-    """Shrink one case (delete points, then simplify coordinates) while it still fails."""
+    """Shrink one case (delete points, then simplify coordinates) while it still shows the same
+    defect: the same oracle, error severity and finding kind."""
     import numpy as np
 
     from qhlab.harness import corpus as corpus_mod
     from qhlab.harness.cells import signature
     from qhlab.harness.replay import entry_cell, replay_points
-    from qhlab.harness.shrink import minimize_isolated
+    from qhlab.harness.campaign import check_run_settings
+    from qhlab.harness.shrink import defect_kind, minimize_isolated
 
     _extend_path()
     try:
+        check_run_settings(jobs, timeout, executor, scheduler)
         if case.suffix == ".npy":
             points, meta = np.load(case, allow_pickle=False).astype(np.float64), {}
         else:
             points, meta = corpus_mod.load_entry(case)
         cell = entry_cell(meta, impl, strategy, precision)
         checker = meta.get("checker")
-        first = replay_points(points, cell, timeout=timeout, checker=checker or "qhlab.oracles:check")
+        sys_path = [p for p in meta.get("sys_path") or [] if Path(p).is_dir()]
+        first = replay_points(points, cell, timeout=timeout, checker=checker or "qhlab.oracles:check",
+                              executor=executor, scheduler=scheduler, sys_path=sys_path)
         errors = [f for f in first["findings"] if f["severity"] == "error"]
         oracles = [f["oracle"] for f in errors]
         target = oracle or (meta.get("oracle") if meta.get("oracle") in oracles else None) or \
@@ -431,8 +448,16 @@ def minimize(
         if target is None or target not in oracles:
             console.print(f"[yellow]{case}: does not fail under {cell.key}; nothing to minimize[/yellow]")
             raise typer.Exit(1)
-        best, trials = minimize_isolated(points, cell, target, seconds=seconds, timeout=timeout,
-                                         checker=checker)
+        # the defect to keep: the entry's recorded kind when this run shows it, else the
+        # first kind of the target oracle this run shows
+        kinds = [defect_kind([f], target) for f in errors if f["oracle"] == target]
+        recorded = meta.get("kind") if "kind" in meta else defect_kind(meta.get("findings", []),
+                                                                      target)
+        kind = recorded if recorded in kinds else kinds[0]
+        best, trials = minimize_isolated(points, cell, target, kind=kind, seconds=seconds,
+                                         timeout=timeout, checker=checker, jobs=jobs,
+                                         executor=executor, scheduler=scheduler,
+                                         sys_path=sys_path)
     except ValueError as e:
         console.print(f"[red]error:[/red] {e}")
         raise typer.Exit(2)
@@ -441,14 +466,16 @@ def minimize(
     dest = out or (case.parent.parent if case.suffix == ".json" else Path("corpus"))
     orig_meta = {**meta, "signature": sig, "impl": cell.impl, "strategy": cell.strategy,
                  "precision": cell.precision, "oracle": target, "faces": first.get("faces"),
-                 "findings": [f for f in errors if f["oracle"] == target], "role": "original"}
+                 "findings": [f for f in errors if f["oracle"] == target], "kind": kind,
+                 "role": "original"}
     corpus_mod.write_entry(dest, points, orig_meta)
     js = corpus_mod.write_entry(dest, best, {**orig_meta, "role": "minimized",
                                              "minimized_from": corpus_mod.points_sha1(points),
                                              "shrink": {"trials": trials,
                                                         "original_points": len(points),
                                                         "points": len(best)}})
-    console.print(f"{len(points)} → {len(best)} points in {trials} trials ({target}); wrote {js}")
+    console.print(f"{len(points)} → {len(best)} points in {trials} trials ({target}, {kind}); "
+                  f"wrote {js}")
 
 
 @app.command()

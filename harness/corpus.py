@@ -88,8 +88,8 @@ def write_entry(corpus_dir: str | Path, points: np.ndarray, meta: dict) -> Path:
             **meta, "sha1": sha, "n_points": int(len(points))}
     meta.setdefault("versions", versions())
     meta["replay"] = replay_command(js)
-    meta["findings"] = [{k: f.get(k) for k in ("oracle", "severity", "message", "measure")}
-                        for f in meta["findings"]]
+    meta["findings"] = [{k: f.get(k) for k in ("oracle", "severity", "message", "measure", "kind")
+                         if k != "kind" or f.get("kind")} for f in meta["findings"]]
     atomic.write_npy(folder / f"{sha}.npy", points)
     atomic.write_json(js, meta)
     return js

@@ -67,7 +67,7 @@ def check_self_check(points, faces=None, *, status=None, hull=None, **kw) -> lis
     found = list(check(points, faces, status=status, hull=hull, **kw))
     if (status or getattr(hull, "status", None)) == "failed":
         found.append({"oracle": "self_check", "severity": "error", "measure": None,
-                      "elements": [],
+                      "elements": [], "kind": "failed_status",
                       "message": f"hull status failed: {getattr(hull, 'message', '') or '?'}"})
     return found
 
@@ -248,12 +248,13 @@ class _Detector:
 
 
 def _shrink_separating(points: np.ndarray, mutated: Cell, base: Cell, oracle: str,
-                       cfg: MutantsConfig) -> tuple[np.ndarray, int]:
-    """Shrink ``points`` while the mutated hull still fails ``oracle`` **and** the unmutated hull
-    does not (each trial runs both, in isolated workers, so crash/hang cases shrink
-    too); bounded by ``cfg.shrink_seconds``. Returns (smallest such points, trials)."""
+                       cfg: MutantsConfig, kind: str | None = None) -> tuple[np.ndarray, int]:
+    """Shrink ``points`` while the mutated hull still fails ``oracle`` with the same finding
+    ``kind`` (the same defect, ``shrink.same_defect``) **and** the unmutated hull does not fail
+    ``oracle`` (each trial runs both, in isolated workers, so crash/hang cases shrink too);
+    bounded by ``cfg.shrink_seconds``. Returns (smallest such points, trials)."""
     from qhlab.harness.executors import make_pool
-    from qhlab.harness.shrink import ShrinkJob
+    from qhlab.harness.shrink import ShrinkJob, same_defect
 
     job = ShrinkJob(points, time.monotonic() + cfg.shrink_seconds)
     pool = make_pool(cfg.executor, min(2, int(cfg.jobs)), cfg.timeout, list(cfg.sys_path),
@@ -270,7 +271,7 @@ def _shrink_separating(points: np.ndarray, mutated: Cell, base: Cell, oracle: st
                 for key, result in pool.poll(0.2):
                     got[key] = result
             new = separating(got["m"]["findings"], got["b"]["findings"])
-            job.feed(any(f["oracle"] == oracle for f in new))
+            job.feed(same_defect(new, oracle, kind))
     finally:
         pool.close()
     return job.best, job.trials
@@ -283,7 +284,7 @@ def _keep_case(cfg: MutantsConfig, run_dir: Path, mutated: Cell, base: Cell, hit
 
     The points come from the campaign's ``findings/`` file (always written for a task with
     findings); the minimized case is, by construction, still failing on the mutant with the same
-    oracle and passing on the unmutated hull.
+    oracle and finding kind, and passing on the unmutated hull.
     """
     from qhlab.harness.campaign import _cell_tag
 
@@ -310,7 +311,10 @@ def _keep_case(cfg: MutantsConfig, run_dir: Path, mutated: Cell, base: Cell, hit
     cited = corpus.write_entry(dest, points, meta)
     n_cited = len(points)
     if cfg.shrink and len(points) > 1:
-        best, trials = _shrink_separating(points, mutated, base, oracle, cfg)
+        from qhlab.harness.shrink import defect_kind
+
+        best, trials = _shrink_separating(points, mutated, base, oracle, cfg,
+                                          defect_kind(meta["findings"], oracle))
         if len(best) < len(points) or not np.array_equal(best, points):
             small = {k: v for k, v in meta.items() if k != "faces"}  # faces index the original
             cited = corpus.write_entry(dest, best, {

@@ -38,10 +38,12 @@ class _Slot:
 
 
 def _harness_result(oracle: str, message: str, measure: float | None, seconds: float) -> dict:
+    from qhlab.oracles.findings import derive_kind
+
     return {"status": oracle, "dimension": -1, "seconds": seconds, "n_vertices": 0, "n_faces": 0,
             "epsilon": None, "quality": None,
             "findings": [{"oracle": oracle, "severity": "error", "message": message,
-                          "measure": measure, "elements": []}]}
+                          "measure": measure, "elements": [], "kind": derive_kind(oracle, message)}]}
 
 
 @dataclass

@@ -1,5 +1,9 @@
 """Replay corpus entries: re-run each under its cell (or an override) in isolated workers.
 
+The workers come from the chosen executor (``executors.make_pool``: ``local`` worker processes
+or a ``dask`` cluster), so a crash or hang of one entry is that entry's outcome (a ``crash`` /
+``hang`` finding), never the end of the replay.
+
 An entry *still fails* when its run yields any error-severity finding (an oracle, or crash/hang/error): for our
 own findings that is the bug not fixed yet (or a new one on the same input); for the seeded
 public inputs, which broke other libraries, any finding is a failure of ours. *Fixed* means the
@@ -15,7 +19,7 @@ import numpy as np
 
 from qhlab.harness import corpus
 from qhlab.harness.cells import Cell
-from qhlab.harness.pool import WorkerPool
+from qhlab.harness.executors import make_pool
 from qhlab.harness.worker import DEFAULT_CHECKER
 
 
@@ -58,8 +62,15 @@ def entry_cell(meta: dict, impl: str | None = None, strategy: str | None = None,
 def replay(paths: list[str | Path], *, impl: str | None = None, strategy: str | None = None,
            precision: str | None = None, jobs: int = 1, timeout: float = 30.0,
            include_superseded: bool = False, checker: str | None = None,
+           executor: str = "local", scheduler: str | None = None,
            on_outcome: Callable[[ReplayOutcome], None] | None = None) -> list[ReplayOutcome]:
-    """Replay every entry under ``paths`` (folders or sidecars); outcomes in path order."""
+    """Replay every entry under ``paths`` (folders or sidecars) in ``jobs`` isolated workers of
+    ``executor`` (``local`` or ``dask``; ``scheduler`` = a Dask scheduler address, else a
+    LocalCluster of ``jobs`` workers); outcomes in path order. ValueError for bad settings or
+    when there is nothing to replay."""
+    from qhlab.harness.campaign import check_run_settings
+
+    check_run_settings(jobs, timeout, executor, scheduler)
     entries: list[Path] = []
     for p in paths:
         entries += corpus.list_entries(p, include_superseded=include_superseded)
@@ -72,7 +83,9 @@ def replay(paths: list[str | Path], *, impl: str | None = None, strategy: str | 
     outcomes: dict[int, ReplayOutcome] = {}
     # folders the entries' ``user:`` hulls / checkers were imported from (when they exist here)
     extra = [p for _, _, meta, _ in loaded for p in meta.get("sys_path") or [] if Path(p).is_dir()]
-    with WorkerPool(max(1, min(jobs, len(loaded))), timeout, list(dict.fromkeys(extra))) as pool:
+    pool = make_pool(executor, max(1, min(jobs, len(loaded))), timeout,
+                     list(dict.fromkeys(extra)), scheduler)
+    try:
         nxt = 0
         while len(outcomes) < len(loaded):
             while pool.idle and nxt < len(loaded):
@@ -87,15 +100,22 @@ def replay(paths: list[str | Path], *, impl: str | None = None, strategy: str | 
                 outcomes[i] = o
                 if on_outcome:
                     on_outcome(o)
+    finally:
+        pool.close()
     return [outcomes[i] for i in range(len(loaded))]
 
 
 def replay_points(points: np.ndarray, cell: Cell, *, timeout: float = 30.0,
-                  checker: str = DEFAULT_CHECKER) -> dict:
-    """One isolated run of ``points`` under ``cell``; the worker's result dict."""
-    with WorkerPool(1, timeout) as pool:
+                  checker: str = DEFAULT_CHECKER, executor: str = "local",
+                  scheduler: str | None = None, sys_path: list[str] | None = None) -> dict:
+    """One isolated run of ``points`` under ``cell`` (a worker of ``executor``); the worker's
+    result dict."""
+    pool = make_pool(executor, 1, timeout, list(sys_path or []), scheduler)
+    try:
         pool.submit(0, {"points": np.asarray(points, dtype=np.float64), "cell": cell.to_dict(),
                         "checker": checker})
         while True:
             for _, result in pool.poll(0.2):
                 return result
+    finally:
+        pool.close()

@@ -8,7 +8,7 @@ Severity (``qhlab.oracles.findings``): ``error`` findings are failures; ``warnin
 quality notes that a correct hull may have — recorded, never a signature. A result dict with an
 error finding also holds ``faces`` (the failing hull's polygons). A result dict always holds ``status`` (the hull's status, or ``error``), ``dimension``,
 ``seconds`` (build time only), ``n_vertices``, ``n_faces``, ``epsilon`` (thickness the oracles
-used), ``findings`` (list of {oracle, severity, message, measure, elements}) and ``quality``
+used), ``findings`` (list of {oracle, severity, message, measure, elements, kind}) and ``quality``
 (dict or None). An exception raised by the adapter becomes one ``error`` finding; one raised by
 the checker too (with ``checker`` in its message), so the campaign never stops on it.
 """
@@ -76,15 +76,20 @@ def _finding_dict(f: object) -> dict:
         elements = np.asarray(elements).ravel()[:64].tolist() if elements is not None else []
     except Exception:  # elements are advisory; never let them break a result
         elements = []
+    from qhlab.oracles.findings import finding_kind
+
     return {"oracle": str(get("oracle", "unknown")), "severity": str(get("severity", "error")),
-            "message": str(get("message", "")), "measure": measure, "elements": elements}
+            "message": str(get("message", "")), "measure": measure, "elements": elements,
+            "kind": finding_kind(f)}
 
 
 def _error(message: str, seconds: float = 0.0) -> dict:
+    from qhlab.oracles.findings import derive_kind
+
     return {"status": "error", "dimension": -1, "seconds": seconds, "n_vertices": 0, "n_faces": 0,
             "epsilon": None, "quality": None,
             "findings": [{"oracle": "error", "severity": "error", "message": message,
-                          "measure": None, "elements": []}]}
+                          "measure": None, "elements": [], "kind": derive_kind("error", message)}]}
 
 
 def run_task(payload: dict) -> dict:
@@ -117,8 +122,7 @@ def run_task(payload: dict) -> dict:
         result["findings"] = [_finding_dict(f) for f in found]
     except Exception as e:
         tb = traceback.format_exception_only(type(e), e)[-1].strip()
-        result["findings"] = [{"oracle": "error", "severity": "error",
-                               "message": f"checker raised {tb}", "measure": None, "elements": []}]
+        result["findings"] = _error(f"checker raised {tb}")["findings"]
     if any(f["severity"] == "error" for f in result["findings"]):
         # the failing hull itself, for corpus sidecars and reports (indices into ``points``)
         result["faces"] = [f.tolist() for f in faces]

@@ -67,7 +67,8 @@ def check_containment(points, polys, fp, eps, k, exact=None, planes=None) -> lis
     off = ids[bad]
     return [Finding("containment", "error",
                     f"{len(off)} input point(s) more than {k:g}ε outside the hull (worst "
-                    f"{dist[bad].max() / eps:.3g}ε): points {preview(off)}", dist[bad].max() / eps, off)]
+                    f"{dist[bad].max() / eps:.3g}ε): points {preview(off)}", dist[bad].max() / eps, off,
+                    kind="point_outside")]
 
 
 def check_lost_vertex(points, polys, fp, eps, k, exact, planes=None) -> list[Finding]:
@@ -85,7 +86,8 @@ def check_lost_vertex(points, polys, fp, eps, k, exact, planes=None) -> list[Fin
     lost = cand[bad]
     return [Finding("lost_vertex", "error",
                     f"{len(lost)} exact hull vertex(es) more than {k:g}ε outside the hull (worst "
-                    f"{dist[bad].max() / eps:.3g}ε): points {preview(lost)}", dist[bad].max() / eps, lost)]
+                    f"{dist[bad].max() / eps:.3g}ε): points {preview(lost)}", dist[bad].max() / eps, lost,
+                    kind="vertex_outside")]
 
 
 def check_interior_vertex(points, polys, eps, k, exact) -> list[Finding]:
@@ -103,4 +105,5 @@ def check_interior_vertex(points, polys, eps, k, exact) -> list[Finding]:
     ids = cand[bad]
     return [Finding("interior_vertex", "error",
                     f"{len(ids)} hull vertex(es) more than {k:g}ε inside the exact hull (worst "
-                    f"{depth[bad].max() / eps:.3g}ε deep): points {preview(ids)}", depth[bad].max() / eps, ids)]
+                    f"{depth[bad].max() / eps:.3g}ε deep): points {preview(ids)}", depth[bad].max() / eps, ids,
+                    kind="vertex_inside")]

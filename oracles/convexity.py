@@ -77,7 +77,8 @@ def check_convexity(polys: Polygons, fp: FacePlanes, n_points: int, eps: float,
         worst = float(s[concave].max())
         out.append(Finding("convexity", "error",
                            f"{int(concave.sum())} concave edge(s), worst centre {worst / eps:.3g}ε "
-                           f"above the neighbour plane; faces {preview(faces)}", (worst - eps) / eps, faces))
+                           f"above the neighbour plane; faces {preview(faces)}", (worst - eps) / eps, faces,
+                           kind="concave_edge"))
     if mode == "strict":
         flat = (s >= -eps) & ~concave
         clear = flat & (s >= -eps / k)
@@ -88,7 +89,8 @@ def check_convexity(polys: Polygons, fp: FacePlanes, n_points: int, eps: float,
                 worst = float(s[mask].max())
                 out.append(Finding("convexity", sev,
                                    f"{int(mask.sum())} coplanar (unmerged) edge(s): centre {what} the "
-                                   f"neighbour plane; faces {preview(faces)}", (worst + eps) / eps, faces))
+                                   f"neighbour plane; faces {preview(faces)}", (worst + eps) / eps, faces,
+                                   kind="coplanar_edge"))
     return out
 
 
@@ -138,5 +140,6 @@ def check_reflex_corners(points: np.ndarray, polys: Polygons, fp: FacePlanes, ep
             out.append(Finding("convexity", sev,
                                f"{len(ids)} polygon(s) with a reflex polygon corner {what} inside the "
                                f"line through its neighbours (worst {worst[ids].max() / eps:.3g}ε): "
-                               f"faces {preview(ids)}", float(worst[ids].max() / eps), ids))
+                               f"faces {preview(ids)}", float(worst[ids].max() / eps), ids,
+                               kind="reflex_corner"))
     return out

@@ -56,7 +56,7 @@ def check_degenerate_status(points: np.ndarray, status: str, dimension, eps: flo
         if exact.dimension < 3:
             return [Finding("degenerate_status", "error",
                             f"status ok (3-D hull) but the exact input is {exact.dimension}-dimensional",
-                            1.0, [])]
+                            1.0, [], kind="ok_on_flat")]
         return []
     d = 2 if dimension is None else int(dimension)
     if d not in (0, 1, 2):
@@ -68,5 +68,6 @@ def check_degenerate_status(points: np.ndarray, status: str, dimension, eps: flo
         return [Finding("degenerate_status", "error",
                         f"status degenerate (dimension {d}) but the exact input is "
                         f"{exact.dimension}-dimensional and {t / eps:.3g}ε thick (> {k:g}ε)",
-                        t / eps, [int(i) for i in exact.vertex_ids[:16]])]
+                        t / eps, [int(i) for i in exact.vertex_ids[:16]],
+                        kind="degenerate_on_solid")]
     return []

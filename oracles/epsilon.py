@@ -59,7 +59,8 @@ def check_epsilon(points: np.ndarray, epsilon: float, strategy: str | None,
         want = expected_epsilon(points, "talk", precision)
         if want is not None and eps * FACTOR < want:
             return [Finding("epsilon", "error", f"margin ε = {eps:.3g} is below the talk ε "
-                            f"{want:.3g} it must be at least", want / eps if eps > 0 else 1e300)]
+                            f"{want:.3g} it must be at least", want / eps if eps > 0 else 1e300,
+                            kind="margin_below_talk")]
         return []
     want = expected_epsilon(points, strategy, precision)
     if want is None:
@@ -67,11 +68,11 @@ def check_epsilon(points: np.ndarray, epsilon: float, strategy: str | None,
     if want == 0.0:
         if eps != 0.0:
             return [Finding("epsilon", "error", f"{strategy} must report ε = 0, reported {eps:.3g}",
-                            1e300)]
+                            1e300, kind="exact_nonzero")]
         return []
     ratio = eps / want
     if not (1.0 / FACTOR <= ratio <= FACTOR):
         r = max(ratio, 1.0 / ratio) if ratio > 0 else 1e300
         return [Finding("epsilon", "error", f"{strategy}/{precision} ε = {eps:.3g} but the formula "
-                        f"gives {want:.3g} on this input ({ratio:.3g}×)", min(r, 1e300))]
+                        f"gives {want:.3g} on this input ({ratio:.3g}×)", min(r, 1e300), kind="formula_mismatch")]
     return []

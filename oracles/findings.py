@@ -12,9 +12,17 @@ Severity:
 the tolerance threshold the worst element lies, divided by ε), and a plain count for topological
 ones (integrity, polygon, euler, vertex_degree). ``elements`` lists the offending face, vertex or
 point indices (face indices index the ``faces`` argument; vertex/point indices index ``points``).
+
+``kind`` names *which* violation of the oracle it is (``KINDS``): one oracle checks several
+things (``convexity``: a concave edge, a coplanar unmerged edge, a reflex polygon corner), and two
+findings are the same defect only when oracle, severity and kind agree (the shrinker keeps a
+candidate only then). Every oracle here sets it; a finding built without one (a plug-in checker,
+a file written before the field existed) gets the kind its oracle and message imply
+(``derive_kind``), so old corpus files still load and shrink as the same defect.
 """
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 
 ORACLES = (
@@ -22,6 +30,75 @@ ORACLES = (
     "containment", "lost_vertex", "interior_vertex", "degenerate_status", "epsilon",
 )
 SEVERITIES = ("error", "warning")
+
+#: The kinds each oracle reports (harness findings: ``crash`` → the signal name or
+#: ``exit_code_N``, ``hang`` → ``timeout``, ``error`` → the exception type when the message names
+#: one, else ``error``; ``self_check`` → ``failed_status``).
+KINDS: dict[str, tuple[str, ...]] = {
+    "integrity": ("duplicate_edge", "open_edge", "mesh"),
+    "polygon": ("no_faces", "short_face", "index_out_of_range", "repeated_index",
+                "zero_length_edge"),
+    "euler": ("characteristic", "too_many_edges", "too_many_faces"),
+    "vertex_degree": ("low_degree",),
+    "convexity": ("concave_edge", "coplanar_edge", "reflex_corner"),
+    "planarity": ("bent_polygon",),
+    "orientation": ("inward_face", "negative_volume"),
+    "containment": ("point_outside",),
+    "lost_vertex": ("vertex_outside",),
+    "interior_vertex": ("vertex_inside",),
+    "degenerate_status": ("ok_on_flat", "degenerate_on_solid"),
+    "epsilon": ("margin_below_talk", "exact_nonzero", "formula_mismatch"),
+    "hang": ("timeout",),
+    "self_check": ("failed_status",),
+}
+
+# Message shapes of the oracles above (their own wording; the first pattern that matches wins).
+_MESSAGE_KINDS: dict[str, tuple[tuple[str, str], ...]] = {
+    "integrity": (("used by more than one face", "duplicate_edge"),
+                  ("without an opposite half-edge", "open_edge"), ("", "mesh")),
+    "polygon": (("no faces", "no_faces"), ("fewer than 3 corners", "short_face"),
+                ("an index outside", "index_out_of_range"), ("a repeated index", "repeated_index"),
+                ("consecutive corners at the same point", "zero_length_edge")),
+    "euler": (("V - E + F", "characteristic"), ("E = ", "too_many_edges"),
+              ("F = ", "too_many_faces")),
+    "convexity": (("concave edge", "concave_edge"), ("coplanar (unmerged) edge", "coplanar_edge"),
+                  ("reflex polygon corner", "reflex_corner")),
+    "orientation": (("facing inward", "inward_face"), ("signed volume", "negative_volume")),
+    "degenerate_status": (("status ok", "ok_on_flat"), ("status degenerate", "degenerate_on_solid")),
+    "epsilon": (("margin", "margin_below_talk"), ("must report", "exact_nonzero"),
+                ("formula", "formula_mismatch")),
+}
+_EXCEPTION = re.compile(r"\b([A-Z]\w*(?:Error|Exception|Exit|Interrupt))\b")
+_SIGNAL = re.compile(r"\b(SIG[A-Z0-9]+)\b|exit code (-?\d+)")
+
+
+def derive_kind(oracle: str, message: str) -> str:
+    """The kind an ``oracle`` finding with this ``message`` is (``KINDS``); ``""`` when the
+    message says nothing the oracle's kinds are told apart by."""
+    message = message or ""
+    if oracle in _MESSAGE_KINDS:
+        for needle, kind in _MESSAGE_KINDS[oracle]:
+            if needle in message:
+                return kind
+        return ""
+    if oracle in KINDS and len(KINDS[oracle]) == 1:
+        return KINDS[oracle][0]
+    if oracle == "crash":
+        m = _SIGNAL.search(message)
+        if m:
+            return m.group(1) or f"exit_code_{m.group(2)}"
+        return "crash"
+    if oracle == "error":
+        m = _EXCEPTION.search(message)
+        return m.group(1) if m else "error"
+    return ""
+
+
+def finding_kind(f: object) -> str:
+    """The kind of a finding given as a ``Finding``, a dict or any object with its fields: its
+    ``kind`` when set, else ``derive_kind(oracle, message)``."""
+    get = (lambda k: f.get(k)) if isinstance(f, dict) else (lambda k: getattr(f, k, None))
+    return str(get("kind") or derive_kind(str(get("oracle") or ""), str(get("message") or "")))
 
 
 @dataclass
@@ -33,6 +110,7 @@ class Finding:
     message: str
     measure: float
     elements: list[int] = field(default_factory=list)
+    kind: str = ""
 
     def __post_init__(self) -> None:
         if self.oracle not in ORACLES:
@@ -41,10 +119,12 @@ class Finding:
             raise ValueError(f"Finding.severity: expected 'error' or 'warning', got {self.severity!r}")
         self.measure = float(self.measure)
         self.elements = [int(e) for e in self.elements]
+        if not self.kind:
+            self.kind = derive_kind(self.oracle, self.message)
 
     def to_dict(self) -> dict:
         return {"oracle": self.oracle, "severity": self.severity, "message": self.message,
-                "measure": self.measure, "elements": list(self.elements)}
+                "measure": self.measure, "elements": list(self.elements), "kind": self.kind}
 
 
 def preview(ids, limit: int = 8) -> str:

@@ -28,7 +28,7 @@ def check_polygons(polys: Polygons, n_points: int, points: np.ndarray | None = N
     out: list[Finding] = []
     F = polys.n_faces
     if F == 0:
-        out.append(Finding("polygon", "error", "status ok but no faces", 1.0, []))
+        out.append(Finding("polygon", "error", "status ok but no faces", 1.0, [], kind="no_faces"))
         return out, np.zeros(0, bool)
     sizes = polys.sizes
     fo = polys.face_of
@@ -50,12 +50,14 @@ def check_polygons(polys: Polygons, n_points: int, points: np.ndarray | None = N
         b = polys.flat[polys.nxt][ok_slot]
         same = (points[a] == points[b]).all(axis=1) & (a != b)
         np.logical_or.at(coincident, fo[ok_slot][same], True)
-    for mask, what in ((short, "fewer than 3 corners"), (bad_idx, f"an index outside [0, {n_points})"),
-                       (repeated, "a repeated index"), (coincident, "two consecutive corners at the same point")):
+    for mask, what, kind in ((short, "fewer than 3 corners", "short_face"),
+                             (bad_idx, f"an index outside [0, {n_points})", "index_out_of_range"),
+                             (repeated, "a repeated index", "repeated_index"),
+                             (coincident, "two consecutive corners at the same point", "zero_length_edge")):
         ids = np.flatnonzero(mask)
         if len(ids):
             out.append(Finding("polygon", "error", f"{len(ids)} face(s) with {what}: {preview(ids)}",
-                               len(ids), ids))
+                               len(ids), ids, kind=kind))
     return out, ~(short | bad_idx | repeated | coincident)
 
 
@@ -73,14 +75,15 @@ def check_soup(polys: Polygons, n_points: int) -> list[Finding]:
         faces = np.unique(fo[dup])
         out.append(Finding("integrity", "error",
                            f"{n_dup} directed edge(s) used by more than one face "
-                           f"(flipped or duplicated face?), faces {preview(faces)}", n_dup, faces))
+                           f"(flipped or duplicated face?), faces {preview(faces)}", n_dup, faces,
+                           kind="duplicate_edge"))
     lone = twin < 0
     if lone.any():
         faces = np.unique(fo[lone])
         out.append(Finding("integrity", "error",
                            f"{int(lone.sum())} edge(s) without an opposite half-edge (hole or "
                            f"inconsistent orientation), faces {preview(faces)}",
-                           int(lone.sum()), faces))
+                           int(lone.sum()), faces, kind="open_edge"))
     return out
 
 
@@ -89,12 +92,13 @@ def check_mesh(mesh: dict, faces: Polygons, n_points: int) -> list[Finding]:
     names = ("edge_tail", "edge_twin", "edge_next", "edge_prev", "edge_face", "face_edge")
     missing = [k for k in names if k not in mesh]
     if missing:
-        return [Finding("integrity", "error", f"mesh lacks arrays {missing}", len(missing), [])]
+        return [Finding("integrity", "error", f"mesh lacks arrays {missing}", len(missing), [],
+                        kind="mesh")]
     tail, twin, nxt, prv, ef, fe = (np.asarray(mesh[k], dtype=np.int64).reshape(-1) for k in names)
     E, F = len(tail), len(fe)
     problems: list[tuple[str, np.ndarray]] = []
     if not (len(twin) == len(nxt) == len(prv) == len(ef) == E):
-        return [Finding("integrity", "error", "mesh edge arrays differ in length", 1.0, [])]
+        return [Finding("integrity", "error", "mesh edge arrays differ in length", 1.0, [], kind="mesh")]
     rng = [("edge_twin", twin, E), ("edge_next", nxt, E), ("edge_prev", prv, E), ("edge_face", ef, F),
            ("edge_tail", tail, n_points), ("face_edge", fe, E)]
     for name, arr, hi in rng:
@@ -102,7 +106,8 @@ def check_mesh(mesh: dict, faces: Polygons, n_points: int) -> list[Finding]:
         if len(bad):
             problems.append((f"{name} out of range", bad))
     if problems:
-        return [Finding("integrity", "error", f"{m}: {preview(ids)}", len(ids), ids) for m, ids in problems]
+        return [Finding("integrity", "error", f"{m}: {preview(ids)}", len(ids), ids, kind="mesh")
+                for m, ids in problems]
     e = np.arange(E)
     checks = [
         ("twin(twin(e)) != e", twin[twin] != e),
@@ -154,5 +159,5 @@ def check_mesh(mesh: dict, faces: Polygons, n_points: int) -> list[Finding]:
     once = np.flatnonzero(seen != 1)
     if len(once):
         problems.append((f"{len(once)} half-edge(s) not in exactly one face loop", once))
-    return [Finding("integrity", "error", f"mesh: {m}: {preview(ids)}", max(len(ids), 1), ids)
-            for m, ids in problems]
+    return [Finding("integrity", "error", f"mesh: {m}: {preview(ids)}", max(len(ids), 1), ids,
+                    kind="mesh") for m, ids in problems]

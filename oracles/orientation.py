@@ -27,7 +27,8 @@ def check_orientation(points: np.ndarray, polys: Polygons, fp: FacePlanes, eps: 
         ids = np.flatnonzero(inward)
         out.append(Finding("orientation", "error",
                            f"{len(ids)} face(s) facing inward (hull centre {s[ids].max() / eps:.3g}ε in "
-                           f"front): faces {preview(ids)}", s[ids].max() / eps, ids))
+                           f"front): faces {preview(ids)}", s[ids].max() / eps, ids,
+                           kind="inward_face"))
     # faces of zero area (coincident or collinear corners) have no normal and add no volume
     sized = (fp.area > 0) & np.isfinite(fp.normal).all(axis=1) & np.isfinite(fp.d)
     vol = float(np.sum(fp.area[sized] * (fp.d[sized] - fp.normal[sized] @ c)) / 3.0)
@@ -36,5 +37,5 @@ def check_orientation(points: np.ndarray, polys: Polygons, fp: FacePlanes, eps: 
         measure = -vol / slack if slack > 0 else float("inf")
         out.append(Finding("orientation", "error",
                            f"signed volume {vol:.6g} is negative beyond ε·area ({slack:.3g})",
-                           measure, []))
+                           measure, [], kind="negative_volume"))
     return out

@@ -31,5 +31,5 @@ def check_planarity(points: np.ndarray, polys: Polygons, fp: FacePlanes, eps: fl
             out.append(Finding("planarity", sev,
                                f"{len(ids)} polygon(s) bent {what} off their plane (worst "
                                f"{dev[ids].max() / eps:.3g}ε): faces {preview(ids)}",
-                               dev[ids].max() / eps, ids))
+                               dev[ids].max() / eps, ids, kind="bent_polygon"))
     return out

@@ -31,11 +31,13 @@ def check_euler(polys: Polygons) -> list[Finding]:
     chi = V - E + F
     if chi != 2:
         out.append(Finding("euler", "error", f"V - E + F = {V} - {E} + {F} = {chi}, expected 2",
-                           abs(chi - 2), []))
+                           abs(chi - 2), [], kind="characteristic"))
     if E > 3 * V - 6:
-        out.append(Finding("euler", "error", f"E = {E} > 3V - 6 = {3 * V - 6}", E - (3 * V - 6), []))
+        out.append(Finding("euler", "error", f"E = {E} > 3V - 6 = {3 * V - 6}", E - (3 * V - 6), [],
+                           kind="too_many_edges"))
     if F > 2 * V - 4:
-        out.append(Finding("euler", "error", f"F = {F} > 2V - 4 = {2 * V - 4}", F - (2 * V - 4), []))
+        out.append(Finding("euler", "error", f"F = {F} > 2V - 4 = {2 * V - 4}", F - (2 * V - 4), [],
+                           kind="too_many_faces"))
     return out
 
 
@@ -49,4 +51,4 @@ def check_vertex_degree(polys: Polygons) -> list[Finding]:
     ids = verts[low]
     return [Finding("vertex_degree", "error",
                     f"{len(ids)} vertex(es) in fewer than 3 faces (min {int(deg.min())}): {preview(ids)}",
-                    int(3 - deg.min()), ids)]
+                    int(3 - deg.min()), ids, kind="low_degree")]
