@@ -49,6 +49,18 @@ def load_function(spec: str) -> Callable:
     return fn
 
 
+def _accepts(fn: Callable, name: str) -> bool:
+    """Does ``fn`` take keyword ``name`` (by name or through ``**kwargs``)? Plug-in checkers
+    written against the older call keep working without the newer keywords."""
+    import inspect
+
+    try:
+        params = inspect.signature(fn).parameters.values()
+    except (TypeError, ValueError):
+        return False
+    return any(p.name == name or p.kind is p.VAR_KEYWORD for p in params)
+
+
 def _adapter(cell: Cell):
     from qhlab.harness.adapters import get_adapter
 
@@ -115,10 +127,14 @@ def run_task(payload: dict) -> dict:
               "quality": None, "findings": []}
     try:
         check = load_function(payload.get("checker") or DEFAULT_CHECKER)
+        extra = {}
+        if not getattr(adapter, "detects_degenerate", True) and _accepts(check, "detects_degenerate"):
+            # the library never says "degenerate": degenerate_status holds it to its output only
+            extra["detects_degenerate"] = False
         found = check(points, faces, epsilon=eps, hull=r.hull,
                       convexity=getattr(adapter, "convexity",
                                         "weak" if adapter.triangulated else "strict"),
-                      status=r.status, dimension=r.dimension)
+                      status=r.status, dimension=r.dimension, **extra)
         result["findings"] = [_finding_dict(f) for f in found]
     except Exception as e:
         tb = traceback.format_exception_only(type(e), e)[-1].strip()

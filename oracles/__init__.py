@@ -50,7 +50,7 @@ def resolve_reference(points: np.ndarray, reference="auto") -> ExactHull | None:
 
 def check(points, faces=None, *, epsilon, hull=None, convexity: str = "strict", k: float = 2.0,
           status: str | None = None, dimension: int | None = None, reference="auto",
-          oracles: Iterable[str] | None = None) -> list[Finding]:
+          oracles: Iterable[str] | None = None, detects_degenerate: bool = True) -> list[Finding]:
     """Judge a hull of ``points``.
 
     points: (N, 3) reals. faces: polygons or triangles of indices into ``points`` (list of
@@ -66,6 +66,10 @@ def check(points, faces=None, *, epsilon, hull=None, convexity: str = "strict", 
     ``hull.status`` or "ok"); for "degenerate" only ``degenerate_status`` runs, judged with
     ``dimension`` (0, 1, 2); for "failed" nothing does. reference: "auto" (CGAL when built), True,
     False, or an ``ExactHull``. oracles: restrict to these names (default all).
+    detects_degenerate: False for a library that never says "degenerate" (manifold3d, ``user:``
+    hulls): its "ok" on flat input is then no ``degenerate_status`` error (its flat mesh is judged
+    by the other oracles) and its "degenerate" (an empty result) is judged as dimension 2,
+    whatever ``dimension`` says (degenerate.py).
     Bad arguments raise ValueError.
     """
     p = as_points(points)
@@ -97,7 +101,8 @@ def check(points, faces=None, *, epsilon, hull=None, convexity: str = "strict", 
     out: list[Finding] = []
     if status != "ok":
         if "degenerate_status" in wanted:
-            out += check_degenerate_status(p, status, dimension, eps, k, exact)
+            out += check_degenerate_status(p, status, dimension, eps, k, exact,
+                                           bool(detects_degenerate))
         return out
 
     n = len(p)
@@ -142,7 +147,8 @@ def check(points, faces=None, *, epsilon, hull=None, convexity: str = "strict", 
     if "interior_vertex" in wanted:
         out += check_interior_vertex(p, polys, eps, k, exact)
     if "degenerate_status" in wanted:
-        out += check_degenerate_status(p, status, dimension, eps, k, exact)
+        out += check_degenerate_status(p, status, dimension, eps, k, exact,
+                                       bool(detects_degenerate))
     if "epsilon" in wanted and hull is not None:
         out += check_epsilon(p, eps_given, getattr(hull, "strategy", None),
                              getattr(hull, "precision", None))

@@ -50,17 +50,31 @@ def outside_output(points: np.ndarray, planes: tuple[np.ndarray, Polygons],
     return max_plane_distance(points[query_ids], pl, points=points, polys=sub, query_ids=query_ids)
 
 
+def containment_distances(points, polys, fp, eps, k, exact=None, planes=None
+                          ) -> tuple[np.ndarray, np.ndarray]:
+    """The containment oracle's out(p), as ``(ids, dist)`` for the points it evaluates: with the
+    exact hull, its vertices when none of them is above k·ε by the supporting planes (the worst
+    input point is one of them, and none needs refining); otherwise every input point, values
+    above k·ε refined against the surface. ``fp`` are the oracle's face planes
+    (``geometry.refit_bent_faces`` of ``face_planes``), ``planes`` their ``output_planes`` with
+    cap k·ε when already built. ``quality.containment_eps`` reads the same numbers, so a quality
+    figure and a containment verdict on one hull agree."""
+    tol = k * eps
+    planes = planes if planes is not None else output_planes(points, polys, fp, tol)
+    if exact is not None and len(exact.vertex_ids):
+        ev = np.asarray(exact.vertex_ids, np.int64)
+        dist = outside_output(points, planes, ev)
+        if dist.max() <= tol:
+            return ev, dist
+    ids = np.arange(len(points))
+    return ids, refine_outside(points, polys, points, outside_output(points, planes, ids), tol)
+
+
 def check_containment(points, polys, fp, eps, k, exact=None, planes=None) -> list[Finding]:
     if polys.n_faces == 0:
         return []
     tol = k * eps
-    planes = planes if planes is not None else output_planes(points, polys, fp, tol)
-    if exact is not None and len(exact.vertex_ids):
-        worst = outside_output(points, planes, np.asarray(exact.vertex_ids, np.int64)).max()
-        if worst <= tol:
-            return []
-    ids = np.arange(len(points))
-    dist = refine_outside(points, polys, points, outside_output(points, planes, ids), tol)
+    ids, dist = containment_distances(points, polys, fp, eps, k, exact, planes)
     bad = dist > tol
     if not bad.any():
         return []

@@ -12,6 +12,17 @@
   * d = 0: max distance from the bounding-box centre.
   Flagged only when the exact dimension exceeds d as well.
 - status "failed": nothing to judge.
+
+A library that never classifies its input (``detects_degenerate=False``: manifold3d, ``user:``
+hulls; ``harness.adapters.Adapter.detects_degenerate``) makes no ok/degenerate claim, so it is
+held to what it does return, not to a status it never gives:
+- status "ok" on exactly flat input is no finding here: a flat (zero-volume) closed mesh is its
+  answer to coplanar input, and the other oracles judge that mesh (it must be closed, contain
+  every point, keep every exact vertex) as they judge any hull;
+- status "degenerate" means it returned no hull (manifold3d's empty mesh; the adapter's dimension
+  is only a float estimate, not the library's word): that is right only when the input has no
+  3-D hull within k·ε, so it is judged as the weakest claim, dimension 2 — an error when the
+  exact input is 3-D and thicker than k·ε, whatever dimension the estimate gave.
 """
 from __future__ import annotations
 
@@ -47,11 +58,16 @@ def thickness(points: np.ndarray, exact, d: int) -> float:
 
 
 def check_degenerate_status(points: np.ndarray, status: str, dimension, eps: float, k: float,
-                            exact) -> list[Finding]:
+                            exact, detects_degenerate: bool = True) -> list[Finding]:
+    """``detects_degenerate``: whether the status is the library's own claim (module docstring)."""
     if status not in STATUSES:
         raise ValueError(f"status: expected one of {STATUSES}, got {status!r}")
     if exact is None or status == "failed":
         return []
+    if not detects_degenerate:
+        if status == "ok":
+            return []
+        dimension = 2  # no hull returned: right only for input flat within k·ε
     if status == "ok":
         if exact.dimension < 3:
             return [Finding("degenerate_status", "error",

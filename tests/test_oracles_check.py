@@ -270,7 +270,8 @@ def test_findings_are_dataclasses_with_measures():
     p = cube(0)
     f = check(p, flipped_face(qhull_polygons(p)), epsilon=None)
     assert f and all(isinstance(x, Finding) and np.isfinite(x.measure) and x.measure > 0 for x in f)
-    assert all(set(x.to_dict()) == {"oracle", "severity", "message", "measure", "elements"} for x in f)
+    assert all(set(x.to_dict()) == {"oracle", "severity", "message", "measure", "elements", "kind"}
+               for x in f)
 
 
 def test_k_is_the_slack_for_containment():

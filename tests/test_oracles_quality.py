@@ -69,3 +69,42 @@ def test_invalid_polygons_are_left_out_not_a_crash():
     faces = qhull_polygons(p)
     q = quality(p, faces + [[], [0, 0], [1]], 1e-6)
     assert q["lost"] == 0 and q["containment_eps"] < 1e-3
+
+
+def bent_box(lift: float, above: float):
+    """A unit box whose top quad is bent (corner 6 raised by ``lift``) and one input point
+    ``above`` the top quad's centroid, outside the output (which leaves it out)."""
+    b = lift
+    p = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1 + b],
+                  [0, 1, 1], [0.5, 0.5, 1 + b / 4 + above]], dtype=np.float64)
+    faces = [[0, 3, 2, 1], [4, 5, 6, 7], [0, 1, 5, 4], [1, 2, 6, 5], [2, 3, 7, 6], [3, 0, 4, 7]]
+    return p, faces
+
+
+def newell_only(p, faces, eps):
+    """The old quality figure: plain Newell planes through the face centroids."""
+    from qhlab.oracles.geometry import face_planes
+    from qhlab.oracles.inputs import as_polygons
+
+    fp = face_planes(p, as_polygons(faces))
+    return float(max(0.0, (p[8] @ fp.normal.T - fp.d).max()) / eps)
+
+
+@pytest.mark.parametrize("above", [6e-3, 2.8e-3])
+def test_containment_eps_is_the_containment_oracles_measure_on_a_bent_polygon(above):
+    from qhlab.oracles import check
+
+    eps = 1e-3
+    p, faces = bent_box(4.4e-3, above)   # the top quad's corners are 1.1ε off its plane
+    q = quality(p, faces, eps)
+    found = [f for f in check(p, faces, epsilon=eps, oracles=["containment"])]
+    old = newell_only(p, faces, eps)
+    if above == 6e-3:    # outside by either measure: the figure is the oracle's measure
+        assert found and q["containment_eps"] == pytest.approx(found[0].measure, rel=1e-12)
+        assert q["lost"] == 1
+    else:                # inside the supporting plane's k·ε: no finding, and the figure agrees
+        assert not found and q["containment_eps"] <= 2.0
+        assert old > 2.0  # the plain Newell plane would have called it outside
+        assert q["lost"] == 0
+    assert abs(old - q["containment_eps"]) > 0.5  # the two plane choices do disagree here
+    assert q["containment_abs"] == pytest.approx(q["containment_eps"] * eps)
