@@ -21,6 +21,10 @@ through the hull); for convex ones the plane value stands. With slack k (default
   exact hull (an interior point pushed in as an apex). Only for a 3-D exact hull; a vertex on the
   exact boundary is not flagged here (vertex_degree/convexity catch vertices left on edges).
 measure = the worst element's distance in units of ε (> k by construction).
+On flat input (exact dimension < 3; an ``ok`` result then is a zero-volume surface, e.g. a
+library that never says "degenerate" returning a two-sided polygon) face planes cannot see a point
+beside the output in the input's own plane, so containment and lost_vertex measure out(p) as the
+distance to the output surface instead (``is_flat``).
 """
 from __future__ import annotations
 
@@ -29,7 +33,7 @@ import numpy as np
 from .findings import Finding, preview
 from .geometry import FacePlanes, max_plane_distance, supporting_offsets
 from .inputs import Polygons
-from .surface import refine_outside
+from .surface import refine_outside, surface_distance
 
 
 def output_planes(points: np.ndarray, polys: Polygons, fp: FacePlanes,
@@ -60,6 +64,13 @@ def containment_distances(points, polys, fp, eps, k, exact=None, planes=None
     cap k·ε when already built. ``quality.containment_eps`` reads the same numbers, so a quality
     figure and a containment verdict on one hull agree."""
     tol = k * eps
+    if is_flat(exact):
+        ev = np.asarray(exact.vertex_ids, np.int64)
+        dist = surface_distance(points, polys, points[ev])[0]
+        if len(ev) and dist.max() <= tol:
+            return ev, dist
+        ids = np.arange(len(points))
+        return ids, surface_distance(points, polys, points)[0]
     planes = planes if planes is not None else output_planes(points, polys, fp, tol)
     if exact is not None and len(exact.vertex_ids):
         ev = np.asarray(exact.vertex_ids, np.int64)
@@ -68,6 +79,14 @@ def containment_distances(points, polys, fp, eps, k, exact=None, planes=None
             return ev, dist
     ids = np.arange(len(points))
     return ids, refine_outside(points, polys, points, outside_output(points, planes, ids), tol)
+
+
+def is_flat(exact) -> bool:
+    """Is the exact input flat (dimension < 3)? An output of it is then at best a zero-volume
+    surface in the input's plane, and a point beside that surface *in* the plane is 0 from every
+    face plane (both sides' planes are the input's plane): out(p) is then the distance to the
+    output surface itself (surface.surface_distance), not a plane value."""
+    return exact is not None and exact.dimension < 3 and len(exact.vertex_ids) > 0
 
 
 def check_containment(points, polys, fp, eps, k, exact=None, planes=None) -> list[Finding]:
@@ -92,8 +111,12 @@ def check_lost_vertex(points, polys, fp, eps, k, exact, planes=None) -> list[Fin
     cand = ev[~np.isin(ev, polys.vertices(), assume_unique=True)]
     if len(cand) == 0:
         return []
-    planes = planes if planes is not None else output_planes(points, polys, fp, k * eps)
-    dist = refine_outside(points, polys, points[cand], outside_output(points, planes, cand), k * eps)
+    if is_flat(exact):
+        dist = surface_distance(points, polys, points[cand])[0]
+    else:
+        planes = planes if planes is not None else output_planes(points, polys, fp, k * eps)
+        dist = refine_outside(points, polys, points[cand], outside_output(points, planes, cand),
+                              k * eps)
     bad = dist > k * eps
     if not bad.any():
         return []

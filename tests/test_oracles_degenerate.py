@@ -1,0 +1,80 @@
+"""degenerate_status and ``detects_degenerate``: a library that never says "degenerate" is held
+to the output it returns, not to a status it never gives."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from qhlab.oracles import check
+from qhlab.oracles.degenerate import check_degenerate_status
+from qhlab.oracles.reference import exact_hull
+
+try:
+    from .test_oracles_cases import cube
+except ImportError:
+    from test_oracles_cases import cube
+
+FLAT = np.column_stack([np.random.default_rng(3).uniform(-1, 1, (40, 2)), np.zeros(40)])
+
+
+def flat_mesh(points: np.ndarray) -> list[np.ndarray]:
+    """What manifold3d returns for coplanar points: a closed zero-volume mesh (its faces)."""
+    pytest.importorskip("manifold3d")
+    from qhlab.harness.adapters import get_adapter
+
+    r = get_adapter("manifold3d").build(points)
+    assert r.status == "ok" and r.faces
+    return list(r.faces)
+
+
+def degenerate_findings(found):
+    return [f for f in found if f.oracle == "degenerate_status"]
+
+
+def test_ok_on_flat_input_is_an_error_only_for_a_library_that_classifies():
+    mesh = flat_mesh(FLAT)
+    claims = check(FLAT, mesh, epsilon=None, convexity="weak")
+    silent = check(FLAT, mesh, epsilon=None, convexity="weak", detects_degenerate=False)
+    (f,) = degenerate_findings(claims)
+    assert f.severity == "error" and f.kind == "ok_on_flat"
+    assert silent == []  # the zero-volume mesh is a correct answer for coplanar input
+    # the flat mesh itself is still judged: with a far corner left out, that corner is outside
+    # (beside the mesh in its own plane, where face planes see nothing: surface distance)
+    far = int(np.argmax(FLAT[:, 0]))
+    others = np.delete(np.arange(len(FLAT)), far)
+    cut = [others[t] for t in flat_mesh(FLAT[others])]
+    assert {"lost_vertex", "containment"} <= {x.oracle for x in check(
+        FLAT, cut, epsilon=None, convexity="weak", detects_degenerate=False)}
+
+
+def test_an_empty_result_of_a_non_classifying_library_is_judged_as_flat():
+    # its "degenerate" is no claim of a dimension: judged as dimension 2 whatever the estimate
+    assert degenerate_findings(check(FLAT, [], epsilon=None, status="degenerate", dimension=1))
+    assert check(FLAT, [], epsilon=None, status="degenerate", dimension=1,
+                 detects_degenerate=False) == []
+    # an empty result for a solid is wrong either way (and a dimension-3 estimate is no error
+    # of the checker's own, as it is for a library claiming "degenerate, dimension 3")
+    solid = cube(10)
+    (f,) = check(solid, [], epsilon=None, status="degenerate", dimension=3, detects_degenerate=False)
+    assert f.oracle == "degenerate_status" and f.kind == "degenerate_on_solid" and f.measure > 1e10
+    with pytest.raises(ValueError, match="dimension 0, 1 or 2"):
+        check(solid, [], epsilon=None, status="degenerate", dimension=3)
+
+
+def test_the_oracle_function_takes_the_flag_too():
+    ex = exact_hull(FLAT)
+    eps = 1e-12
+    assert check_degenerate_status(FLAT, "ok", 3, eps, 2.0, ex)
+    assert check_degenerate_status(FLAT, "ok", 3, eps, 2.0, ex, detects_degenerate=False) == []
+
+
+def test_quality_on_flat_input_measures_beside_the_flat_output():
+    from qhlab.oracles import quality
+
+    far = int(np.argmax(FLAT[:, 0]))
+    others = np.delete(np.arange(len(FLAT)), far)
+    cut = [others[t] for t in flat_mesh(FLAT[others])]
+    whole, part = quality(FLAT, flat_mesh(FLAT), None), quality(FLAT, cut, None)
+    assert whole["containment_eps"] <= 2.0 and whole["lost"] == 0
+    (f,) = check(FLAT, cut, epsilon=None, oracles=["containment"])
+    assert part["lost"] == 1 and part["containment_eps"] == pytest.approx(f.measure)
