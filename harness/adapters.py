@@ -92,7 +92,10 @@ class Adapter:
     tolerance: float | None = None   # fixed merge/joggle radius from options, input units; None: none
     description: str = ""
     # Whether the library itself classifies degenerate input (status "degenerate" + dimension).
-    # When False the degenerate_status oracle has nothing to hold it to (it never said).
+    # When False the degenerate_status oracle has no claim to hold it to: the worker passes
+    # check(detects_degenerate=False), so its "ok" on flat input (a zero-volume mesh) is judged by
+    # the other oracles only, and its "degenerate" (an empty result) as the claim "dimension 2"
+    # (oracles/degenerate.py).
     detects_degenerate: bool = True
     # Whether faces within the library's tolerance of coplanar are merged into one polygon (fat
     # planes). An exact hull merges only exactly coplanar faces, so an edge between two faces a

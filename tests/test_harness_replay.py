@@ -3,6 +3,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from qhlab.harness import corpus
 from qhlab.harness.replay import entry_cell, replay
@@ -62,6 +63,7 @@ def test_minimize_cli_writes_smaller_case(tmp_path):
     assert mins
     mp, meta = corpus.load_entry(mins[0])
     assert len(mp) <= 6 and (mp[:, 0] > 0.8).any() and meta["oracle"] == "containment"
+    assert meta["kind"] == "point_outside"  # the defect kept: oracle, severity and kind
 
 
 def test_pytest_plugin_makes_entries_tests(tmp_path):
@@ -84,6 +86,7 @@ def test_plugin_module_is_import_light():
 
 PLANTED = '''
 import numpy as np
+import pytest
 from scipy.spatial import ConvexHull
 
 
@@ -121,3 +124,68 @@ def test_replay_paths_are_relative_to_the_checkout_root_not_the_current_folder(t
     monkeypatch.chdir(tmp_path)
     assert corpus.replay_command(root / "corpus" / "s" / "a.json") == ".venv/bin/qhlab replay corpus/s/a.json"
     assert corpus.replay_command(tmp_path / "c" / "a.json").endswith(f" {tmp_path.resolve()}/c/a.json")
+
+
+# --- executors ------------------------------------------------------------------------------------
+
+SEGV_OR_HANG = "user:tests.fixtures.bad_hulls:segfault_or_hang"
+
+
+def make_isolation_corpus(tmp_path):
+    """Entries whose hull segfaults (N = 10), hangs (N = 14) or works (N = 9), and one failing."""
+    rng = np.random.default_rng(0)
+    paths = {}
+    for n, name in ((10, "crash"), (14, "hang"), (9, "fine")):
+        paths[name] = corpus.write_entry(tmp_path, rng.uniform(-1, 1, (n, 3)),
+                                         {"signature": f"{name}-x", "checker": CHECK, "impl": SEGV_OR_HANG})
+    paths["failing"], _ = make_corpus(tmp_path / "more")
+    return paths
+
+
+def outcomes_by_name(paths, **kw):
+    got = {o.path: o for o in replay(list(set(p.parent.parent for p in paths.values())), jobs=2,
+                                     timeout=2.0, **kw)}
+    return {name: got[p] for name, p in paths.items()}
+
+
+def check_isolated(out):
+    assert out["crash"].status == "crash" and out["crash"].errors[0]["kind"] == "SIGSEGV"
+    assert out["hang"].status == "hang" and out["hang"].errors[0]["kind"] == "timeout"
+    assert not out["fine"].still_failing and out["fine"].status == "ok"
+    assert out["failing"].oracles == ["containment"]
+
+
+def test_replay_isolates_a_crash_and_a_hang_per_entry(tmp_path):
+    check_isolated(outcomes_by_name(make_isolation_corpus(tmp_path)))
+
+
+def test_replay_on_dask_gives_the_local_outcomes(tmp_path):
+    pytest.importorskip("distributed")
+    check_isolated(outcomes_by_name(make_isolation_corpus(tmp_path), executor="dask"))
+
+
+def test_replay_and_minimize_executor_options_are_checked(tmp_path):
+    bad, _ = make_corpus(tmp_path)
+    for cmd in ("replay", "minimize"):
+        assert "--executor" in cli(cmd, "--help").stdout and "--scheduler" in cli(cmd, "--help").stdout
+        p = cli(cmd, str(bad), "--executor", "spark")
+        assert p.returncode == 2 and "expected one of local, dask" in p.stdout, p.stdout + p.stderr
+        p = cli(cmd, str(bad), "--scheduler", "tcp://127.0.0.1:1")
+        assert p.returncode == 2 and "--scheduler needs --executor dask" in p.stdout
+    with pytest.raises(ValueError, match="--jobs must be >= 1"):
+        replay([tmp_path], jobs=0)
+
+
+def test_minimize_on_dask_and_in_parallel_gives_the_local_case():
+    pytest.importorskip("distributed")
+    from qhlab.harness.cells import Cell
+    from qhlab.harness.shrink import minimize_isolated
+    from tests.fixtures.standins import two_kinds_case
+
+    pts = two_kinds_case(1, 0).points
+    run = lambda **kw: minimize_isolated(pts, Cell("user:tests.fixtures.bad_hulls:no_faces"),
+                                         "convexity", kind="coplanar_edge", seconds=120,
+                                         checker="tests.fixtures.standins:check_kinds", **kw)
+    local, _ = run()
+    dask, _ = run(executor="dask", jobs=2)
+    assert len(local) == 2 and np.array_equal(local, dask)
