@@ -303,6 +303,9 @@ def _keep_case(cfg: MutantsConfig, run_dir: Path, mutated: Cell, base: Cell, hit
             "campaign_seed": cfg.seed, "case_index": hit["case_index"],
             "n": case.get("n_requested", case["n"]), "oracle": oracle, "role": "original",
             "findings": [f for f in hit["findings"] if f["oracle"] == oracle]}
+    from qhlab.harness.shrink import defect_kind
+
+    meta["kind"] = defect_kind(meta["findings"], oracle)
     if rec["result"].get("faces") is not None:  # the failing hull, for the report's drawing
         meta["faces"] = rec["result"]["faces"]
     if cfg.judge != DEFAULT_CHECKER:
@@ -311,10 +314,7 @@ def _keep_case(cfg: MutantsConfig, run_dir: Path, mutated: Cell, base: Cell, hit
     cited = corpus.write_entry(dest, points, meta)
     n_cited = len(points)
     if cfg.shrink and len(points) > 1:
-        from qhlab.harness.shrink import defect_kind
-
-        best, trials = _shrink_separating(points, mutated, base, oracle, cfg,
-                                          defect_kind(meta["findings"], oracle))
+        best, trials = _shrink_separating(points, mutated, base, oracle, cfg, meta["kind"])
         if len(best) < len(points) or not np.array_equal(best, points):
             small = {k: v for k, v in meta.items() if k != "faces"}  # faces index the original
             cited = corpus.write_entry(dest, best, {
