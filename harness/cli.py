@@ -410,7 +410,7 @@ def minimize(
     timeout: float = typer.Option(10.0, help="Seconds per trial before it counts as a hang."),
     out: Optional[Path] = typer.Option(None, help="Corpus folder to write into (default: the "
                                        "entry's own corpus)."),
-    jobs: int = typer.Option(1, help="Shrink candidates run at once: each ddmin round's "
+    jobs: int = typer.Option(1, help="Shrink candidates run at once: each shrinking round's "
                              "candidates are tried in order, up to this many in parallel workers, "
                              "and the first that still fails wins, so the result is the same "
                              "for any --jobs (only the trial count grows)."),
@@ -424,9 +424,9 @@ def minimize(
     import numpy as np
 
     from qhlab.harness import corpus as corpus_mod
+    from qhlab.harness.campaign import check_run_settings
     from qhlab.harness.cells import signature
     from qhlab.harness.replay import entry_cell, replay_points
-    from qhlab.harness.campaign import check_run_settings
     from qhlab.harness.shrink import defect_kind, minimize_isolated
 
     _extend_path()
