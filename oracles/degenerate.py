@@ -8,8 +8,12 @@
     exact facet normals best aligned with it — the deviation from the mid-plane in that direction.
     It can exceed the optimum (the true minimal width may be attained edge-to-edge), which is why
     the claim is only refuted beyond k·ε;
-  * d = 1: max distance from the principal line through the vertices' centroid;
-  * d = 0: max distance from the bounding-box centre.
+  * d = 1: max distance from the better of two lines: the principal line through the vertices'
+    centroid, and the line through a (nearly) diametral pair of vertices (``diametral_pair``). On a
+    blob a few ε across the principal axis is a poor fit: a 5.6ε × 4ε cluster whose every point
+    lies within 1.89ε of its diameter's line measured 5.56ε from its principal line;
+  * d = 0: max distance from the bounding-box centre or the diametral pair's midpoint, the
+    nearer.
   Flagged only when the exact dimension exceeds d as well.
 - status "failed": nothing to judge.
 
@@ -34,16 +38,41 @@ STATUSES = ("ok", "degenerate", "failed")
 MAX_DIRECTIONS = 64
 
 
+def diametral_pair(v: np.ndarray, rounds: int = 4) -> tuple[int, int]:
+    """Indices of two rows of ``v`` (M ≥ 1) nearly as far apart as any two: the double-normal
+    iteration (from the row farthest from the centroid, each step the row farthest from the last
+    one), O(M) per step, keeping the farthest pair seen."""
+    a = int(np.argmax(np.einsum("ij,ij->i", v - v.mean(axis=0), v - v.mean(axis=0))))
+    best, pair = -1.0, (a, a)
+    for _ in range(rounds):
+        d = np.einsum("ij,ij->i", v - v[a], v - v[a])
+        b = int(np.argmax(d))
+        if d[b] <= best:
+            break
+        best, pair, a = float(d[b]), (a, b), b
+    return pair
+
+
+def _line_distance(v: np.ndarray, c: np.ndarray, u: np.ndarray) -> float:
+    r = (v - c) - np.outer((v - c) @ u, u)
+    return float(np.linalg.norm(r, axis=1).max())
+
+
 def thickness(points: np.ndarray, exact, d: int) -> float:
     v = points[np.asarray(exact.vertex_ids, np.int64)]
+    i, j = diametral_pair(v)
     if d <= 0:
         c = 0.5 * (v.min(axis=0) + v.max(axis=0))
-        return float(np.linalg.norm(v - c, axis=1).max())
+        m = 0.5 * (v[i] + v[j])
+        return float(min(np.linalg.norm(v - c, axis=1).max(), np.linalg.norm(v - m, axis=1).max()))
     c = v.mean(axis=0)
     _, _, vt = np.linalg.svd(v - c, full_matrices=False)
     if d == 1:
-        r = (v - c) - np.outer((v - c) @ vt[0], vt[0])
-        return float(np.linalg.norm(r, axis=1).max())
+        t = _line_distance(v, c, vt[0])
+        span = np.linalg.norm(v[j] - v[i])
+        if span > 0:
+            t = min(t, _line_distance(v, v[i], (v[j] - v[i]) / span))
+        return t
     dirs = [vt[-1]]
     if len(exact.planes):
         # facet normals closest to the axis of least spread (a slab's big facets), at most

@@ -78,3 +78,32 @@ def test_quality_on_flat_input_measures_beside_the_flat_output():
     assert whole["containment_eps"] <= 2.0 and whole["lost"] == 0
     (f,) = check(FLAT, cut, epsilon=None, oracles=["containment"])
     assert part["lost"] == 1 and part["containment_eps"] == pytest.approx(f.measure)
+
+
+def test_a_line_claim_is_judged_by_the_diameter_line_as_well():
+    """A 1255-point cone_disk 1.0 across, 1.9e6 off the origin, whose float32 eps is 1.04
+    (campaign seed 8, case 18915): every point lies within 1.89 eps of the line through its two
+    farthest points, but 5.56 eps from the principal line of the exact hull's vertices, which
+    refuted the hull's "collinear" verdict."""
+    from qhlab.generators.cases import draw_case
+    from qhlab.oracles.degenerate import diametral_pair, thickness
+
+    p = draw_case(8, 18915).points
+    x = exact_hull(p)
+    eps = 1.042816162109375
+    v = p[np.asarray(x.vertex_ids)]
+    c = v.mean(axis=0)
+    u = np.linalg.svd(v - c)[2][0]
+    principal = np.linalg.norm((v - c) - np.outer((v - c) @ u, u), axis=1).max()
+    assert principal > 5 * eps  # the old measure refuted the claim
+    assert thickness(p, x, 1) < 2 * eps
+    assert not check_degenerate_status(p, "degenerate", 1, eps, 2.0, x)
+    i, j = diametral_pair(v)
+    d = np.linalg.norm(v[:, None] - v[None], axis=2)
+    assert np.linalg.norm(v[i] - v[j]) >= 0.99 * d.max()
+    # a solid box 10 eps wide is still no line, nor a point
+    box = np.random.default_rng(3).uniform(0, 10 * eps, (40, 3)) + p[0]
+    xb = exact_hull(box)
+    for dim in (0, 1):
+        found = check_degenerate_status(box, "degenerate", dim, eps, 2.0, xb)
+        assert [f.kind for f in found] == ["degenerate_on_solid"]
