@@ -277,3 +277,20 @@ def test_far_off_origin_polygons_are_not_called_slivers():
     assert h.status == "ok", h.message
     assert h.stats["exact_planes"] == 0
     check_ok_hull(p, h)
+
+
+@pytest.mark.parametrize("index", [3210, 7980, 13578, 17258, 17398])
+def test_containment_pass_measures_by_the_oracles_planes(index):
+    """Campaign seed 8, talk/float32: "ok" hulls, each with one point 2.00-2.02 eps outside for
+    the containment oracle and within 2 eps of the output planes (Newell normals on the rounded
+    coordinates). The containment pass also measures by the planes the oracle fits (least
+    squares for a bent polygon, on the unrounded input) and re-inserts a point above one of them
+    by 1.9 eps."""
+    from qhlab.generators.cases import draw_case
+
+    p = draw_case(8, index).points
+    h = quickhull(p)
+    assert h.status == "ok", h.message
+    bad = [f for f in check(p, h.faces, hull=h, epsilon=h.epsilon)
+           if f.severity == "error" and f.oracle in ("containment", "lost_vertex")]
+    assert not bad, [f.message for f in bad]
