@@ -500,14 +500,20 @@ constexpr double kReflexMerge = 2.0;
 // inside the line through its neighbours A, B, measured as -(V-A)x(B-A).n over the longest side
 // of the triangle A V B (never more than the distance to the line; a spike whose neighbours
 // nearly coincide is not called reflex) -- the convexity oracle's measure.
+// max_reflex with the face's double Newell normal nn at hand.
+template <class T>
+double reflex_of(const State<T>& S, int32_t f, Vec3<double> nn) {
+  const double len = length(nn);
+  if (!(len > 0)) return 0;
+  return worst_corner(S, f, nn * (1.0 / len), nullptr);
+}
+
 template <class T>
 double max_reflex(const State<T>& S, int32_t f) {
   Vec3<double> nn, c;
   const int32_t k = loop_plane<double>(S, f, nn, c);
   if (k <= 3) return 0;
-  const double len = length(nn);
-  if (!(len > 0)) return 0;
-  return worst_corner(S, f, nn * (1.0 / len), nullptr);
+  return reflex_of(S, f, nn);
 }
 
 // Checks the edges of f and merges across the first non-convex one; true if it merged.
@@ -550,7 +556,11 @@ bool merge_one(State<T>& S, int32_t f, MergeTest test) {
       if (undoable) {
         // also undone: a coplanar merge that leaves the merged polygon with a reflex corner (its
         // two new corners, where the shared run ended, were never tested for their turn)
-        const bool bad = S.error || (!S.exact && S.f_alive[f] && max_reflex(S, f) > kReflexMerge * double(S.eps));
+        // merge_adjacent ended with compute_plane(f) when f is alive (a repair that carries
+        // on with a neighbour deletes f): its double normal is the one max_reflex would sum
+        const bool bad = S.error || (!S.exact && S.f_alive[f] &&
+                                     (S.plane_face == f ? (S.face_size(f) > 3 ? reflex_of(S, f, S.plane_nn) : 0.0)
+                                                        : max_reflex(S, f)) > kReflexMerge * double(S.eps));
         if (bad && journal_undo(S)) {
           e = S.e_next[e];
           continue;

@@ -123,6 +123,7 @@ bool plane_ill_conditioned(const State<T>& S, int32_t f, int32_t k, const Vec3<d
 
 template <class T>
 void compute_plane(State<T>& S, int32_t f) {
+  S.plane_face = -1;
   if (S.pd) { compute_plane_exact(S, f); return; }
   Vec3<double> nn, c;
   if (S.mutant == kNoCentroidShift) {  // planted: unshifted Newell in working precision
@@ -166,6 +167,7 @@ void compute_plane(State<T>& S, int32_t f) {
     S.f_area[f] = T(0.5 * len);
     S.f_n[f] = lw > 0 ? convert<T>(nw * (W(1) / lw)) : Vec3<T>{0, 0, 0};
     S.f_c[f] = convert<T>(cw);
+    if constexpr (std::is_same_v<W, double>) { S.plane_face = f; S.plane_nn = nw; }
     return;
   }
   const double len = length(nn);
