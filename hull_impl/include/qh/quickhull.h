@@ -591,6 +591,20 @@ class Quickhull {
     const double eps = double(S.eps);
     const InputPoints ip{in_, in_k_, in_ex_};
     auto work = [&](int32_t v) { return convert<double>(S.p[v]); };
+    const int32_t e0 = S.f_edge[f];
+    if (sizeof(T) == 4 && in_ && S.e_next[S.e_next[S.e_next[e0]]] == e0) {
+      // a triangle (most faces of a big hull): its three input corners read once (random reads
+      // into the input were ~12% of a 1e5-point sphere's build when fit_plane read them thrice)
+      const Vec3<double> a = ip(S.e_head[e0]), b = ip(S.e_head[S.e_next[e0]]), q = ip(S.e_head[S.e_prev[e0]]);
+      Vec3<double> n = triangle_normal(a, b, q);
+      const double l = length(n);
+      if (!(l > 0)) { output_plane(S, f, o); return; }
+      n = n * (1.0 / l);
+      const double d0 = dot(n, (a + b + q) * (1.0 / 3.0));
+      const double d = std::max(dot(n, a), std::max(dot(n, b), dot(n, q)));
+      o[0] = n.x; o[1] = n.y; o[2] = n.z; o[3] = std::min(std::max(d, d0), d0 + 2 * eps);
+      return;
+    }
     Vec3<double> n, c;
     const bool ok = in_ ? fit_plane(S, f, eps, ip, n, c) : fit_plane(S, f, eps, work, n, c);
     if (!ok) { output_plane(S, f, o); return; }
@@ -610,7 +624,6 @@ class Quickhull {
     }
     const double d0 = dot(n, c);
     double d = d0;
-    const int32_t e0 = S.f_edge[f];
     int32_t e = e0, steps = 0;
     do {
       const int32_t v = S.e_head[e];
@@ -629,6 +642,11 @@ class Quickhull {
     // two plane sets, one array per coefficient: the output planes (P[0]) and the planes the
     // containment oracle measures (P[1], oracle_plane)
     std::vector<double> P[2][4];
+    int32_t live = 0;
+    for (int32_t f = 0; f < S.ffree.bump; ++f) live += S.f_alive[f] != 0;
+    faces.reserve(size_t(live));
+    for (auto& set : P)
+      for (auto& a : set) a.reserve(size_t(live));
     for (int32_t f = 0; f < S.ffree.bump; ++f) {
       if (!S.f_alive[f]) continue;
       double o[4], w[4];
