@@ -381,10 +381,10 @@ def replay(
     def verdict(o) -> str:
         if not o.still_failing:
             return "[green]fixed[/green]"
-        own = o.signature.split("-", 1)[0]  # the entry's oracle (public entries: any failure)
-        if own in o.oracles or o.signature.startswith("public-"):
+        if o.same_defect:  # the entry's oracle and recorded kind (public entries: any failure)
             return "[red]still failing[/red]"
-        # e.g. an import error on another machine: failing, but not as recorded
+        # another oracle or another kind of the same one (a coplanar edge where a reflex corner
+        # was recorded; an import error on another machine): failing, but not as recorded
         return "[red]still failing[/red] [yellow](differently)[/yellow]"
 
     for o in outcomes:

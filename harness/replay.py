@@ -20,6 +20,7 @@ import numpy as np
 from qhlab.harness import corpus
 from qhlab.harness.cells import Cell
 from qhlab.harness.executors import make_pool
+from qhlab.harness.shrink import defect_kind, same_defect as _same_defect
 from qhlab.harness.worker import DEFAULT_CHECKER
 
 
@@ -31,6 +32,7 @@ class ReplayOutcome:
     n_points: int
     status: str
     findings: list = field(default_factory=list)
+    kind: str | None = None  # the defect's kind the entry recorded (None: any, as older entries)
 
     @property
     def errors(self) -> list[dict]:
@@ -44,6 +46,15 @@ class ReplayOutcome:
     @property
     def oracles(self) -> list[str]:
         return sorted({f["oracle"] for f in self.errors})
+
+    @property
+    def same_defect(self) -> bool:
+        """Does it still fail as recorded: an error of the entry's oracle (the signature's first
+        part) and, when the entry recorded one, of its kind? Public entries (signature
+        ``public-...``) record no oracle: any error is theirs."""
+        if self.signature.startswith("public-"):
+            return self.still_failing
+        return _same_defect(self.errors, self.signature.split("-", 1)[0], self.kind)
 
 
 def entry_cell(meta: dict, impl: str | None = None, strategy: str | None = None,
@@ -95,8 +106,11 @@ def replay(paths: list[str | Path], *, impl: str | None = None, strategy: str | 
                 nxt += 1
             for i, result in pool.poll(0.2):
                 js, points, meta, cell = loaded[i]
-                o = ReplayOutcome(js, meta.get("signature", js.parent.name), cell, len(points),
-                                  result["status"], result["findings"])
+                sig = meta.get("signature", js.parent.name)
+                kind = meta.get("kind") if "kind" in meta else defect_kind(
+                    meta.get("findings", []), meta.get("oracle") or sig.split("-", 1)[0])
+                o = ReplayOutcome(js, sig, cell, len(points), result["status"], result["findings"],
+                                  kind or None)
                 outcomes[i] = o
                 if on_outcome:
                     on_outcome(o)

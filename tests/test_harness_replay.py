@@ -189,3 +189,25 @@ def test_minimize_on_dask_and_in_parallel_gives_the_local_case():
     local, _ = run()
     dask, _ = run(executor="dask", jobs=2)
     assert len(local) == 2 and np.array_equal(local, dask)
+
+
+def test_still_failing_as_recorded_means_the_same_oracle_and_kind():
+    from qhlab.harness.cells import Cell
+    from qhlab.harness.replay import ReplayOutcome
+
+    coplanar = {"oracle": "convexity", "severity": "error", "kind": "coplanar_edge",
+                "message": "1 coplanar (unmerged) edge(s): centre within ε/2 of the neighbour plane"}
+    reflex = {"oracle": "convexity", "severity": "error", "kind": "reflex_corner",
+              "message": "1 polygon(s) with a reflex corner"}
+    cell = Cell("qhlab", "talk", "float32", None, ())
+    sig = "convexity-qhlab-talk-float32-lens"
+    same = ReplayOutcome(Path("a.json"), sig, cell, 9, "ok", [coplanar], "coplanar_edge")
+    other_kind = ReplayOutcome(Path("a.json"), sig, cell, 9, "ok", [reflex], "coplanar_edge")
+    older = ReplayOutcome(Path("a.json"), sig, cell, 9, "ok", [reflex], None)
+    assert same.same_defect and same.still_failing
+    assert other_kind.still_failing and not other_kind.same_defect
+    assert older.same_defect  # an entry with no recorded kind: any kind of its oracle
+    public = ReplayOutcome(Path("p.json"), "public-qhull-x", cell, 9, "ok", [reflex], None)
+    assert public.same_defect
+    fixed = ReplayOutcome(Path("a.json"), sig, cell, 9, "ok", [], "coplanar_edge")
+    assert not fixed.still_failing and not fixed.same_defect
