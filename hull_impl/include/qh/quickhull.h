@@ -269,7 +269,7 @@ class Quickhull {
         S.drop_point(f0, eye, [this](int32_t f, int32_t i, T& d) { return outside(S, f, i, d); });
         continue;
       }
-      if (!horizon_ok || !add_point(eye, f0, msg)) {
+      if (!horizon_ok || !add_point(eye, msg)) {
         R.message = "iteration " + std::to_string(it) + ": " + msg;
         if (opt.trace) record(R, it, eye, m0, r0, false, R.message);
         return false;
@@ -574,18 +574,13 @@ class Quickhull {
     return false;
   }
 
-  // Checks input points against the output planes (double, n . x <= d + eps). Every point for
-  // small inputs (n x faces <= 2^24 plane tests); for large ones the points a repair deleted as
-  // vertices (the only points the loop can lose by more than rounding), if that fits the bound. Returns 0 when all are
-  // inside, the number re-inserted when `reinsert` and some were more than eps outside, -1 with
-  // `msg` when a point is more than 2 eps outside and may not be re-inserted (or cannot be).
   // Face f's plane as the containment oracle measures points against it (oracles/containment.py
   // output_planes): fitted as the oracles fit planes (coplanar_pass.h fit_plane: Newell, least
   // squares for a polygon bent past eps when flatter) on the unrounded input, moved out to the
   // face's highest corner by at most 2 eps. The reported plane (output_plane) keeps Newell's
   // normal on the working coordinates; on a bent polygon the two differ by a tilt, and points
-  // this pass let stay within 2 eps of it measured 2.00-2.02 eps for the oracle (fuzz seed 8,
-  // talk/float32: 7 "ok" hulls, each with one such point).
+  // this pass let stay within 2 eps of it measured 2.00-2.92 eps for the oracle (fuzz seed 8,
+  // talk/float32, 20000 cases: 9 "ok" hulls with such points).
   static constexpr double kOracleReinsert = 1.9, kOracleMinExtent = 32;
   void oracle_plane(int32_t f, double o[4]) {
     const double eps = double(S.eps);
@@ -633,6 +628,12 @@ class Quickhull {
     o[0] = n.x; o[1] = n.y; o[2] = n.z; o[3] = std::min(d, d0 + 2 * eps);
   }
 
+  // Checks input points against the output planes (double, n . x <= d + eps; for re-insertion
+  // also against the oracle's, oracle_plane, see below). Every point for
+  // small inputs (n x faces <= 2^24 plane tests); for large ones the points a repair deleted as
+  // vertices (the only points the loop can lose by more than rounding), if that fits the bound. Returns 0 when all are
+  // inside, the number re-inserted when `reinsert` and some were more than eps outside, -1 with
+  // `msg` when a point is more than 2 eps outside and may not be re-inserted (or cannot be).
   int32_t containment_pass(bool reinsert, std::string& msg) {
     // planted bugs must stay observable by the oracles (and their baselines are built without
     // the pass too, Options::safety_nets); `exact` decides containment by orient3d
@@ -730,9 +731,8 @@ class Quickhull {
       // talk/float32: 5 more such hulls, none fewer outside).
       // The final check (!reinsert) keeps to the output planes: the oracle refines a point above
       // its plane against the polygon itself, which this pass does only at corners (near_vertex),
-      // so its plane value can overstate and failed hulls the oracle finds clean (fuzz seed 7,
-      // talk/float32: five small spheres).
-      // Nor on a hull a few eps across (diagonal below kOracleMinExtent eps): every plane fit
+      // so a plane value alone can overstate (measured: no change in the campaigns' counts).
+      // Not on a hull a few eps across (diagonal below kOracleMinExtent eps): every plane fit
       // of its faces is a choice within the tolerance there, and re-inserting by one of them
       // turned five clean small spheres (4.5 eps across) into failed builds.
       const bool by_oracle = reinsert && S.diag > kOracleMinExtent * eps;
@@ -896,9 +896,8 @@ class Quickhull {
 
   // One Quickhull iteration (the talk's AddVertex: BuildHorizon, BuildNewFaces, MergeFaces,
   // ResolveOrphans).
-  // Adds the eye over the horizon build_horizon left in S (f0: the face it was picked from).
-  bool add_point(int32_t eye, int32_t f0, std::string& msg) {
-    (void)f0;
+  // Adds the eye over the horizon build_horizon left in S.
+  bool add_point(int32_t eye, std::string& msg) {
     // orphans: the visible faces' conflict points (not the eye, it becomes a vertex)
     S.norph = 0;
     for (int32_t k = 0; k < S.nvis; ++k) S.dump_visible(S.vis[k], eye);
