@@ -1091,7 +1091,6 @@ class CoplanarPass {
   bool try_merge(int32_t e, int32_t h = -1) {
     ++trials_;
     const int32_t f = S.e_face[e], g = S.opposite_face(e);
-    const double eps = double(S.eps);
     if (h == f || h == g) h = -1;
     collect_ring(f, g, h);
     int32_t before = 0;
