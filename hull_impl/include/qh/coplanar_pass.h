@@ -1022,10 +1022,7 @@ class CoplanarPass {
   void support_plane(int32_t f, double o[4]) {
     Vec3<double> n, c;
     if (!double_plane(S, f, n, c)) { output_plane(S, f, o); return; }
-    double d = dot(n, c);
-    const int32_t e0 = S.f_edge[f];
-    int32_t e = e0, steps = 0;
-    do { d = std::max(d, dot(n, convert<double>(S.p[S.e_head[e]]))); e = S.e_next[e]; } while (e != e0 && ++steps <= S.ecap);
+    const double d = highest_corner(S, f, n, dot(n, c), [&](int32_t v) { return convert<double>(S.p[v]); });
     o[0] = n.x; o[1] = n.y; o[2] = n.z; o[3] = d;
   }
 
@@ -1034,10 +1031,7 @@ class CoplanarPass {
   void input_support_plane(int32_t f, double o[4]) {
     Vec3<double> n, c;
     if (!fit_plane(S, f, double(S.eps), in_, n, c)) { output_plane(S, f, o); return; }
-    double d = dot(n, c);
-    const int32_t e0 = S.f_edge[f];
-    int32_t e = e0, steps = 0;
-    do { d = std::max(d, dot(n, in_(S.e_head[e]))); e = S.e_next[e]; } while (e != e0 && ++steps <= S.ecap);
+    const double d = highest_corner(S, f, n, dot(n, c), in_);
     o[0] = n.x; o[1] = n.y; o[2] = n.z; o[3] = d;
   }
 

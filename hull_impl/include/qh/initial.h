@@ -289,8 +289,8 @@ InitialResult initial_hull(State<T>& S, const Prefilter* pre = nullptr) {
     // three are collinear; scaled, as it may be subnormal.
     double x[3];
     exact::cross_rounded(S.pd + 3 * size_t(a), S.pd + 3 * size_t(b), S.pd + 3 * size_t(c), x);
-    const double m = std::max(std::fabs(x[0]), std::max(std::fabs(x[1]), std::fabs(x[2])));
-    if (m > 0) nn = {x[0] / m, x[1] / m, x[2] / m};
+    Vec3<double> xn{x[0], x[1], x[2]};
+    if (scale_by_max(xn) > 0) nn = xn;
   }
   nn = nn * (1.0 / length(nn));
   int32_t d = -1;

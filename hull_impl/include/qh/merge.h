@@ -499,21 +499,24 @@ constexpr double kReflexMerge = 2.0;
 // Deepest reflex corner of face f in its own (double Newell) plane: how far a corner V lies
 // inside the line through its neighbours A, B, measured as -(V-A)x(B-A).n over the longest side
 // of the triangle A V B (never more than the distance to the line; a spike whose neighbours
-// nearly coincide is not called reflex) -- the convexity oracle's measure.
-// max_reflex with the face's double Newell normal nn at hand.
+// nearly coincide is not called reflex) -- the convexity oracle's measure. With nn (unnormalised)
+// given, that normal instead of summing the loop again.
 template <class T>
-double reflex_of(const State<T>& S, int32_t f, Vec3<double> nn) {
+double max_reflex(const State<T>& S, int32_t f, const Vec3<double>* given = nullptr) {
+  Vec3<double> nn, c;
+  int32_t k = 0;
+  if (given) {
+    nn = *given;
+    const int32_t e0 = S.f_edge[f];
+    int32_t e = e0;
+    do { ++k; e = S.e_next[e]; } while (e != e0 && k <= S.ecap);
+  } else {
+    k = loop_plane<double>(S, f, nn, c);
+  }
+  if (k <= 3) return 0;
   const double len = length(nn);
   if (!(len > 0)) return 0;
   return worst_corner(S, f, nn * (1.0 / len), nullptr);
-}
-
-template <class T>
-double max_reflex(const State<T>& S, int32_t f) {
-  Vec3<double> nn, c;
-  const int32_t k = loop_plane<double>(S, f, nn, c);
-  if (k <= 3) return 0;
-  return reflex_of(S, f, nn);
 }
 
 // Checks the edges of f and merges across the first non-convex one; true if it merged.
@@ -559,8 +562,7 @@ bool merge_one(State<T>& S, int32_t f, MergeTest test) {
         // merge_adjacent ended with compute_plane(f) when f is alive (a repair that carries
         // on with a neighbour deletes f): its double normal is the one max_reflex would sum
         const bool bad = S.error || (!S.exact && S.f_alive[f] &&
-                                     (S.plane_face == f ? (S.face_size(f) > 3 ? reflex_of(S, f, S.plane_nn) : 0.0)
-                                                        : max_reflex(S, f)) > kReflexMerge * double(S.eps));
+                                     max_reflex(S, f, S.plane_face == f ? &S.plane_nn : nullptr) > kReflexMerge * double(S.eps));
         if (bad && journal_undo(S)) {
           e = S.e_next[e];
           continue;

@@ -121,6 +121,23 @@ bool plane_ill_conditioned(const State<T>& S, int32_t f, int32_t k, const Vec3<d
   return double(k) * r2 * S.diag * 0x1p-55 > double(S.eps) * len;
 }
 
+// Working in double (T = double), a sliver face f (plane_ill_conditioned; c its centroid, len its
+// Newell normal's length, k its corners) gets its exactly rounded fan normal, scaled by its
+// largest component (scale_by_max), in nn: returns that component, 0 for an exactly degenerate
+// face. -1 (nn untouched) when f is no sliver or T is float.
+template <class T>
+double sliver_normal(const State<T>& S, int32_t f, int32_t k, const Vec3<double>& c, double len, Vec3<double>& nn) {
+  if constexpr (sizeof(T) == 8) {
+    static_assert(sizeof(Vec3<T>) == 3 * sizeof(double), "S.p read as packed doubles");
+    if (!plane_ill_conditioned(S, f, k, c, len)) return -1;
+    nn = fan_normal_exact(S, f, reinterpret_cast<const double*>(S.p));
+    return scale_by_max(nn);
+  } else {
+    (void)S; (void)f; (void)k; (void)c; (void)len; (void)nn;
+    return -1;
+  }
+}
+
 template <class T>
 void compute_plane(State<T>& S, int32_t f) {
   S.plane_face = -1;
@@ -145,24 +162,18 @@ void compute_plane(State<T>& S, int32_t f) {
     if (k == 0) { S.set_error("a face loop does not close (plane)"); return; }
     const W lw = length(nw);
     const double len = double(lw);
-    if constexpr (sizeof(T) == 8) {
-      static_assert(sizeof(Vec3<T>) == 3 * sizeof(double), "S.p read as packed doubles");
-      if (plane_ill_conditioned(S, f, k, convert<double>(cw), len)) {
-        nn = fan_normal_exact(S, f, reinterpret_cast<const double*>(S.p));
-        const double m = std::max(std::fabs(nn.x), std::max(std::fabs(nn.y), std::fabs(nn.z)));
-        if (m > 0) {
-          nn = {nn.x / m, nn.y / m, nn.z / m};  // pre-scale: a tiny sliver must not underflow
-          const double l = length(nn);
-          S.f_area[f] = T(0.5 * l * m);
-          S.f_n[f] = convert<T>(nn * (1.0 / l));
-        } else {
-          S.f_area[f] = 0;
-          S.f_n[f] = {0, 0, 0};
-        }
-        S.f_c[f] = convert<T>(cw);
-        ++S.count.exact_planes;
-        return;
+    if (const double m = sliver_normal(S, f, k, convert<double>(cw), len, nn); m >= 0) {
+      if (m > 0) {
+        const double l = length(nn);
+        S.f_area[f] = T(0.5 * l * m);
+        S.f_n[f] = convert<T>(nn * (1.0 / l));
+      } else {
+        S.f_area[f] = 0;
+        S.f_n[f] = {0, 0, 0};
       }
+      S.f_c[f] = convert<T>(cw);
+      ++S.count.exact_planes;
+      return;
     }
     S.f_area[f] = T(0.5 * len);
     S.f_n[f] = lw > 0 ? convert<T>(nw * (W(1) / lw)) : Vec3<T>{0, 0, 0};
@@ -216,10 +227,9 @@ void compute_plane_exact(State<T>& S, int32_t f) {
     // For a planar convex polygon every fan triangle has the same orientation: no cancellation.
     nn = fan_normal_exact(S, f, S.pd);
   }
-  const double m = std::max(std::fabs(nn.x), std::max(std::fabs(nn.y), std::fabs(nn.z)));
+  const double m = scale_by_max(nn);
   double area = 0;
   if (m > 0) {
-    nn = {nn.x / m, nn.y / m, nn.z / m};  // divide: 1/m overflows for a subnormal m
     const double len = length(nn);
     nn = nn * (1.0 / len);
     area = 0.5 * len * m;
@@ -228,6 +238,16 @@ void compute_plane_exact(State<T>& S, int32_t f) {
   S.f_area[f] = T(area);
   S.f_n[f] = m > 0 ? convert<T>(nn) : Vec3<T>{0, 0, 0};
   S.f_c[f] = convert<T>(c);
+}
+
+// The largest of d and n . at(v) over face f's corners: the offset of the plane with normal n
+// through the face's highest corner (the reported planes and the oracles' supporting planes).
+template <class T, class At>
+double highest_corner(const State<T>& S, int32_t f, Vec3<double> n, double d, const At& at) {
+  const int32_t e0 = S.f_edge[f];
+  int32_t e = e0, steps = 0;
+  do { d = std::max(d, dot(n, at(S.e_head[e]))); e = S.e_next[e]; } while (e != e0 && ++steps <= S.ecap);
+  return d;
 }
 
 // The same plane in double precision for output: unit normal n and offset d with n . x = d.
@@ -239,33 +259,21 @@ template <class T>
 void output_plane(const State<T>& S, int32_t f, double out[4]) {
   Vec3<double> nn, c;
   const int32_t k = loop_plane<double>(S, f, nn, c);
-  if constexpr (sizeof(T) == 8) {
-    if (!S.exact && plane_ill_conditioned(S, f, k, c, length(nn))) {
-      nn = fan_normal_exact(S, f, reinterpret_cast<const double*>(S.p));
-      const double m = std::max(std::fabs(nn.x), std::max(std::fabs(nn.y), std::fabs(nn.z)));
-      if (m > 0) nn = {nn.x / m, nn.y / m, nn.z / m};
-    }
-  }
+  if (!S.exact) sliver_normal(S, f, k, c, length(nn), nn);
   if (S.exact) {
     // exactly planar faces: the plane of the reference triangle, its normal computed exactly
     const int32_t* t = S.f_tri + 3 * size_t(f);
     double x[3];
     exact::cross_rounded(S.pd + 3 * size_t(t[0]), S.pd + 3 * size_t(t[1]), S.pd + 3 * size_t(t[2]), x);
-    const double m = std::max(std::fabs(x[0]), std::max(std::fabs(x[1]), std::fabs(x[2])));
-    if (m > 0) nn = {x[0] / m, x[1] / m, x[2] / m};  // pre-scale: tiny slivers must not underflow
+    Vec3<double> xn{x[0], x[1], x[2]};
+    if (scale_by_max(xn) > 0) nn = xn;  // pre-scale: tiny slivers must not underflow
   }
   const double len = length(nn);
   if (len > 0) nn = nn * (1.0 / len);
-  double d = dot(nn, c);
-  const int32_t e0 = S.f_edge[f];
-  int32_t e = e0;
-  do {
-    const int32_t v = S.e_head[e];
-    const Vec3<double> x = S.pd ? Vec3<double>{S.pd[3 * size_t(v)], S.pd[3 * size_t(v) + 1], S.pd[3 * size_t(v) + 2]}
-                                : convert<double>(S.p[v]);
-    d = std::max(d, dot(nn, x));
-    e = S.e_next[e];
-  } while (e != e0);
+  const double d = highest_corner(S, f, nn, dot(nn, c), [&](int32_t v) {
+    return S.pd ? Vec3<double>{S.pd[3 * size_t(v)], S.pd[3 * size_t(v) + 1], S.pd[3 * size_t(v) + 2]}
+                : convert<double>(S.p[v]);
+  });
   out[0] = nn.x; out[1] = nn.y; out[2] = nn.z; out[3] = d;
 }
 

@@ -481,8 +481,8 @@ class Quickhull {
           t[q][0] = v.x; t[q][1] = v.y; t[q][2] = v.z;
         }
         exact::cross_rounded(t[0], t[1], t[2], x);
-        const double mx = std::max(std::fabs(x[0]), std::max(std::fabs(x[1]), std::fabs(x[2])));
-        if (mx > 0) nn = {x[0] / mx, x[1] / mx, x[2] / mx};
+        Vec3<double> xn{x[0], x[1], x[2]};
+        if (scale_by_max(xn) > 0) nn = xn;
       }
       const double len = length(nn);
       if (!(len > 0)) continue;  // zero area: no orientation (the oracle skips it too)
@@ -520,11 +520,7 @@ class Quickhull {
   // original doubles (float32 rounding may merge others).
   bool eye_at_vertex(int32_t eye, int32_t v) const {
     if (v == eye) return true;
-    if (S.pd) {
-      const double* a = S.pd + 3 * size_t(v);
-      const double* b = S.pd + 3 * size_t(eye);
-      return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
-    }
+    if (S.pd) return same_point(S, v, eye);
     const double e2 = double(S.eps) * double(S.eps);
     return length2(convert<double>(S.p[v]) - convert<double>(S.p[eye])) <= e2;
   }
@@ -607,24 +603,10 @@ class Quickhull {
     // plane_ill_conditioned; the oracles take exact planes for triangles): the exactly rounded
     // normal of the working (= rescaled input) coordinates. A float32 build's eps is ~2^29
     // double ulps: the double fit is accurate enough there.
-    if constexpr (sizeof(T) == 8) {
-      if (plane_ill_conditioned(S, f, S.face_size(f), c, 2 * double(S.f_area[f]))) {
-        Vec3<double> x = fan_normal_exact(S, f, reinterpret_cast<const double*>(S.p));
-        const double m = std::max(std::fabs(x.x), std::max(std::fabs(x.y), std::fabs(x.z)));
-        if (m > 0) {
-          x = {x.x / m, x.y / m, x.z / m};
-          n = x * (1.0 / length(x));
-        }
-      }
-    }
+    Vec3<double> x;
+    if (sliver_normal(S, f, S.face_size(f), c, 2 * double(S.f_area[f]), x) > 0) n = x * (1.0 / length(x));
     const double d0 = dot(n, c);
-    double d = d0;
-    int32_t e = e0, steps = 0;
-    do {
-      const int32_t v = S.e_head[e];
-      d = std::max(d, dot(n, in_ ? ip(v) : work(v)));
-      e = S.e_next[e];
-    } while (e != e0 && ++steps <= S.ecap);
+    const double d = in_ ? highest_corner(S, f, n, d0, ip) : highest_corner(S, f, n, d0, work);
     o[0] = n.x; o[1] = n.y; o[2] = n.z; o[3] = std::min(d, d0 + 2 * eps);
   }
 

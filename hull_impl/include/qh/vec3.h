@@ -1,5 +1,6 @@
 // Minimal 3-vector for the hull core: plain struct, free functions, no SIMD wrappers.
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #if defined(__SSE2__)
@@ -24,6 +25,14 @@ template <class T> inline T length2(Vec3<T> a) { return dot(a, a); }
 template <class T> inline T length(Vec3<T> a) { return std::sqrt(dot(a, a)); }
 template <class T> inline T component(const Vec3<T>& a, int k) { return k == 0 ? a.x : (k == 1 ? a.y : a.z); }
 template <class U, class T> inline Vec3<U> convert(Vec3<T> a) { return {U(a.x), U(a.y), U(a.z)}; }
+// v divided by the magnitude of its largest component, which is returned (0: v is zero and left
+// as it is). Exactly rounded normals of slivers may be subnormal: dividing by m (1/m overflows)
+// brings them to unit scale before they are normalised.
+inline double scale_by_max(Vec3<double>& v) {
+  const double m = std::max(std::fabs(v.x), std::max(std::fabs(v.y), std::fabs(v.z)));
+  if (m > 0) v = {v.x / m, v.y / m, v.z / m};
+  return m;
+}
 
 // Minimum and maximum over points j < m (coordinates in three arrays, m >= 1, no NaN) of the 13
 // directions x, y, z, x+y, x-y, x+z, x-z, y+z, y-z, x+y+z, x+y-z, x-y+z, -x+y+z, evaluated as
