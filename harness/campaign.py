@@ -37,7 +37,7 @@ import numpy as np
 from qhlab.harness import atomic, corpus
 from qhlab.harness.cells import HARNESS_ORACLES, Cell, signature
 from qhlab.harness.executors import make_pool
-from qhlab.harness.shrink import ShrinkJob, defect_kind, same_defect
+from qhlab.harness.shrink import ShrinkJob, defect_kind, recorded_kind, same_defect
 from qhlab.harness.store import Store
 from qhlab.harness.worker import DEFAULT_CHECKER, load_function
 
@@ -263,8 +263,7 @@ class _Campaign:
             return
         # the defect the shrink keeps: the entry's recorded kind (older entries: derived from
         # its findings' messages)
-        kind = meta["kind"] if "kind" in meta else defect_kind(meta.get("findings", []),
-                                                               meta["oracle"])
+        kind = recorded_kind(meta, meta["oracle"])
         self.shrinks[sig] = {"job": job, "meta": meta, "outstanding": False,
                              "cell": Cell.from_dict(meta), "kind": kind}
 

@@ -427,7 +427,7 @@ def minimize(
     from qhlab.harness.campaign import check_run_settings
     from qhlab.harness.cells import signature
     from qhlab.harness.replay import entry_cell, replay_points
-    from qhlab.harness.shrink import defect_kind, minimize_isolated
+    from qhlab.harness.shrink import defect_kind, minimize_isolated, recorded_kind
 
     _extend_path()
     try:
@@ -451,8 +451,7 @@ def minimize(
         # the defect to keep: the entry's recorded kind when this run shows it, else the
         # first kind of the target oracle this run shows
         kinds = [defect_kind([f], target) for f in errors if f["oracle"] == target]
-        recorded = meta.get("kind") if "kind" in meta else defect_kind(meta.get("findings", []),
-                                                                      target)
+        recorded = recorded_kind(meta, target)
         kind = recorded if recorded in kinds else kinds[0]
         best, trials = minimize_isolated(points, cell, target, kind=kind, seconds=seconds,
                                          timeout=timeout, checker=checker, jobs=jobs,

@@ -20,7 +20,7 @@ import numpy as np
 from qhlab.harness import corpus
 from qhlab.harness.cells import Cell
 from qhlab.harness.executors import make_pool
-from qhlab.harness.shrink import defect_kind, same_defect as _same_defect
+from qhlab.harness.shrink import recorded_kind, same_defect as _same_defect
 from qhlab.harness.worker import DEFAULT_CHECKER
 
 
@@ -107,8 +107,7 @@ def replay(paths: list[str | Path], *, impl: str | None = None, strategy: str | 
             for i, result in pool.poll(0.2):
                 js, points, meta, cell = loaded[i]
                 sig = meta.get("signature", js.parent.name)
-                kind = meta.get("kind") if "kind" in meta else defect_kind(
-                    meta.get("findings", []), meta.get("oracle") or sig.split("-", 1)[0])
+                kind = recorded_kind(meta, meta.get("oracle") or sig.split("-", 1)[0])
                 o = ReplayOutcome(js, sig, cell, len(points), result["status"], result["findings"],
                                   kind or None)
                 outcomes[i] = o

@@ -49,6 +49,12 @@ def defect_kind(findings: list, oracle: str) -> str | None:
     return None
 
 
+def recorded_kind(meta: dict, oracle: str) -> str | None:
+    """The defect kind a corpus entry's sidecar ``meta`` recorded (``kind``), or for older entries
+    without one the kind of its first ``oracle`` finding (``defect_kind``)."""
+    return meta["kind"] if "kind" in meta else defect_kind(meta.get("findings", []), oracle)
+
+
 def same_defect(findings: list, oracle: str, kind: str | None = None) -> bool:
     """Do ``findings`` (worker result dicts) show the defect (``oracle``, error, ``kind``)?
     ``kind=None`` accepts any kind of that oracle (the looser "same signature" test)."""
