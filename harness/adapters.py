@@ -113,7 +113,7 @@ IMPLS: dict[str, str] = {
     "qhlab": "this lab's Quickhull (C++), fat planes per --strategy/--precision; convex polygons",
     "qhull": "scipy.spatial.ConvexHull (Qhull), its facets rebuilt from the Qt triangles; qhull:OPTIONS passes e.g. QJ or C-1e-6",
     "manifold3d": "manifold3d Manifold.hull_points → to_mesh64, its faces (face_id) mapped back to input indices",
-    "cgal": "exact CGAL convex_hull_3 reference (exact predicates), merged coplanar polygons",
+    "cgal": "exact CGAL reference (convex_hull_3 or a Delaunay boundary, exact predicates), merged coplanar polygons",
     "user:MODULE:FUNCTION": "your callable: (N,3) float64 array → polygons or triangles of input indices",
 }
 

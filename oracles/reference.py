@@ -1,4 +1,4 @@
-"""The exact reference hull (CGAL ``convex_hull_3`` with exact predicates, ``_cgal`` extension).
+"""The exact reference hull (CGAL, exact predicates, ``_cgal`` extension).
 
 ``exact_hull(points)`` treats the float64 inputs as exact rationals and returns an ``ExactHull``:
 - ``dimension``: 0, 1, 2 or 3 (affine dimension of the input, decided with exact predicates);
@@ -9,6 +9,14 @@
 - ``planes``: (F, 4) unit outward n and d (n·x = d), from exact rationals rounded once, so each
   plane is within a few ulps of the true one and ``signed_distance`` is correct to a few ulps of
   max|coord| — far below the ε floor (3·S·DBL_EPSILON) the oracles judge at.
+
+How it is built (``method``): ``"auto"`` (default) runs CGAL's ``convex_hull_3``, after an exact
+Akl–Toussaint thinning on big inputs, unless a sample predicts a large exactly planar face with
+many corners (a ring of a torus, a cylinder's rim), on which ``convex_hull_3`` is quadratic; then
+the boundary of a ``Delaunay_triangulation_3`` (see cgal/reference.cpp for the measurements).
+``"quickhull"`` and ``"delaunay"`` force one construction on every point. All three give the same
+exact hull; ``ExactHull.method`` names the one that ran and ``filtered`` how many points the
+thinning proved interior.
 
 Results are cached per input within a process (key: sha1 of the float64 bytes), so several oracles
 and ``quality`` share one CGAL call. The C++ call releases the GIL.
@@ -36,6 +44,8 @@ class ExactHull:
     vertex_ids: np.ndarray
     faces: list
     planes: np.ndarray
+    method: str = ""      # CGAL construction that ran: "quickhull", "delaunay"; "" when dimension < 3
+    filtered: int = 0     # points the exact interior filter dropped before it
 
     def signed_distance(self, query, points=None) -> np.ndarray:
         """max over facets of n·q − d: > 0 outside, −(distance to the boundary) inside (dim 3).
@@ -59,10 +69,16 @@ def _key(p: np.ndarray) -> bytes:
     return hashlib.sha1(p.tobytes()).digest() + p.shape[0].to_bytes(8, "little")
 
 
-def exact_hull(points) -> ExactHull:
-    """Exact convex hull of ``points`` ((N, 3) reals); ValueError on bad input."""
+METHODS = ("auto", "quickhull", "delaunay")
+
+
+def exact_hull(points, *, method: str = "auto") -> ExactHull:
+    """Exact convex hull of ``points`` ((N, 3) reals); ValueError on bad input or an unknown
+    ``method`` (one of ``METHODS``)."""
+    if method not in METHODS:
+        raise ValueError(f"method: expected one of {METHODS}, got {method!r}")
     p = as_points(points)
-    key = _key(p)
+    key = _key(p) + method.encode()
     with _lock:
         hit = _cache.get(key)
         if hit is not None:
@@ -70,7 +86,7 @@ def exact_hull(points) -> ExactHull:
             return hit
     from . import _cgal
 
-    r = _cgal.exact_hull(p)
+    r = _cgal.exact_hull(p, method)
     off, idx = r["face_offsets"], r["face_index"]
     faces = [idx[off[i]:off[i + 1]].copy() for i in range(len(off) - 1)]
     for f in faces:
@@ -78,7 +94,7 @@ def exact_hull(points) -> ExactHull:
     vids, planes = r["vertex_ids"], r["planes"]
     vids.setflags(write=False)
     planes.setflags(write=False)
-    h = ExactHull(int(r["dimension"]), vids, faces, planes)
+    h = ExactHull(int(r["dimension"]), vids, faces, planes, str(r["method"]), int(r["filtered"]))
     with _lock:
         _cache[key] = h
         while len(_cache) > CACHE_SIZE:

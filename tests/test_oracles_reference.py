@@ -1,5 +1,6 @@
-"""The exact reference against brute force (all triples, exact integer arithmetic), and its
-handling of collinear, coplanar and coincident input."""
+"""The exact reference against brute force (all triples, exact integer arithmetic), its
+handling of collinear, coplanar and coincident input, and its three constructions (CGAL's
+convex_hull_3, a Delaunay triangulation's boundary, and the automatic choice) against each other."""
 from __future__ import annotations
 
 from itertools import combinations
@@ -10,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from qhlab.oracles import exact_hull, reference_faces
-from qhlab.oracles.reference import ExactHull, clear_cache
+from qhlab.oracles.reference import METHODS, ExactHull, clear_cache
 
 
 def _sub(a, b):
@@ -81,9 +82,9 @@ def as_int_points(rows):
     return np.array(rows, dtype=np.float64)
 
 
-def compare(rows):
+def compare(rows, method="auto"):
     p = as_int_points(rows)
-    h = exact_hull(p)
+    h = exact_hull(p, method=method)
     dim, verts, facets = brute_force([tuple(map(int, r)) for r in rows])
     assert h.dimension == dim
     got = {tuple(map(int, p[i])) for i in h.vertex_ids}
@@ -113,9 +114,9 @@ point = st.tuples(coord, coord, coord)
 
 
 @settings(max_examples=150, deadline=None)
-@given(st.lists(point, min_size=1, max_size=11))
-def test_agrees_with_brute_force_on_small_integer_inputs(rows):
-    compare(rows)
+@given(st.lists(point, min_size=1, max_size=11), st.sampled_from(METHODS))
+def test_agrees_with_brute_force_on_small_integer_inputs(rows, method):
+    compare(rows, method)
 
 
 @settings(max_examples=60, deadline=None)
@@ -208,3 +209,82 @@ def test_signed_distance_inside_is_minus_distance_to_boundary():
     h = exact_hull(c)
     q = np.array([[0, 0, 0], [0.5, 0, 0], [2, 0, 0], [0, 0, -1]])
     assert np.allclose(h.signed_distance(q), [-1, -0.5, 1, 0])
+
+
+def _canonical(h: ExactHull):
+    """The hull as comparable data: faces rotated to start at their smallest index, sorted."""
+    faces = sorted(tuple(np.roll(f, -int(np.argmin(f))).tolist()) for f in h.faces)
+    return h.dimension, h.vertex_ids.tolist(), faces
+
+
+def _planes_in_canonical_order(h: ExactHull) -> np.ndarray:
+    keys = [tuple(np.roll(f, -int(np.argmin(f))).tolist()) for f in h.faces]
+    return h.planes[sorted(range(len(keys)), key=keys.__getitem__)]
+
+
+def _cone_rim(n: int) -> np.ndarray:
+    """n points on one exact circle in z = 0 (a planar face with n corners) and an apex."""
+    t = 2 * np.pi * np.arange(n) / n
+    return np.vstack([np.column_stack([np.cos(t), np.sin(t), np.zeros(n)]), [[0.0, 0.0, 1.0]]])
+
+
+def _torus_rings(rings: int, per_ring: int) -> np.ndarray:
+    """`rings` exactly planar circles of a torus: the top ones are hull faces with many corners."""
+    u = 2 * np.pi * np.arange(per_ring) / per_ring
+    v = 2 * np.pi * (np.arange(rings) + 0.25) / rings
+    uu, vv = np.meshgrid(u, v, indexing="ij")
+    w = 1.0 + 0.3 * np.cos(vv)
+    return np.column_stack([(w * np.cos(uu)).ravel(), (w * np.sin(uu)).ravel(), (0.3 * np.sin(vv)).ravel()])
+
+
+def _inputs() -> dict[str, np.ndarray]:
+    rng = np.random.default_rng(5)
+    ball = rng.normal(size=(20000, 3))
+    ball /= np.linalg.norm(ball, axis=1, keepdims=True) / rng.uniform(0, 1, (20000, 1)) ** (1 / 3)
+    cube = rng.uniform(-1, 1, (6000, 3))
+    cube[np.arange(6000), rng.integers(0, 3, 6000)] = rng.choice([-1.0, 1.0], 6000)  # on the faces
+    grid = np.array(np.meshgrid(*[np.arange(12.0)] * 3)).reshape(3, -1).T
+    return {"cone_rim": _cone_rim(3000), "torus_rings": _torus_rings(8, 800), "ball": ball,
+            "cube_surface": cube, "grid": grid, "grid_duplicated": np.vstack([grid, grid[::-1]])}
+
+
+@pytest.mark.parametrize("name", sorted(_inputs()))
+def test_the_three_constructions_give_the_same_hull(name):
+    p = _inputs()[name]
+    got = {m: exact_hull(p, method=m) for m in METHODS}
+    assert got["quickhull"].method == "quickhull" and got["delaunay"].method == "delaunay"
+    want = _canonical(got["quickhull"])
+    assert _canonical(got["delaunay"]) == want
+    assert _canonical(got["auto"]) == want
+    planes = {m: _planes_in_canonical_order(h) for m, h in got.items()}
+    for m in METHODS:  # the same planes up to a few ulps (each is rounded once, from the three
+        # corners its polygon starts with, and the constructions start polygons differently)
+        assert np.allclose(planes[m], planes["quickhull"], rtol=0, atol=1e-14), m
+
+
+def test_auto_uses_delaunay_on_a_planar_rim_and_convex_hull_3_elsewhere():
+    # convex_hull_3 is quadratic in the corners of an exactly planar face (cgal/reference.cpp)
+    assert exact_hull(_cone_rim(3000)).method == "delaunay"
+    assert exact_hull(_torus_rings(8, 800)).method == "delaunay"
+    inputs = _inputs()
+    for name in ("ball", "cube_surface", "grid"):
+        assert exact_hull(inputs[name]).method == "quickhull", name
+    # a small planar rim is not worth the triangulation
+    assert exact_hull(_cone_rim(200)).method == "quickhull"
+
+
+def test_auto_thins_big_inputs_exactly():
+    inputs = _inputs()
+    ball = exact_hull(inputs["ball"])
+    assert ball.filtered > 10000  # most of a ball is inside the 26 extreme points' polytope
+    assert exact_hull(inputs["ball"], method="quickhull").filtered == 0
+    # points on the boundary are never thinned: every rim corner stays a vertex
+    assert len(exact_hull(_cone_rim(5000)).vertex_ids) == 5001
+
+
+def test_unknown_method_is_a_value_error():
+    with pytest.raises(ValueError, match="method"):
+        exact_hull(np.eye(3, 3), method="qhull")
+    from qhlab.oracles import _cgal
+    with pytest.raises(ValueError, match="method"):
+        _cgal.exact_hull(np.eye(3, 3), "fast")

@@ -9,6 +9,15 @@
 //    the two extremes, so dimensions 0, 1 and 2 are decided and built here with exact predicates.
 //  * Coplanar hull triangles are merged with the exact orientation predicate, so a face of the
 //    reference is a maximal planar facet and its vertices are the true extreme points.
+//  * convex_hull_3 counts a facet as visible from a point in its plane (find_visible_set tests
+//    !has_on_positive_side), so every point added on the rim of an exactly planar face re-fans
+//    that whole face: quadratic in the rim. 8,000 points on an exact circle and an apex took
+//    8.2 s; a 98,912-point torus (rings of 12,364 exactly planar points) 90 s. A Delaunay
+//    triangulation (exact predicates, symbolic perturbation) has no such case (0.08 s and 0.8 s),
+//    and its boundary is the same exact hull, triangulated with every boundary point a vertex
+//    (the merge below drops what is not extreme). But it is 2x slower on spheres and 5-15x on
+//    prisms and cube surfaces, so it only runs when a sample's hull predicts a large planar rim
+//    (planar_rim_estimate); convex_hull_3 does the rest, after an exact interior_filter.
 //
 // Everything is one translation unit on purpose: compiling Convex_hull_3 costs ~35 s and 1.4 GB.
 // Licence: this file links CGAL's Convex_hull_3 (GPL-3.0-or-later).
@@ -19,8 +28,10 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Exact_rational.h>
 #include <CGAL/Interval_nt.h>
+#include <CGAL/Delaunay_triangulation_3.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/convex_hull_3.h>
+#include <CGAL/convex_hull_3_to_face_graph.h>
 
 #include <algorithm>
 #include <array>
@@ -42,6 +53,21 @@ using Q = CGAL::Exact_rational;
 
 enum class Status { ok, bad_input, cgal_error };
 
+// How the 3-D hull is built (all give the same exact hull; tests compare them):
+//  automatic  convex_hull_3, but from kFilterMin points after interior_filter, and from
+//             kRimSample points a Delaunay triangulation when planar_rim_estimate reaches
+//             kRimDelaunay;
+//  quickhull  convex_hull_3 on every unique point (no filter);
+//  delaunay   a Delaunay triangulation of every unique point (no filter).
+enum class Method { automatic, quickhull, delaunay };
+
+// convex_hull_3 costs ~1.3e-7 s x rim^2 on a planar rim (measured, see above): 30 ms at 512.
+constexpr double kRimDelaunay = 512;
+// The sample planar_rim_estimate builds a hull of: its own worst case is ~8 ms.
+constexpr size_t kRimSample = 256;
+// Below this many points interior_filter saves less than it costs.
+constexpr size_t kFilterMin = 4096;
+
 struct ExactResult {
   Status status = Status::ok;
   std::string message;
@@ -50,7 +76,9 @@ struct ExactResult {
   std::vector<int32_t> face_offsets{0};      // CSR: face f is face_index[off[f]:off[f+1]]
   std::vector<int32_t> face_index;
   std::vector<std::array<double, 4>> planes; // unit outward n, d with n.x = d
-  double seconds_cgal = 0;                   // time inside convex_hull_3 (the rest is ours)
+  double seconds_cgal = 0;                   // time inside CGAL's hull or triangulation
+  std::string method;                        // what built the 3-D hull: "quickhull", "delaunay"
+  int64_t filtered = 0;                      // points interior_filter proved interior
 };
 
 namespace {
@@ -150,13 +178,155 @@ struct UnionFind {
   void unite(int32_t a, int32_t b) { parent[find(a)] = find(b); }
 };
 
-void hull_3d(const std::vector<P3>& pts, const std::vector<int32_t>& uniq, ExactResult& r) {
+// Groups of triangles of a closed hull mesh joined across exactly coplanar edges: the hull's
+// planar facets.
+UnionFind coplanar_groups(const Mesh& m) {
+  UnionFind uf(m.number_of_faces());
+  for (auto e : m.edges()) {
+    auto h = m.halfedge(e), o = m.opposite(h);
+    const P3& a = m.point(m.source(h));
+    const P3& b = m.point(m.target(h));
+    const P3& c = m.point(m.target(m.next(h)));
+    const P3& d = m.point(m.target(m.next(o)));
+    if (CGAL::orientation(a, b, c, d) == CGAL::COPLANAR) uf.unite(m.face(h).idx(), m.face(o).idx());
+  }
+  return uf;
+}
+
+// How many corners the largest exactly planar polygon facet of the hull has, estimated from the
+// hull of kRimSample points drawn with a fixed seed (a strided sample can fall on one ring of a
+// grid-ordered input). Take the sample hull's facet with the most corners c (boundary points
+// not collinear with their neighbours) and the p sample points in its plane. Points on a ring
+// are all corners (c = p; a torus): the input's ring has ~c / rate points. Points filling a
+// planar face mostly are not, and its corners do not grow with the sample (a cube surface's
+// 35-corner face: 12 of 52 sample points are corners). The estimate c (c/p)^2 / rate follows
+// the first and stays small for the second. Triangles do not count: in a sample of generic
+// input every facet is one. A flat sample (no closed hull) means nearly every point is on one
+// planar rim.
+double planar_rim_estimate(const std::vector<P3>& up) {
+  if (up.size() <= 3) return 0;
+  std::vector<P3> s;
+  if (up.size() <= kRimSample) {
+    s = up;
+  } else {
+    uint64_t x = 0x9E3779B97F4A7C15ull;  // splitmix64: the same sample on every platform
+    for (size_t i = 0; i < kRimSample; ++i) {
+      uint64_t z = (x += 0x9E3779B97F4A7C15ull);
+      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+      s.push_back(up[(z ^ (z >> 31)) % up.size()]);
+    }
+  }
+  Mesh m;
+  CGAL::convex_hull_3(s.begin(), s.end(), m);
+  if (m.number_of_faces() < 4 || !CGAL::is_closed(m)) return double(up.size());
+  UnionFind uf = coplanar_groups(m);
+  std::vector<int32_t> corners(m.number_of_faces(), 0);
+  for (auto h : m.halfedges()) {
+    // h's target is a corner of its facet when h and the next boundary edge turn
+    const int32_t g = uf.find(m.face(h).idx());
+    if (g == uf.find(m.face(m.opposite(h)).idx())) continue;
+    auto n = m.next(h);
+    while (uf.find(m.face(m.opposite(n)).idx()) == g) n = m.next(m.opposite(n));
+    if (!CGAL::collinear(m.point(m.source(h)), m.point(m.target(h)), m.point(m.target(n)))) ++corners[g];
+  }
+  const auto best = std::max_element(corners.begin(), corners.end());
+  const double c = *best;
+  if (c <= 3) return 0;
+  const auto h = m.halfedge(Mesh::Face_index(static_cast<uint32_t>(best - corners.begin())));
+  const P3 &a = m.point(m.source(h)), &b = m.point(m.target(h)), &d = m.point(m.target(m.next(h)));
+  double p = 0;
+  for (const P3& q : s) p += CGAL::orientation(a, b, d, q) == CGAL::COPLANAR;
+  const double convex = c / std::max(p, c);
+  return c * convex * convex * double(up.size()) / double(s.size());
+}
+
+// Akl-Toussaint thinning (S. G. Akl, G. T. Toussaint, "A fast convex hull algorithm", Information
+// Processing Letters 7(5), 1978), exact: the input points extreme in 13 directions (axes, face
+// and body diagonals, both ways) span a polytope Q inside the hull; a point strictly inside Q is
+// strictly inside the hull, so it is neither a vertex nor on the boundary, and is dropped. Points
+// on Q's boundary are kept. Strictness is decided by CGAL's exact orientation predicate against
+// each facet of Q, so the hull of what is kept is the hull of the input, exactly. The argmax in a
+// direction is a plain double dot product: any input points give a Q inside the hull.
+// Returns false (keep everything) when the extreme points do not span a solid.
+bool interior_filter(std::vector<P3>& up) {
+  static const int dir[13][3] = {{1, 0, 0},  {0, 1, 0},  {0, 0, 1},  {1, 1, 0},  {1, -1, 0},
+                                 {1, 0, 1},  {1, 0, -1}, {0, 1, 1},  {0, 1, -1}, {1, 1, 1},
+                                 {1, 1, -1}, {1, -1, 1}, {-1, 1, 1}};
+  double lo[3] = {up[0].x(), up[0].y(), up[0].z()}, hi[3] = {lo[0], lo[1], lo[2]};
+  for (const P3& p : up)
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+  const double c[3] = {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
+  std::vector<size_t> sel;
+  for (const auto& d : dir) {
+    size_t imax = 0, imin = 0;
+    double bmax = -std::numeric_limits<double>::infinity(), bmin = -bmax;
+    for (size_t i = 0; i < up.size(); ++i) {
+      const double s = d[0] * (up[i].x() - c[0]) + d[1] * (up[i].y() - c[1]) + d[2] * (up[i].z() - c[2]);
+      if (s > bmax) bmax = s, imax = i;
+      if (s < bmin) bmin = s, imin = i;
+    }
+    sel.push_back(imax);
+    sel.push_back(imin);
+  }
+  std::sort(sel.begin(), sel.end());
+  sel.erase(std::unique(sel.begin(), sel.end()), sel.end());
+  if (sel.size() < 4) return false;
+  std::vector<P3> q;
+  for (size_t i : sel) q.push_back(up[i]);
+  Mesh m;
+  CGAL::convex_hull_3(q.begin(), q.end(), m);
+  if (m.number_of_faces() < 4 || !CGAL::is_closed(m)) return false;  // Q is flat: no interior
+  struct Facet { P3 a, b, c; CGAL::Orientation inner; };
+  std::vector<Facet> facets;
+  for (auto f : m.faces()) {
+    auto h = m.halfedge(f);
+    Facet t{m.point(m.source(h)), m.point(m.target(h)), m.point(m.target(m.next(h))), CGAL::COPLANAR};
+    for (const P3& v : q)  // Q is a solid, so some vertex of Q is off each facet's plane
+      if ((t.inner = CGAL::orientation(t.a, t.b, t.c, v)) != CGAL::COPLANAR) break;
+    if (t.inner == CGAL::COPLANAR) return false;
+    facets.push_back(t);
+  }
+  size_t kept = 0;
+  for (size_t i = 0; i < up.size(); ++i) {
+    bool inside = true;
+    for (const Facet& t : facets)
+      if (CGAL::orientation(t.a, t.b, t.c, up[i]) != t.inner) { inside = false; break; }
+    if (!inside) up[kept++] = up[i];
+  }
+  up.resize(kept);
+  return true;
+}
+
+void hull_3d(const std::vector<P3>& pts, const std::vector<int32_t>& uniq, Method method,
+             ExactResult& r) {
   std::vector<P3> up;
   up.reserve(uniq.size());
   for (int32_t i : uniq) up.push_back(pts[i]);
   Mesh m;
   const auto t0 = std::chrono::steady_clock::now();
-  CGAL::convex_hull_3(up.begin(), up.end(), m);
+  if (method == Method::automatic) {
+    // small inputs: convex_hull_3 at once (its planar-rim worst case is a few ms there)
+    method = Method::quickhull;
+    if (up.size() > kRimSample) {
+      if (up.size() >= kFilterMin) interior_filter(up);
+      r.filtered = static_cast<int64_t>(uniq.size() - up.size());
+      if (planar_rim_estimate(up) >= kRimDelaunay) method = Method::delaunay;
+    }
+  }
+  if (method == Method::quickhull) {
+    r.method = "quickhull";
+    CGAL::convex_hull_3(up.begin(), up.end(), m);
+  } else {
+    r.method = "delaunay";
+    const CGAL::Delaunay_triangulation_3<K> dt(up.begin(), up.end());
+    if (dt.dimension() != 3) {
+      r.status = Status::cgal_error;
+      r.message = "Delaunay triangulation of solid input is not 3-dimensional";
+      return;
+    }
+    CGAL::convex_hull_3_to_face_graph(dt, m);
+  }
   r.seconds_cgal = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   // Mesh vertex -> input index: the mesh holds copies of the unique points, so an exact binary
@@ -179,15 +349,7 @@ void hull_3d(const std::vector<P3>& pts, const std::vector<int32_t>& uniq, Exact
   }
 
   // Merge triangles across exactly coplanar edges.
-  UnionFind uf(m.number_of_faces());
-  for (auto e : m.edges()) {
-    auto h = m.halfedge(e), o = m.opposite(h);
-    const P3& a = m.point(m.source(h));
-    const P3& b = m.point(m.target(h));
-    const P3& c = m.point(m.target(m.next(h)));
-    const P3& d = m.point(m.target(m.next(o)));
-    if (CGAL::orientation(a, b, c, d) == CGAL::COPLANAR) uf.unite(m.face(h).idx(), m.face(o).idx());
-  }
+  UnionFind uf = coplanar_groups(m);
   // Boundary half-edges of each merged group, keyed by their source vertex: a facet of a convex
   // polytope is a convex polygon, so each of its vertices starts exactly one boundary edge.
   std::vector<std::vector<std::pair<int32_t, Mesh::Halfedge_index>>> bnd(m.number_of_faces());
@@ -242,7 +404,7 @@ void hull_3d(const std::vector<P3>& pts, const std::vector<int32_t>& uniq, Exact
 
 }  // namespace
 
-ExactResult exact_hull(const std::vector<P3>& pts) {
+ExactResult exact_hull(const std::vector<P3>& pts, Method method) {
   ExactResult r;
   const int32_t n = static_cast<int32_t>(pts.size());
   if (n == 0) {
@@ -312,7 +474,7 @@ ExactResult exact_hull(const std::vector<P3>& pts) {
   }
   r.dimension = 3;
   try {
-    hull_3d(pts, uniq, r);
+    hull_3d(pts, uniq, method, r);
   } catch (const std::exception& e) {
     r.status = Status::cgal_error;
     r.message = std::string("CGAL: ") + e.what();
@@ -399,12 +561,17 @@ void exact_face_planes(const std::vector<P3>& pts, const int64_t* flat, const in
 }
 
 PYBIND11_MODULE(_cgal, m) {
-  m.doc() = "quickhull-lab exact reference: CGAL convex_hull_3 with exact predicates";
+  m.doc() = "quickhull-lab exact reference: CGAL convex_hull_3 or Delaunay_triangulation_3, exact predicates";
   m.def(
       "exact_hull",
-      [](py::array_t<double, py::array::c_style | py::array::forcecast> a) {
+      [](py::array_t<double, py::array::c_style | py::array::forcecast> a, const std::string& how) {
         if (a.ndim() != 2 || a.shape(1) != 3)
           throw py::value_error("points: expected an (N, 3) array");
+        Method method;
+        if (how == "auto") method = Method::automatic;
+        else if (how == "quickhull") method = Method::quickhull;
+        else if (how == "delaunay") method = Method::delaunay;
+        else throw py::value_error("method: expected 'auto', 'quickhull' or 'delaunay', got '" + how + "'");
         if (a.shape(0) > INT32_MAX) throw py::value_error("points: too many points for int32 ids");
         std::vector<P3> pts;
         pts.reserve(a.shape(0));
@@ -413,7 +580,7 @@ PYBIND11_MODULE(_cgal, m) {
         ExactResult r;
         {
           py::gil_scoped_release release;  // the hull is pure C++; let other threads run
-          r = exact_hull(pts);
+          r = exact_hull(pts, method);
         }
         if (r.status == Status::bad_input) throw py::value_error(r.message);
         if (r.status != Status::ok) throw std::runtime_error(r.message);
@@ -428,13 +595,17 @@ PYBIND11_MODULE(_cgal, m) {
           for (int k = 0; k < 4; ++k) pw(f, k) = r.planes[f][k];
         out["planes"] = planes;
         out["seconds_cgal"] = r.seconds_cgal;
+        out["method"] = r.method;
+        out["filtered"] = r.filtered;
         return out;
       },
-      py::arg("points"),
+      py::arg("points"), py::arg("method") = "auto",
       "Exact convex hull of (N,3) float64 points: dict(dimension, vertex_ids, face_offsets, "
       "face_index, planes). Faces are maximal coplanar polygons of input indices, CCW from "
       "outside; duplicates map to their smallest index. dimension < 3: 0 -> one id, 1 -> the two "
-      "extremes, 2 -> the polygon and its reverse (two-sided).");
+      "extremes, 2 -> the polygon and its reverse (two-sided). method: 'auto' (thin the input "
+      "exactly, then convex_hull_3 or a Delaunay triangulation by size), 'quickhull' or "
+      "'delaunay' (either on every point); 'method' and 'filtered' say what ran.");
   m.def(
       "max_plane_distance",
       [](py::array_t<double, py::array::c_style | py::array::forcecast> q,
