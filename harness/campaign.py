@@ -5,7 +5,10 @@
 
 Per task (case_index, cell) the order of effects is fixed, so ``kill -9`` at any point loses no
 finding and a rerun with the same ``out`` resumes:
-1. the worker result arrives (or the pool turns a dead/stuck worker into a crash/hang result);
+1. the worker result arrives (or the pool turns a dead/stuck worker into a crash/hang result:
+   an error while the hull was being built, a ``judge_crash``/``judge_timeout`` warning with the
+   build's status once it was built, which is stored and counted as ``unjudged`` but never
+   becomes a signature or a shrink job);
 2. if it has findings: ``out/findings/<case>-<cell>.npy`` then ``.json`` are written atomically;
 3. each finding whose signature is new gets its original corpus entry (atomic) and a shrink job;
 4. the case row and finding rows are committed to ``results.sqlite`` — from then on the task is
@@ -74,12 +77,15 @@ def check_cell(cell: Cell) -> None:
         raise ValueError(f"--impl {cell.impl!r}: {e}") from e
 
 
-def check_run_settings(jobs: int, timeout: float, executor: str, scheduler: str | None) -> None:
+def check_run_settings(jobs: int, timeout: float, executor: str, scheduler: str | None,
+                       judge_timeout: float | None = None) -> None:
     """ValueError naming the option when a setting every campaign kind shares is bad."""
     if int(jobs) < 1:
         raise ValueError(f"--jobs must be >= 1, got {jobs}")
     if not timeout > 0:
         raise ValueError(f"--timeout must be > 0, got {timeout}")
+    if judge_timeout is not None and not judge_timeout > 0:
+        raise ValueError(f"--judge-timeout must be > 0, got {judge_timeout}")
     from qhlab.harness.executors import EXECUTORS
 
     if executor not in EXECUTORS:
@@ -99,7 +105,10 @@ class CampaignConfig:
     jobs: int = 2
     cells: list[Cell] = field(default_factory=lambda: [Cell()])
     generators: list[str] | None = None
-    timeout: float = 10.0              # per task; longer is a hang
+    timeout: float = 10.0              # per task until its hull is built; longer is a hang
+    # per task from the build's end, for the oracles; longer is a judge_timeout warning (the
+    # hull is not blamed). None: the same as ``timeout``.
+    judge_timeout: float | None = None
     shrink: bool = True
     shrink_seconds: float = 20.0       # per new signature
     case_source: str = DEFAULT_CASE_SOURCE
@@ -127,7 +136,8 @@ class CampaignConfig:
             raise ValueError(f"--seconds must be > 0 (got {self.seconds}) unless --cases is given")
         if self.cases is not None and self.cases < 0:
             raise ValueError(f"--cases must be >= 0, got {self.cases}")
-        check_run_settings(self.jobs, self.timeout, self.executor, self.scheduler)
+        check_run_settings(self.jobs, self.timeout, self.executor, self.scheduler,
+                           self.judge_timeout)
         for p in reversed(self.sys_path):  # the parent imports user code the way workers do
             if str(p) not in sys.path:
                 sys.path.insert(0, str(p))
@@ -346,7 +356,8 @@ class _Campaign:
         t0 = time.monotonic()
         self.store.start_run(self.run_id, cfg.kind, started, cfg.seed,
                              {**cfg.identity(), "seconds": cfg.seconds, "cases": cfg.cases,
-                              "jobs": cfg.jobs, "timeout": cfg.timeout})
+                              "jobs": cfg.jobs, "timeout": cfg.timeout,
+                              "judge_timeout": cfg.judge_timeout or cfg.timeout})
         done = self.store.done_tasks()
         self._resume_shrinks()
         deadline = t0 + cfg.seconds if cfg.seconds and cfg.seconds > 0 else float("inf")
@@ -357,7 +368,8 @@ class _Campaign:
         case_results: dict[int, dict] = {}  # case_index -> {cell key: result} (for stop_when)
         trials_out = 0
         drawing_ended: float | None = None
-        pool = make_pool(cfg.executor, cfg.jobs, cfg.timeout, list(cfg.sys_path), cfg.scheduler)
+        pool = make_pool(cfg.executor, cfg.jobs, cfg.timeout, list(cfg.sys_path), cfg.scheduler,
+                         cfg.judge_timeout)
         try:
             while True:
                 drawing = (time.monotonic() < deadline and self.stopped_at is None and
@@ -463,6 +475,10 @@ def build_summary(out: Path, store: Store, cfg: CampaignConfig, new: list[str]) 
     warn_oracle = dict(q("SELECT oracle, COUNT(*) FROM findings WHERE severity!='error'"
                          " GROUP BY oracle"))
     failed = q("SELECT COUNT(DISTINCT case_index) FROM cases WHERE n_findings > 0")[0][0]
+    # tasks whose hull was built but whose judging overran or crashed (pool.py): a harness
+    # warning, the only way a crash/hang finding is not an error
+    unjudged = q("SELECT COUNT(DISTINCT case_id) FROM findings WHERE oracle IN ('crash', 'hang')"
+                 " AND severity != 'error'")[0][0]
     by_gen = {g: {"tasks": n, "findings": 0, "seconds": s}
               for g, n, s in q("SELECT generator, COUNT(*), SUM(seconds) FROM cases GROUP BY generator")}
     for g, n in q("SELECT generator, COUNT(*) FROM findings WHERE severity='error' GROUP BY generator"):
@@ -476,7 +492,8 @@ def build_summary(out: Path, store: Store, cfg: CampaignConfig, new: list[str]) 
             "precisions": list(dict.fromkeys(c.precision for c in cfg.cells)),
             "generators": cfg.generators, "new_signatures": list(new),
             "crashes": by_oracle.get("crash", 0), "hangs": by_oracle.get("hang", 0),
-            "errors": by_oracle.get("error", 0), "by_oracle": by_oracle, "by_generator": by_gen,
+            "errors": by_oracle.get("error", 0), "unjudged": unjudged,
+            "by_oracle": by_oracle, "by_generator": by_gen,
             "by_signature": by_sig, "cases_per_second": cases / seconds if seconds else 0.0,
             "runs": q("SELECT COUNT(*) FROM runs")[0][0]}
 

@@ -23,6 +23,12 @@ EXECUTOR_OPTION = typer.Option("local", help="Where hulls run: local (worker pro
 SCHEDULER_OPTION = typer.Option(None, help="Dask scheduler address (tcp://host:8786); without one, "
                                 "--executor dask starts a LocalCluster of --jobs workers.")
 REPORT_OPTION = typer.Option(True, help="Write OUT/report.html at the end.")
+# --timeout bounds a task until its hull is built; this bounds the judging after it (pool.py)
+JUDGE_TIMEOUT_OPTION = typer.Option(None, "--judge-timeout", metavar="SECONDS",
+                                    help="Seconds the oracles (and quality measures) may take to "
+                                    "judge a hull once it is built; past it the worker is "
+                                    "replaced and the task is a judge_timeout warning: the hull "
+                                    "was not judged, and is not blamed. Default: --timeout.")
 
 app = typer.Typer(add_completion=False, no_args_is_help=True,
                   help="quickhull-lab: fuzz 3D Quickhull, shrink failures, keep and replay a corpus.")
@@ -93,6 +99,8 @@ def _summary_table(summary: dict, title: str) -> Table:
         t.add_row(sig, d["oracle"], str(d["count"]), "yes" if d["new"] else "", str(len(d["corpus"])))
     t.caption = (f"{summary['cases']} cases · {summary['tasks']} runs · {summary['findings']} findings · "
                  f"{summary['signatures']} signatures · {summary['seconds']:.1f} s · seed {summary['seed']}")
+    if summary.get("unjudged"):  # built but not judged (judge timeout or crash): warnings
+        t.caption += f" · {summary['unjudged']} not judged"
     return t
 
 
@@ -116,8 +124,10 @@ def fuzz(
     precision: List[str] = typer.Option(["float32"], help="float32 or float64 for --impl qhlab (repeat)."),
     tolerance: Optional[float] = typer.Option(None, help="Tolerance for the absolute/margin strategies."),
     cases: Optional[int] = typer.Option(None, help="Stop after this many cases (default: time only)."),
-    timeout: float = typer.Option(10.0, help="Seconds one hull (plus its oracles) may take before "
-                                  "it is a hang finding and its worker is replaced."),
+    timeout: float = typer.Option(10.0, help="Seconds one hull may take to be built before it is "
+                                  "a hang finding and its worker is replaced (judging after the "
+                                  "build: --judge-timeout)."),
+    judge_timeout: Optional[float] = JUDGE_TIMEOUT_OPTION,
     shrink: bool = typer.Option(True, help="Minimize every new signature."),
     shrink_seconds: float = typer.Option(20.0, help="Time bound for shrinking one signature."),
     known: List[Path] = typer.Option([], help="Corpus whose signatures are not new (repeat)."),
@@ -135,7 +145,8 @@ def fuzz(
     try:
         cfg = CampaignConfig(out=out, seed=seed, seconds=seconds, cases=cases, jobs=jobs,
                              cells=_cells(impl, strategy, precision, tolerance),
-                             generators=list(generator) or None, timeout=timeout, shrink=shrink,
+                             generators=list(generator) or None, timeout=timeout,
+                             judge_timeout=judge_timeout, shrink=shrink,
                              shrink_seconds=shrink_seconds, case_source=case_source,
                              checker=checker, known=list(known), report=report,
                              sys_path=[os.getcwd()], executor=executor, scheduler=scheduler)
@@ -165,8 +176,9 @@ def mutants(
     precision: str = typer.Option("float32", help="float32 or float64 (qhlab)."),
     tolerance: Optional[float] = typer.Option(None, help="Tolerance for the absolute/margin strategies."),
     generator: List[str] = typer.Option([], help="Generator family to draw from (repeat; default: all)."),
-    timeout: float = typer.Option(10.0, help="Seconds one hull (plus its oracles) may take before "
-                                  "it is a hang finding."),
+    timeout: float = typer.Option(10.0, help="Seconds one hull may take to be built before it is "
+                                  "a hang finding (judging after the build: --judge-timeout)."),
+    judge_timeout: Optional[float] = JUDGE_TIMEOUT_OPTION,
     shrink: bool = typer.Option(True, help="Minimize each detecting case."),
     shrink_seconds: float = typer.Option(10.0, help="Time bound for shrinking one detecting case."),
     case_source: str = typer.Option("qhlab.generators.cases:draw_case",
@@ -188,7 +200,8 @@ def mutants(
     cfg = MutantsConfig(out=out, seconds_per_mutant=seconds_per_mutant, jobs=jobs, seed=seed,
                         mutants=list(mutant) or None, impl=impl, strategy=strategy,
                         precision=precision, tolerance=tolerance,
-                        generators=list(generator) or None, timeout=timeout, shrink=shrink,
+                        generators=list(generator) or None, timeout=timeout,
+                        judge_timeout=judge_timeout, shrink=shrink,
                         shrink_seconds=shrink_seconds, case_source=case_source, checker=checker,
                         self_check=self_check, report=report, sys_path=[os.getcwd()],
                         executor=executor, scheduler=scheduler)
@@ -245,8 +258,10 @@ def compare(
     tolerance: Optional[float] = typer.Option(None, help="Tolerance for absolute/margin."),
     generator: List[str] = typer.Option([], help="Generator family (repeat; default all)."),
     cases: Optional[int] = typer.Option(None, help="Stop after this many cases."),
-    timeout: float = typer.Option(20.0, help="Seconds per hull (with oracles and quality) before "
-                                  "it is a hang finding."),
+    timeout: float = typer.Option(20.0, help="Seconds per hull to be built before it is a hang "
+                                  "finding (judging and quality after the build: "
+                                  "--judge-timeout)."),
+    judge_timeout: Optional[float] = JUDGE_TIMEOUT_OPTION,
     shrink: bool = typer.Option(True, help="Minimize every new signature."),
     shrink_seconds: float = typer.Option(10.0, help="Time bound for shrinking one signature."),
     executor: str = EXECUTOR_OPTION,
@@ -262,7 +277,7 @@ def compare(
         cells = compare_cells(list(strategy) or _strategies()[0], list(precision), tolerance)
         cfg = CampaignConfig(out=out, seed=seed, seconds=seconds, cases=cases, jobs=jobs,
                              cells=cells, generators=list(generator) or None, timeout=timeout,
-                             shrink=shrink, shrink_seconds=shrink_seconds, report=report,
+                             judge_timeout=judge_timeout, shrink=shrink, shrink_seconds=shrink_seconds, report=report,
                              sys_path=[os.getcwd()], executor=executor, scheduler=scheduler)
         result, data = _run_with_progress(cfg, "compare", run=lambda c, on_progress: run_compare(c, on_progress))
     except ValueError as e:
@@ -303,7 +318,9 @@ def leaderboard(
     precision: str = typer.Option("float64", help="Precision for a bare --impl qhlab (peers are float64)."),
     tolerance: Optional[float] = typer.Option(None, help="Tolerance for absolute/margin (qhlab)."),
     generator: List[str] = typer.Option([], help="Generator family (repeat; default all)."),
-    timeout: float = typer.Option(10.0, help="Seconds per hull (with oracles) before it is a hang."),
+    timeout: float = typer.Option(10.0, help="Seconds per hull to be built before it is a hang "
+                                  "(judging after the build: --judge-timeout)."),
+    judge_timeout: Optional[float] = JUDGE_TIMEOUT_OPTION,
     shrink: bool = typer.Option(True, help="Minimize every new signature."),
     shrink_seconds: float = typer.Option(10.0, help="Time bound for shrinking one signature."),
     quality: bool = typer.Option(False, help="Also record quality measures (exact-hull distances, "
@@ -322,8 +339,8 @@ def leaderboard(
         names = leaderboard_cells(list(impl), strategy, precision, tolerance)
         cfg = CampaignConfig(out=out, seed=seed, seconds=seconds, cases=cases, jobs=jobs,
                              cells=list(names.values()), generators=list(generator) or None,
-                             timeout=timeout, shrink=shrink, shrink_seconds=shrink_seconds,
-                             quality=quality, report=report, sys_path=[os.getcwd()],
+                             timeout=timeout, judge_timeout=judge_timeout, shrink=shrink,
+                             shrink_seconds=shrink_seconds, quality=quality, report=report, sys_path=[os.getcwd()],
                              executor=executor, scheduler=scheduler)
         result, data = _run_with_progress(
             cfg, "leaderboard", run=lambda c, on_progress: run_leaderboard(c, names, on_progress))
@@ -357,15 +374,19 @@ def replay(
     strategy: Optional[str] = typer.Option(None, help="Override the entries' epsilon strategy (qhlab)."),
     precision: Optional[str] = typer.Option(None, help="Override the entries' precision (qhlab)."),
     jobs: int = typer.Option(1, help="Worker processes."),
-    timeout: float = typer.Option(30.0, help="Seconds per entry before it counts as a hang."),
+    timeout: float = typer.Option(30.0, help="Seconds per entry to be built before it counts as "
+                                  "a hang (judging after the build: --judge-timeout)."),
+    judge_timeout: Optional[float] = JUDGE_TIMEOUT_OPTION,
     all_entries: bool = typer.Option(False, "--all", help="Also replay originals that have a "
                                      "minimized case beside them."),
     executor: str = EXECUTOR_OPTION,
     scheduler: Optional[str] = SCHEDULER_OPTION,
 ) -> None:
     """Re-run corpus entries, each in an isolated worker (a crash or hang is that entry's
-    outcome); print still-failing / fixed; exit 1 if any still fails."""
+    outcome); print still-failing / fixed / not judged (built, but judging overran
+    --judge-timeout or crashed); exit 1 if any still fails."""
     from qhlab.harness.replay import replay as run_replay
+    from qhlab.oracles.findings import UNJUDGED_KINDS, finding_kind
 
     _extend_path()
     t = Table(title="qhlab replay")
@@ -374,13 +395,16 @@ def replay(
     try:
         outcomes = run_replay(list(corpus), impl=impl, strategy=strategy, precision=precision,
                               jobs=jobs, timeout=timeout, include_superseded=all_entries,
-                              executor=executor, scheduler=scheduler)
+                              executor=executor, scheduler=scheduler,
+                              judge_timeout=judge_timeout)
     except ValueError as e:
         console.print(f"[red]error:[/red] {e}")
         raise typer.Exit(2)
     def verdict(o) -> str:
-        if not o.still_failing:
+        if o.fixed:
             return "[green]fixed[/green]"
+        if not o.still_failing:  # built, but judging overran or crashed: no verdict either way
+            return "[yellow]not judged[/yellow]"
         if o.same_defect:  # the entry's oracle and recorded kind (public entries: any failure)
             return "[red]still failing[/red]"
         # another oracle or another kind of the same one (a coplanar edge where a reflex corner
@@ -391,9 +415,14 @@ def replay(
         t.add_row(str(o.path), o.cell.key, str(o.n_points), verdict(o), ", ".join(o.oracles))
     console.print(t)
     failing = sum(o.still_failing for o in outcomes)
-    console.print(f"{failing} still failing, {len(outcomes) - failing} fixed")
+    unjudged = sum(not o.still_failing and o.unjudged for o in outcomes)
+    console.print(f"{failing} still failing, {sum(o.fixed for o in outcomes)} fixed"
+                  + (f", {unjudged} not judged (try a longer --judge-timeout)" if unjudged else ""))
     for o in outcomes:
-        for f in o.errors[:3]:
+        # an unjudged entry has no error to show: its warning says what the judging ran into
+        shown = o.errors[:3] if o.still_failing else \
+            [f for f in o.findings if finding_kind(f) in UNJUDGED_KINDS][:1]
+        for f in shown:
             console.print(f"  {o.path.name}: {f['oracle']}: {f['message']}", markup=False)
     raise typer.Exit(1 if failing else 0)
 
@@ -407,7 +436,9 @@ def minimize(
     oracle: Optional[str] = typer.Option(None, help="Failure to keep (default: the entry's oracle, "
                                          "else the first finding)."),
     seconds: float = typer.Option(60.0, help="Time bound for shrinking."),
-    timeout: float = typer.Option(10.0, help="Seconds per trial before it counts as a hang."),
+    timeout: float = typer.Option(10.0, help="Seconds per trial to be built before it counts as "
+                                  "a hang (judging after the build: --judge-timeout)."),
+    judge_timeout: Optional[float] = JUDGE_TIMEOUT_OPTION,
     out: Optional[Path] = typer.Option(None, help="Corpus folder to write into (default: the "
                                        "entry's own corpus)."),
     jobs: int = typer.Option(1, help="Shrink candidates run at once: each shrinking round's "
@@ -428,10 +459,11 @@ def minimize(
     from qhlab.harness.cells import signature
     from qhlab.harness.replay import entry_cell, replay_points
     from qhlab.harness.shrink import defect_kind, minimize_isolated, recorded_kind
+    from qhlab.oracles.findings import UNJUDGED_KINDS, finding_kind
 
     _extend_path()
     try:
-        check_run_settings(jobs, timeout, executor, scheduler)
+        check_run_settings(jobs, timeout, executor, scheduler, judge_timeout)
         if case.suffix == ".npy":
             points, meta = np.load(case, allow_pickle=False).astype(np.float64), {}
         else:
@@ -440,13 +472,21 @@ def minimize(
         checker = meta.get("checker")
         sys_path = [p for p in meta.get("sys_path") or [] if Path(p).is_dir()]
         first = replay_points(points, cell, timeout=timeout, checker=checker or "qhlab.oracles:check",
-                              executor=executor, scheduler=scheduler, sys_path=sys_path)
+                              executor=executor, scheduler=scheduler, sys_path=sys_path,
+                              judge_timeout=judge_timeout)
         errors = [f for f in first["findings"] if f["severity"] == "error"]
         oracles = [f["oracle"] for f in errors]
         target = oracle or (meta.get("oracle") if meta.get("oracle") in oracles else None) or \
             (oracles[0] if oracles else None)
         if target is None or target not in oracles:
-            console.print(f"[yellow]{case}: does not fail under {cell.key}; nothing to minimize[/yellow]")
+            unjudged = [f for f in first["findings"] if finding_kind(f) in UNJUDGED_KINDS]
+            if unjudged:  # no verdict at all: "does not fail" would be a claim nobody made
+                console.print(f"[yellow]{case}: not judged under {cell.key} "
+                              f"({unjudged[0]['message']}); try a longer --judge-timeout"
+                              "[/yellow]")
+            else:
+                console.print(f"[yellow]{case}: does not fail under {cell.key}; nothing to "
+                              "minimize[/yellow]")
             raise typer.Exit(1)
         # the defect to keep: the entry's recorded kind when this run shows it, else the
         # first kind of the target oracle this run shows
@@ -456,7 +496,7 @@ def minimize(
         best, trials = minimize_isolated(points, cell, target, kind=kind, seconds=seconds,
                                          timeout=timeout, checker=checker, jobs=jobs,
                                          executor=executor, scheduler=scheduler,
-                                         sys_path=sys_path)
+                                         sys_path=sys_path, judge_timeout=judge_timeout)
     except ValueError as e:
         console.print(f"[red]error:[/red] {e}")
         raise typer.Exit(2)

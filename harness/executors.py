@@ -19,13 +19,14 @@ EXECUTORS = ("local", "dask")
 _local = threading.local()
 
 
-def _run_on_dask_worker(payload: dict, timeout: float, sys_path: list[str]) -> dict:
+def _run_on_dask_worker(payload: dict, timeout: float, sys_path: list[str],
+                        judge_timeout: float | None = None) -> dict:
     runner = getattr(_local, "runner", None)
     if runner is None:
         from qhlab.harness.isolate import IsolatedRunner
 
         runner = _local.runner = IsolatedRunner(sys_path)
-    return runner.run(payload, timeout)
+    return runner.run(payload, timeout, judge_timeout)
 
 
 class DaskPool:
@@ -35,17 +36,20 @@ class DaskPool:
     → child and back) costs milliseconds, about as much as a small hull, so with one task per
     thread the workers would idle between tasks, and shrinking — one trial per signature at a
     time — would crawl. Queued tasks do not count against their timeout: the child on the worker
-    times the hull itself.
+    times the hull itself (the build against ``timeout``, the judging against ``judge_timeout``,
+    as ``WorkerPool`` does).
     """
 
     def __init__(self, jobs: int, timeout: float, sys_path: list[str],
-                 scheduler: str | None = None, depth: int = 4) -> None:
+                 scheduler: str | None = None, depth: int = 4,
+                 judge_timeout: float | None = None) -> None:
         from distributed import Client, LocalCluster
 
         if int(jobs) < 1:
             raise ValueError(f"jobs must be >= 1, got {jobs}")
         # the children import ``user:`` hulls and plug-ins the way the campaign process does
         self.timeout, self.sys_path = timeout, list(dict.fromkeys([*sys_path, *sys.path]))
+        self.judge_timeout = judge_timeout or timeout
         self.cluster = None
         if scheduler:
             self.client = Client(scheduler)
@@ -67,9 +71,11 @@ class DaskPool:
     def idle(self) -> int:
         return max(0, self.slots - len(self.futures))
 
-    def submit(self, task_id: object, payload: dict, timeout: float | None = None) -> None:
+    def submit(self, task_id: object, payload: dict, timeout: float | None = None,
+               judge_timeout: float | None = None) -> None:
         fut = self.client.submit(_run_on_dask_worker, payload, timeout or self.timeout,
-                                 self.sys_path, pure=False, retries=2)
+                                 self.sys_path, judge_timeout or self.judge_timeout,
+                                 pure=False, retries=2)
         self.futures[fut] = task_id
 
     def poll(self, wait: float = 0.1) -> list[tuple[object, dict]]:
@@ -101,12 +107,14 @@ class DaskPool:
 
 
 def make_pool(executor: str, jobs: int, timeout: float, sys_path: list[str],
-              scheduler: str | None = None):
-    """The pool for ``--executor``; ValueError for an unknown name."""
+              scheduler: str | None = None, judge_timeout: float | None = None):
+    """The pool for ``--executor``: ``timeout`` bounds a task's build, ``judge_timeout``
+    (None: ``timeout``) its judging after the build (``pool.py``); ValueError for an unknown
+    name."""
     if executor == "local":
         if scheduler:
             raise ValueError("--scheduler needs --executor dask")
-        return WorkerPool(jobs, timeout, sys_path)
+        return WorkerPool(jobs, timeout, sys_path, judge_timeout)
     if executor == "dask":
-        return DaskPool(jobs, timeout, sys_path, scheduler)
+        return DaskPool(jobs, timeout, sys_path, scheduler, judge_timeout=judge_timeout)
     raise ValueError(f"--executor {executor!r}: expected one of {', '.join(EXECUTORS)}")

@@ -2,18 +2,22 @@
 
 Used where ``multiprocessing`` children are not allowed — e.g. inside a Dask worker, which runs
 as a daemonic process — to keep crash and hang isolation: ``IsolatedRunner.run(payload,
-timeout)`` returns the worker result dict (``worker.run_task``), or a ``crash`` / ``hang`` result
-when the child dies or overruns, after which the next call starts a fresh child.
+timeout, judge_timeout=None)`` returns the worker result dict (``worker.run_task``), or, as
+``pool.py`` does: a ``crash`` / ``hang`` error result when the child dies or overruns
+``timeout`` before its hull is built, a ``judge_crash`` / ``judge_timeout`` warning with the
+build's summary when that happens while judging (``judge_timeout`` from the "built" message;
+default ``timeout``). After either the next call starts a fresh child.
 
-Framing: 8-byte little-endian length, then a pickle (protocol 5), both ways. The child is
-``python -m qhlab.harness.isolate``; it exits on EOF and dies with its parent.
+Framing: 8-byte little-endian length, then a pickle (protocol 5), both ways. Per task the child
+writes a ``worker.Progress("built", summary)`` frame when the build returns, then the result
+dict's frame. The child is ``python -m qhlab.harness.isolate``; it exits on EOF and dies with its
+parent.
 """
 from __future__ import annotations
 
 import os
 import pickle
 import select
-import signal
 import struct
 import subprocess
 import sys
@@ -77,34 +81,44 @@ class IsolatedRunner:
             self.proc = None
             self.restarts += 1
 
-    def run(self, payload: dict, timeout: float) -> dict:
-        from qhlab.harness.pool import _harness_result
+    def run(self, payload: dict, timeout: float, judge_timeout: float | None = None) -> dict:
+        from qhlab.harness.pool import (_harness_result, died_of, judge_crash_result,
+                                        judge_timeout_result)
+        from qhlab.harness.worker import Progress
 
+        judge_timeout = judge_timeout or timeout
         if self.proc is None or self.proc.poll() is not None:
             self._stop() if self.proc is not None else None
             self._start()
         t0 = time.monotonic()
+        deadline, built = t0 + timeout, None
+        fd = self.proc.stdout.fileno()
         try:
             _write_frame(self.proc.stdin.fileno(), payload)
-            head = _read_exact(self.proc.stdout.fileno(), _LEN.size, t0 + timeout)
-            body = None if head is None else _read_exact(self.proc.stdout.fileno(),
-                                                         _LEN.unpack(head)[0], None)
+            while True:
+                head = _read_exact(fd, _LEN.size, deadline)
+                body = None if head is None else _read_exact(fd, _LEN.unpack(head)[0], None)
+                msg = None if body is None else pickle.loads(body)
+                if not isinstance(msg, Progress):
+                    break
+                if msg.event == "built":  # from now on the time and a death are the judging's
+                    built, deadline = dict(msg.summary), time.monotonic() + judge_timeout
         except TimeoutError:
             self._stop()
+            if built is not None:
+                return judge_timeout_result(built, judge_timeout)
             return _harness_result("hang", f"no result within {timeout:.3g} s; worker killed",
                                    timeout, time.monotonic() - t0)
         except (BrokenPipeError, OSError):
-            body = None
-        if body is None:
+            msg = None
+        if msg is None:
             code = self.proc.wait()
-            try:
-                what = signal.Signals(-code).name if code < 0 else f"exit code {code}"
-            except ValueError:
-                what = f"signal {-code}"
             self._stop()
-            return _harness_result("crash", f"worker process died: {what}", float(code),
+            if built is not None:
+                return judge_crash_result(built, code)
+            return _harness_result("crash", f"worker process died: {died_of(code)}", float(code),
                                    time.monotonic() - t0)
-        return pickle.loads(body)
+        return msg
 
     def close(self) -> None:
         if self.proc is not None:
@@ -120,7 +134,7 @@ class IsolatedRunner:
 
 def _child(parent_pid: int) -> None:
     from qhlab.harness.pool import PRELOAD
-    from qhlab.harness.worker import _die_with_parent, _error, run_task
+    from qhlab.harness.worker import Progress, _die_with_parent, _error, run_task
 
     _die_with_parent(parent_pid)
     fin, fout = sys.stdin.fileno(), sys.stdout.fileno()
@@ -137,7 +151,8 @@ def _child(parent_pid: int) -> None:
             return
         payload = pickle.loads(_read_exact(fin, _LEN.unpack(head)[0], None))
         try:
-            result = run_task(payload)
+            result = run_task(payload, on_built=lambda summary: _write_frame(
+                fout, Progress("built", summary)))
         except Exception as e:
             result = _error(f"harness worker: {type(e).__name__}: {e}")
         _write_frame(fout, result)

@@ -15,7 +15,9 @@ start-up included) to the moment both results of the detecting case were in.
 Every error finding of the unmutated hull is recorded (``summary.json["unmutated"]``), and
 ``qhlab mutants`` exits non-zero when there is any.
 Crash and hang mutants are caught like any other hull's crash/hang: through the isolated
-workers (``pool.py``), as ``crash``/``hang`` findings.
+workers (``pool.py``), as ``crash``/``hang`` findings. Only a build's crash or hang is an error;
+a mutant whose hull is built but whose judging overruns or crashes (a ``judge_timeout`` /
+``judge_crash`` warning) is not detected by it.
 
 A hull's status ``"failed"`` (its own self-check tripped; no hull returned) gives no oracle
 finding in ``qhlab.oracles.check``. Here, by default (``self_check=True``), the campaigns judge
@@ -110,7 +112,8 @@ class MutantsConfig:
     precision: str = "float32"
     tolerance: float | None = None
     generators: list[str] | None = None
-    timeout: float = 10.0              # per task; longer is a hang
+    timeout: float = 10.0              # per task until its hull is built; longer is a hang
+    judge_timeout: float | None = None  # per task for judging once built; None: ``timeout``
     shrink: bool = True
     shrink_seconds: float = 10.0       # per detecting case
     case_source: str = DEFAULT_CASE_SOURCE
@@ -157,7 +160,8 @@ class MutantsConfig:
         """ValueError for a bad setting; returns ``{mutant: doc}`` of the mutants to run."""
         if not self.seconds_per_mutant > 0:
             raise ValueError(f"--seconds-per-mutant must be > 0, got {self.seconds_per_mutant}")
-        check_run_settings(self.jobs, self.timeout, self.executor, self.scheduler)
+        check_run_settings(self.jobs, self.timeout, self.executor, self.scheduler,
+                           self.judge_timeout)
         known = available_mutants(self.impl)
         names = list(self.mutants) if self.mutants else list(known)
         unknown = [m for m in names if m not in known]
@@ -258,7 +262,7 @@ def _shrink_separating(points: np.ndarray, mutated: Cell, base: Cell, oracle: st
 
     job = ShrinkJob(points, time.monotonic() + cfg.shrink_seconds)
     pool = make_pool(cfg.executor, min(2, int(cfg.jobs)), cfg.timeout, list(cfg.sys_path),
-                     cfg.scheduler)
+                     cfg.scheduler, cfg.judge_timeout)
     try:
         while not job.done:
             todo = [("m", mutated), ("b", base)]
@@ -360,7 +364,7 @@ def run_one(cfg: MutantsConfig, mutant: str, doc: str) -> tuple[MutantOutcome, d
     res = run_campaign(CampaignConfig(
         out=run_dir, seed=cfg.seed, seconds=cfg.seconds_per_mutant, jobs=cfg.jobs,
         cells=cells, generators=cfg.generators, timeout=cfg.timeout,
-        shrink=False, case_source=cfg.case_source,
+        judge_timeout=cfg.judge_timeout, shrink=False, case_source=cfg.case_source,
         checker=cfg.judge, kind="mutants", report=False, sys_path=list(cfg.sys_path),
         executor=cfg.executor, scheduler=cfg.scheduler, stop_when=det))
     n_base, base_sigs = _unmutated(run_dir, shipped)

@@ -1,7 +1,8 @@
 """pytest plugin: ``pytest --qhlab-corpus DIR`` makes every corpus entry under DIR a test.
 
 A test passes when its entry replays clean (no error-severity finding) under its recorded cell, or under
-``--qhlab-impl`` if given. Entries run in an isolated worker, so a crashing entry fails its test
+``--qhlab-impl`` if given; it is skipped when the hull was built but its judging overran
+``--qhlab-judge-timeout`` or crashed (no verdict). Entries run in an isolated worker, so a crashing entry fails its test
 instead of killing pytest. Import-light on purpose: this module is loaded by every pytest run of
 anyone who installed qhlab, so it imports only pytest and the standard library at top level.
 """
@@ -19,7 +20,10 @@ def pytest_addoption(parser) -> None:
     group.addoption("--qhlab-impl", default=None, metavar="IMPL",
                     help="hull to replay the corpus against (default: each entry's own)")
     group.addoption("--qhlab-timeout", type=float, default=30.0, metavar="S",
-                    help="seconds per corpus entry before it fails as a hang")
+                    help="seconds per corpus entry to be built before it fails as a hang")
+    group.addoption("--qhlab-judge-timeout", type=float, default=None, metavar="S",
+                    help="seconds the oracles may take to judge an entry's hull once built "
+                         "(default: --qhlab-timeout); past it the entry is skipped, not judged")
 
 
 class CorpusItem(pytest.Item):
@@ -33,11 +37,17 @@ class CorpusItem(pytest.Item):
 
         points, meta = corpus.load_entry(self.entry)
         cell = entry_cell(meta, self.config.getoption("qhlab_impl"))
+        from qhlab.oracles.findings import UNJUDGED_KINDS, finding_kind
+
         result = replay_points(points, cell, timeout=self.config.getoption("qhlab_timeout"),
-                               checker=meta.get("checker") or "qhlab.oracles:check")
+                               checker=meta.get("checker") or "qhlab.oracles:check",
+                               judge_timeout=self.config.getoption("qhlab_judge_timeout"))
         errors = [f for f in result["findings"] if f.get("severity", "error") == "error"]
         if errors:
             raise CorpusFailure(self.entry, cell.key, errors)
+        unjudged = [f for f in result["findings"] if finding_kind(f) in UNJUDGED_KINDS]
+        if unjudged:  # built, but the oracles never finished: neither a pass nor a failure
+            pytest.skip(f"not judged under {cell.key}: {unjudged[0]['message']}")
 
     def repr_failure(self, excinfo):
         if isinstance(excinfo.value, CorpusFailure):

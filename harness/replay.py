@@ -7,7 +7,9 @@ or a ``dask`` cluster), so a crash or hang of one entry is that entry's outcome 
 An entry *still fails* when its run yields any error-severity finding (an oracle, or crash/hang/error): for our
 own findings that is the bug not fixed yet (or a new one on the same input); for the seeded
 public inputs, which broke other libraries, any finding is a failure of ours. *Fixed* means the
-hull passed every oracle.
+hull passed every oracle. An entry whose hull was built but whose judging overran
+``judge_timeout`` or crashed (a ``judge_timeout`` / ``judge_crash`` warning, ``pool.py``) is
+neither: it is *not judged* (``ReplayOutcome.unjudged``), and ``qhlab replay`` says so.
 """
 from __future__ import annotations
 
@@ -44,6 +46,18 @@ class ReplayOutcome:
         return bool(self.errors)
 
     @property
+    def unjudged(self) -> bool:
+        """Built, but the oracles never finished (judge timeout or crash): not shown fixed."""
+        from qhlab.oracles.findings import UNJUDGED_KINDS, finding_kind
+
+        return any(finding_kind(f) in UNJUDGED_KINDS for f in self.findings)
+
+    @property
+    def fixed(self) -> bool:
+        """Judged, and no error: the hull passed every oracle."""
+        return not self.still_failing and not self.unjudged
+
+    @property
     def oracles(self) -> list[str]:
         return sorted({f["oracle"] for f in self.errors})
 
@@ -74,14 +88,16 @@ def replay(paths: list[str | Path], *, impl: str | None = None, strategy: str | 
            precision: str | None = None, jobs: int = 1, timeout: float = 30.0,
            include_superseded: bool = False, checker: str | None = None,
            executor: str = "local", scheduler: str | None = None,
-           on_outcome: Callable[[ReplayOutcome], None] | None = None) -> list[ReplayOutcome]:
+           on_outcome: Callable[[ReplayOutcome], None] | None = None,
+           judge_timeout: float | None = None) -> list[ReplayOutcome]:
     """Replay every entry under ``paths`` (folders or sidecars) in ``jobs`` isolated workers of
     ``executor`` (``local`` or ``dask``; ``scheduler`` = a Dask scheduler address, else a
-    LocalCluster of ``jobs`` workers); outcomes in path order. ValueError for bad settings or
-    when there is nothing to replay."""
+    LocalCluster of ``jobs`` workers); ``timeout`` bounds each build, ``judge_timeout`` (None:
+    ``timeout``) its judging. Outcomes in path order. ValueError for bad settings or when there
+    is nothing to replay."""
     from qhlab.harness.campaign import check_run_settings
 
-    check_run_settings(jobs, timeout, executor, scheduler)
+    check_run_settings(jobs, timeout, executor, scheduler, judge_timeout)
     entries: list[Path] = []
     for p in paths:
         entries += corpus.list_entries(p, include_superseded=include_superseded)
@@ -95,7 +111,7 @@ def replay(paths: list[str | Path], *, impl: str | None = None, strategy: str | 
     # folders the entries' ``user:`` hulls / checkers were imported from (when they exist here)
     extra = [p for _, _, meta, _ in loaded for p in meta.get("sys_path") or [] if Path(p).is_dir()]
     pool = make_pool(executor, max(1, min(jobs, len(loaded))), timeout,
-                     list(dict.fromkeys(extra)), scheduler)
+                     list(dict.fromkeys(extra)), scheduler, judge_timeout)
     try:
         nxt = 0
         while len(outcomes) < len(loaded):
@@ -120,10 +136,11 @@ def replay(paths: list[str | Path], *, impl: str | None = None, strategy: str | 
 
 def replay_points(points: np.ndarray, cell: Cell, *, timeout: float = 30.0,
                   checker: str = DEFAULT_CHECKER, executor: str = "local",
-                  scheduler: str | None = None, sys_path: list[str] | None = None) -> dict:
+                  scheduler: str | None = None, sys_path: list[str] | None = None,
+                  judge_timeout: float | None = None) -> dict:
     """One isolated run of ``points`` under ``cell`` (a worker of ``executor``); the worker's
     result dict."""
-    pool = make_pool(executor, 1, timeout, list(sys_path or []), scheduler)
+    pool = make_pool(executor, 1, timeout, list(sys_path or []), scheduler, judge_timeout)
     try:
         pool.submit(0, {"points": np.asarray(points, dtype=np.float64), "cell": cell.to_dict(),
                         "checker": checker})

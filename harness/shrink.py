@@ -3,7 +3,9 @@
 A candidate is kept only when it shows **the same defect** (``same_defect``): an error-severity
 finding of the same oracle and the same finding kind (``qhlab.oracles.findings.KINDS``; e.g. a
 ``convexity`` case with a coplanar unmerged edge does not shrink into one with a reflex polygon
-corner, which is another bug).
+corner, which is another bug). A candidate whose judging overran or crashed (a ``judge_timeout``
+/ ``judge_crash`` warning, ``pool.py``) shows nothing, so it never reproduces, not even a
+``hang`` or ``crash`` defect: those are the build's.
 
 The shrinkers are written as *rounds* (``ddmin_rounds``, ``simplify_rounds``, ``shrink_rounds``):
 each ``yield``s a batch of candidate point arrays, in the order they are to be tried, and is
@@ -252,18 +254,21 @@ def shrink_in_pool(points: np.ndarray, pool, payload: Callable[[np.ndarray], dic
 def minimize_isolated(points: np.ndarray, cell: object, oracle: str, *, kind: str | None = None,
                       seconds: float = 60.0, timeout: float = 10.0, checker: str | None = None,
                       jobs: int = 1, executor: str = "local", scheduler: str | None = None,
-                      sys_path: list[str] | None = None) -> tuple[np.ndarray, int]:
+                      sys_path: list[str] | None = None,
+                      judge_timeout: float | None = None) -> tuple[np.ndarray, int]:
     """Shrink while the defect (``oracle``, error, ``kind``; any kind when None) still shows
     under ``cell``, each trial in an isolated worker of ``executor`` (``local`` worker processes
     or ``dask``, see executors.py; so crash and hang cases shrink too), up to ``jobs`` candidates
-    of a ddmin round at once (``shrink_in_pool``: same result as one at a time). Returns
-    (smallest reproducing points, candidates run)."""
+    of a ddmin round at once (``shrink_in_pool``: same result as one at a time). ``timeout``
+    bounds a trial's build, ``judge_timeout`` (None: ``timeout``) its judging; a trial whose
+    judging overruns or crashes is a warning, so it does not reproduce. Returns (smallest
+    reproducing points, candidates run)."""
     from qhlab.harness.executors import make_pool
     from qhlab.harness.worker import DEFAULT_CHECKER
 
     cell_dict = cell.to_dict()
     deadline = time.monotonic() + seconds
-    pool = make_pool(executor, jobs, timeout, list(sys_path or []), scheduler)
+    pool = make_pool(executor, jobs, timeout, list(sys_path or []), scheduler, judge_timeout)
     try:
         return shrink_in_pool(points, pool,
                               lambda cand: {"points": cand, "cell": cell_dict,

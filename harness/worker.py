@@ -1,8 +1,13 @@
 """The worker side of crash isolation: build one hull, judge it, send back a plain dict.
 
 A worker is a long-lived process (see ``pool.py``) that loops on ``conn.recv()``: each message is
-``(task_id, payload)``; the reply is ``(task_id, result)``. ``run_task`` is also usable in-process
-(e.g. by tests), but only a worker makes a segfault or an endless loop survivable.
+``(task_id, payload)``; the reply is ``(task_id, result)``, preceded by one progress message
+``(task_id, Progress("built", summary))`` as soon as the adapter's build has returned and before
+the checker starts (not when the adapter fails or raises: then nothing is judged). The pool
+tells the two apart by type (a result is a plain dict, never a ``Progress``) and uses the progress
+to charge a later overrun or crash to the judging, not to the hull. ``summary`` holds the result
+keys the build alone decides (``BUILD_KEYS``). ``run_task`` is also usable in-process (e.g. by
+tests), but only a worker makes a segfault or an endless loop survivable.
 
 Severity (``qhlab.oracles.findings``): ``error`` findings are failures; ``warning`` findings are
 quality notes that a correct hull may have — recorded, never a signature. A result dict with an
@@ -22,6 +27,7 @@ import sys
 import threading
 import time
 import traceback
+from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
@@ -30,8 +36,21 @@ from qhlab.generators.units import talk_epsilon
 from qhlab.harness.cells import Cell
 
 DEFAULT_CHECKER = "qhlab.oracles:check"
+#: The result keys known once the build has returned (what a ``Progress("built")`` carries).
+BUILD_KEYS = ("status", "dimension", "seconds", "n_vertices", "n_faces", "epsilon")
 _adapters: dict = {}
 _functions: dict = {}
+
+
+@dataclass(frozen=True)
+class Progress:
+    """A message a worker sends about a task before its result; never a result itself.
+
+    A class of its own rather than a dict with a marker key: a result is a plain dict, so the
+    receiver tells them apart by type and no result key can ever be mistaken for a marker."""
+
+    event: str       # "built": the adapter returned, the checker is about to start
+    summary: dict    # the result's ``BUILD_KEYS``
 
 
 def load_function(spec: str) -> Callable:
@@ -104,8 +123,11 @@ def _error(message: str, seconds: float = 0.0) -> dict:
                           "measure": None, "elements": [], "kind": derive_kind("error", message)}]}
 
 
-def run_task(payload: dict) -> dict:
-    """Build the hull of ``payload["points"]`` under ``payload["cell"]`` and judge it."""
+def run_task(payload: dict, on_built: Callable[[dict], None] | None = None) -> dict:
+    """Build the hull of ``payload["points"]`` under ``payload["cell"]`` and judge it.
+
+    ``on_built(summary)`` (the result's ``BUILD_KEYS``) is called once the build has returned and
+    before the checker starts, so a supervisor can time (and blame) the judging separately."""
     points = np.ascontiguousarray(payload["points"], dtype=np.float64)
     cell = Cell.from_dict(payload["cell"])
     try:
@@ -125,6 +147,8 @@ def run_task(payload: dict) -> dict:
     result = {"status": r.status, "dimension": int(r.dimension), "seconds": seconds,
               "n_vertices": int(len(verts)), "n_faces": len(faces), "epsilon": float(eps),
               "quality": None, "findings": []}
+    if on_built is not None:
+        on_built({k: result[k] for k in BUILD_KEYS})
     try:
         check = load_function(payload.get("checker") or DEFAULT_CHECKER)
         extra = {}
@@ -179,7 +203,8 @@ def _die_with_parent(parent_pid: int) -> None:
 
 
 def worker_main(conn, init: dict) -> None:
-    """Loop: receive ``(task_id, payload)``, reply ``(task_id, result)``; ``None`` or EOF ends."""
+    """Loop: receive ``(task_id, payload)``, send ``(task_id, Progress("built", summary))`` when
+    the build returns, then reply ``(task_id, result)``; ``None`` or EOF ends."""
     for p in reversed(init.get("sys_path", [])):
         if p not in sys.path:
             sys.path.insert(0, p)
@@ -192,8 +217,12 @@ def worker_main(conn, init: dict) -> None:
         if msg is None:
             return
         task_id, payload = msg
+
+        def built(summary: dict, task_id=task_id) -> None:
+            conn.send((task_id, Progress("built", summary)))
+
         try:
-            result = run_task(payload)
+            result = run_task(payload, on_built=built)
         except Exception as e:  # a harness bug must still come back as a finding
             result = _error(f"harness worker: {type(e).__name__}: {e}")
         conn.send((task_id, result))

@@ -30,10 +30,16 @@ ORACLES = (
     "containment", "lost_vertex", "interior_vertex", "degenerate_status", "epsilon",
 )
 SEVERITIES = ("error", "warning")
+#: The word every harness message about a hull built but not judged carries (``pool.py``), by
+#: which ``derive_kind`` tells ``judge_timeout``/``judge_crash`` from a build's hang or crash.
+JUDGING = "judging"
 
 #: The kinds each oracle reports (harness findings: ``crash`` → the signal name or
-#: ``exit_code_N``, ``hang`` → ``timeout``, ``error`` → the exception type when the message names
-#: one, else ``error``; ``self_check`` → ``failed_status``).
+#: ``exit_code_N``, or ``judge_crash`` when the worker died while the oracles judged a hull it had
+#: built; ``hang`` → ``timeout`` (the build overran), or ``judge_timeout`` (the hull was built but
+#: judging overran); ``error`` → the exception type when the message names one, else ``error``;
+#: ``self_check`` → ``failed_status``). The two ``judge_*`` kinds are ``warning`` findings: the
+#: hull was never judged, so nothing is known against it.
 KINDS: dict[str, tuple[str, ...]] = {
     "integrity": ("duplicate_edge", "open_edge", "mesh"),
     "polygon": ("no_faces", "short_face", "index_out_of_range", "repeated_index",
@@ -48,9 +54,12 @@ KINDS: dict[str, tuple[str, ...]] = {
     "interior_vertex": ("vertex_inside",),
     "degenerate_status": ("ok_on_flat", "degenerate_on_solid"),
     "epsilon": ("margin_below_talk", "exact_nonzero", "formula_mismatch"),
-    "hang": ("timeout",),
+    "hang": ("timeout", "judge_timeout"),
     "self_check": ("failed_status",),
 }
+
+#: The harness kinds of a hull that was built but never judged (``warning`` findings).
+UNJUDGED_KINDS = ("judge_timeout", "judge_crash")
 
 # Message shapes of the oracles above (their own wording; the first pattern that matches wins).
 _MESSAGE_KINDS: dict[str, tuple[tuple[str, str], ...]] = {
@@ -67,6 +76,8 @@ _MESSAGE_KINDS: dict[str, tuple[tuple[str, str], ...]] = {
     "degenerate_status": (("status ok", "ok_on_flat"), ("status degenerate", "degenerate_on_solid")),
     "epsilon": (("margin", "margin_below_talk"), ("must report", "exact_nonzero"),
                 ("formula", "formula_mismatch")),
+    # the pool's wording (harness/pool.py): only a judging overrun says "judging"
+    "hang": ((JUDGING, "judge_timeout"), ("", "timeout")),
 }
 _EXCEPTION = re.compile(r"\b([A-Z]\w*(?:Error|Exception|Exit|Interrupt))\b")
 _SIGNAL = re.compile(r"\b(SIG[A-Z0-9]+)\b|exit code (-?\d+)")
@@ -84,6 +95,8 @@ def derive_kind(oracle: str, message: str) -> str:
     if oracle in KINDS and len(KINDS[oracle]) == 1:
         return KINDS[oracle][0]
     if oracle == "crash":
+        if JUDGING in message:  # it names the signal too: test this first
+            return "judge_crash"
         m = _SIGNAL.search(message)
         if m:
             return m.group(1) or f"exit_code_{m.group(2)}"

@@ -430,6 +430,8 @@ def build_context(run_dir: str | Path, *, history: str | Path | None = None,
         "summary": summary,
         "headline": {"cases": cases, "findings": int(_num(summary.get("findings"))),
                      "signatures": int(_num(summary.get("signatures"))), "seconds": seconds,
+                     # built but not judged (judge timeout/crash warnings): no verdict, no failure
+                     "unjudged": int(_num(summary.get("unjudged"))),
                      "cases_per_s": cases / seconds if seconds > 0 else None,
                      "impl": _join(summary.get("impl", "")), "seed": summary.get("seed", "")},
         "heatmap": _heatmap(run_dir),

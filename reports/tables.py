@@ -8,7 +8,9 @@ exactly the counts the cases table holds. Counting rules (invariants):
 - ``failures[oracle]``: distinct cases with at least one error finding of that oracle (so a rate
   per oracle is ``failures[oracle] / cases`` and never exceeds 1); ``warnings[oracle]`` likewise
   for ``warning`` findings, which are no failures;
-- ``crashes``/``hangs``/``errors``: cases whose ``status`` is ``crash``/``hang``/``error``;
+- ``crashes``/``hangs``/``errors``: cases whose ``status`` is ``crash``/``hang``/``error`` (a
+  hull built but not judged, a ``judge_timeout``/``judge_crash`` warning, keeps its build's
+  status and build time, so it is in none of these and is timed like any other);
 - ``seconds_per_case`` = Σ seconds / timed cases, ``seconds_per_point`` = Σ seconds / Σ n over
   timed cases, where crashes and hangs are not timed (a hang's time is the timeout);
 - ``quality[key]`` = {"mean", "max"} over cases whose ``quality`` JSON has a finite number there.

@@ -180,6 +180,34 @@ def test_warnings_are_recorded_but_never_signatures(tmp_path):
     assert rows(out, "SELECT MAX(n_findings) FROM cases") == [(0,)]
 
 
+@pytest.mark.parametrize("checker, oracle, kind", [("check_slowly", "hang", "judge_timeout"),
+                                                   ("check_segfaults", "crash", "judge_crash")])
+def test_a_hull_built_but_not_judged_is_a_warning_never_shrunk(tmp_path, checker, oracle, kind):
+    # the hull builds at once; the checker overruns judge_timeout (or crashes): the task is
+    # stored with the build's status and a warning, and is no signature, corpus entry or shrink
+    out = tmp_path / "run"
+    r = run_campaign(cfg(out, "good", cases=2, jobs=1, timeout=20.0, judge_timeout=0.3,
+                         checker=f"tests.fixtures.standins:{checker}"))
+    s = r.summary
+    assert s["cases"] == 2 and s["findings"] == 0 and s["signatures"] == 0
+    assert s["failed_cases"] == 0 and s["hangs"] == 0 and s["crashes"] == 0
+    assert s["warnings"] == 2 and s["warnings_by_oracle"] == {oracle: 2} and s["unjudged"] == 2
+    assert s["unfinished_shrinks"] == [] and r.new_signatures == []
+    assert not (out / "corpus").exists() or not list((out / "corpus").rglob("*.json"))
+    assert rows(out, "SELECT status, n_findings, n_faces > 4 FROM cases") == [("ok", 0, 1)] * 2
+    assert rows(out, "SELECT oracle, severity, new, corpus_path FROM findings") == \
+        [(oracle, "warning", 0, None)] * 2
+    # the findings/ file keeps the points and the result with its explicit kind
+    files = sorted((out / "findings").glob("*.json"))
+    assert len(files) == 2
+    for js in files:
+        (f,) = json.loads(js.read_text())["result"]["findings"]
+        assert (f["oracle"], f["kind"], f["severity"]) == (oracle, kind, "warning")
+        assert js.with_suffix(".npy").exists()
+    runs = rows(out, "SELECT config FROM runs")
+    assert json.loads(runs[0][0])["judge_timeout"] == 0.3
+
+
 def test_corpus_entry_keeps_failing_faces_and_minimized_messages(tmp_path):
     out = tmp_path / "run"
     run_campaign(cfg(out, "drops_far_point", cases=1, case_source="tests.fixtures.standins:big_case"))

@@ -47,3 +47,26 @@ def test_fuzz_then_show(tmp_path):
     s = json.loads((out / "summary.json").read_text())
     assert s["cases"] == 6 and s["findings"] == 0 and s["impl"] == "user:tests.fixtures.bad_hulls:good"
     assert "6 cases" in cli("show", str(out)).stdout
+
+
+def test_every_command_with_timeout_has_judge_timeout():
+    for cmd in ("fuzz", "mutants", "compare", "leaderboard", "replay", "minimize"):
+        h = cli(cmd, "--help").stdout
+        assert "--timeout" in h and "--judge-timeout" in h, cmd
+
+
+def test_fuzz_judge_timeout_reaches_the_workers(tmp_path):
+    out = tmp_path / "r"
+    common = ("--cases", "2", "--seconds", "30", "--jobs", "1", "--no-report",
+              "--impl", "user:tests.fixtures.bad_hulls:good",
+              "--case-source", "tests.fixtures.standins:draw_case")
+    p = cli("fuzz", "--out", str(out), *common, "--checker", "tests.fixtures.standins:check",
+            "--judge-timeout", "0")
+    assert p.returncode == 2 and "--judge-timeout must be > 0" in p.stdout
+    # the checker sleeps 1.5 s: past --judge-timeout, within --timeout (which bounds the build)
+    p = cli("fuzz", "--out", str(out), *common, "--checker", "tests.fixtures.standins:check_slowly",
+            "--timeout", "20", "--judge-timeout", "0.3")
+    assert p.returncode == 0, p.stdout + p.stderr
+    s = json.loads((out / "summary.json").read_text())
+    assert s["findings"] == 0 and s["unjudged"] == 2 and s["warnings_by_oracle"] == {"hang": 2}
+    assert "2 not judged" in cli("show", str(out)).stdout

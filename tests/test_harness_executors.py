@@ -25,6 +25,30 @@ def test_isolated_runner_survives_crash_and_hang():
     assert hang["status"] == "hang" and r.restarts == 2
 
 
+def test_isolated_runner_blames_judging_not_the_hull():
+    # as WorkerPool: once the child said "built", an overrun or a death is the judging's
+    r = IsolatedRunner()
+    cell = Cell("user:tests.fixtures.bad_hulls:good").to_dict()
+    pts = np.random.default_rng(3).random((12, 3))
+    job = lambda checker: {"points": pts, "cell": cell, "checker": f"tests.fixtures.standins:{checker}"}
+    try:
+        slow = r.run(job("check_slowly"), 20, judge_timeout=0.5)
+        crashed = r.run(job("check_segfaults"), 20)
+        finished = r.run(job("check_slowly"), 0.5, judge_timeout=10)  # judging has its own clock
+        built_slowly = r.run({**job("check"), "cell": Cell("user:tests.fixtures.bad_hulls:slow_build")
+                              .to_dict()}, 0.5, judge_timeout=60)
+    finally:
+        r.close()
+    for res, oracle, kind in ((slow, "hang", "judge_timeout"), (crashed, "crash", "judge_crash")):
+        (f,) = res["findings"]
+        assert res["status"] == "ok" and res["n_faces"] > 4
+        assert (f["oracle"], f["kind"], f["severity"]) == (oracle, kind, "warning")
+    assert "SIGSEGV" in crashed["findings"][0]["message"]
+    assert finished["status"] == "ok" and finished["findings"] == []
+    assert built_slowly["status"] == "hang" and built_slowly["findings"][0]["severity"] == "error"
+    assert r.restarts == 3
+
+
 def test_unknown_executor_is_clear():
     with pytest.raises(ValueError, match="expected one of local, dask"):
         make_pool("spark", 1, 1.0, [])

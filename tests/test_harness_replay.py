@@ -211,3 +211,17 @@ def test_still_failing_as_recorded_means_the_same_oracle_and_kind():
     assert public.same_defect
     fixed = ReplayOutcome(Path("a.json"), sig, cell, 9, "ok", [], "coplanar_edge")
     assert not fixed.still_failing and not fixed.same_defect
+
+
+def test_an_entry_built_but_not_judged_is_neither_failing_nor_fixed(tmp_path):
+    pts = np.random.default_rng(2).uniform(-1, 1, (20, 3))
+    js = corpus.write_entry(tmp_path, pts, {"signature": "containment-slow", "findings": [],
+                                            "checker": "tests.fixtures.standins:check_slowly",
+                                            "impl": "user:tests.fixtures.bad_hulls:good"})
+    (o,) = replay([js], timeout=20.0, judge_timeout=0.3)
+    assert o.unjudged and not o.still_failing and not o.fixed and o.status == "ok"
+    (o,) = replay([js], timeout=0.5, judge_timeout=10.0)  # time enough to judge: fixed
+    assert o.fixed and not o.unjudged
+    p = cli("replay", str(js), "--judge-timeout", "0.3")
+    assert p.returncode == 0, p.stdout + p.stderr
+    assert "0 still failing, 0 fixed, 1 not judged" in p.stdout and "not judged" in p.stdout

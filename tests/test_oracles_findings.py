@@ -65,6 +65,11 @@ def test_harness_kinds():
     assert derive_kind("crash", "worker process died: SIGSEGV") == "SIGSEGV"
     assert derive_kind("crash", "worker process died: exit code 3") == "exit_code_3"
     assert derive_kind("hang", "no result within 10 s; worker killed") == "timeout"
+    # built, then the oracles overran or crashed (harness/pool.py): warnings, kinds of their own
+    assert derive_kind("hang", "built in 3.82 s (status ok); judging did not finish within 60 s, "
+                               "worker killed: this hull was not judged") == "judge_timeout"
+    assert derive_kind("crash", "built in 3.82 s (status ok); worker process died while judging: "
+                                "SIGSEGV: this hull was not judged") == "judge_crash"
     assert derive_kind("error", "qhlab raised ValueError: points must be finite") == "ValueError"
     assert derive_kind("error", "something odd") == "error"
     # a finding that states its kind keeps it

@@ -243,3 +243,15 @@ def test_axis_scale_follows_the_data():
     assert _auto_scale(np.array([1e-9, 1.0, 5e9]))[0] == "log"
     assert _auto_scale(np.array([-0.6, 1e-16, -0.2]))[0] == "abslog"
     assert _auto_scale(np.array([0.0, 0.0]))[0] == "linear"
+
+
+def test_unjudged_hulls_are_shown_apart_from_failures(tmp_path):
+    run = make_fixture_run(tmp_path / "run", with_mutants=False)
+    summary = json.loads((run / "summary.json").read_text())
+    write_report(run, history=False)
+    assert "not judged" not in (run / "report.html").read_text()  # nothing to say: no card
+    (run / "summary.json").write_text(json.dumps({**summary, "unjudged": 3}))
+    html = write_report(run, history=False).read_text()
+    assert re.search(r"<b>3</b><span>not judged</span>", html)
+    md = (run / "summary.md").read_text()
+    assert "3 hull(s) built but not judged" in md and "--judge-timeout" in md
