@@ -83,12 +83,18 @@ def test_eye_deleted_by_the_same_merge_every_round_stays_a_vertex(trace):
 def test_point_put_back_once_is_not_put_back_forever(name):
     """Hulls 2-3 eps thick (a 29-point sphere, a 36-point prism) whose containment rounds kept
     re-inserting points 1-2 eps outside, each merged away again, until the iteration limit. A
-    point re-inserted once and again within 1.75 eps stays where it is; the builds end ok with
-    every oracle satisfied."""
+    point re-inserted once and again within 1.75 eps stays where it is; the builds end with
+    every oracle satisfied. The prism's points all lie within 0.71 eps of one plane, so "flat"
+    (degenerate, dimension 2) is as right an answer for it as a thin solid: since coplanar
+    merges that would leave a reflex corner are refused before they are made (merge.h
+    seam_reflex), its build gives that answer."""
     p = repro(name)
     h = quickhull(p, epsilon="talk", precision="float32")
-    assert h.status == "ok", h.message
-    check_ok_hull(p, h)
+    assert h.status in ("ok", "degenerate"), h.message
+    if h.status == "ok":
+        check_ok_hull(p, h)
+    else:
+        assert h.dimension == 2 and name.endswith("prism")
     assert not errors(p, h)
     assert h.stats["iterations"] < 4 * len(p) + 16
 

@@ -500,16 +500,12 @@ constexpr double kReflexMerge = 2.0;
 // inside the line through its neighbours A, B, measured as -(V-A)x(B-A).n over the longest side
 // of the triangle A V B (never more than the distance to the line; a spike whose neighbours
 // nearly coincide is not called reflex) -- the convexity oracle's measure. With nn (unnormalised)
-// given, that normal instead of summing the loop again.
+// and the corner count k given, those instead of summing the loop again.
 template <class T>
-double max_reflex(const State<T>& S, int32_t f, const Vec3<double>* given = nullptr) {
+double max_reflex(const State<T>& S, int32_t f, const Vec3<double>* given = nullptr, int32_t k = 0) {
   Vec3<double> nn, c;
-  int32_t k = 0;
   if (given) {
     nn = *given;
-    const int32_t e0 = S.f_edge[f];
-    int32_t e = e0;
-    do { ++k; e = S.e_next[e]; } while (e != e0 && k <= S.ecap);
   } else {
     k = loop_plane<double>(S, f, nn, c);
   }
@@ -517,6 +513,37 @@ double max_reflex(const State<T>& S, int32_t f, const Vec3<double>* given = null
   const double len = length(nn);
   if (!(len > 0)) return 0;
   return worst_corner(S, f, nn * (1.0 / len), nullptr);
+}
+
+// Deepest reflex corner (input units) of the two corners a merge of g into f across hadj creates
+// where the shared run ends, in the plane merge_is_flat predicts for the merged face (the
+// area-weighted normal). A corner whose vertex the repair deletes (its in- and out-edge then
+// border one face) is skipped. These two corners are where a coplanar merge's reflex corner
+// comes from (merge_one): testing them first spares the merge and its undo. On a 73k-point thin
+// torus, 1.0e6 of 2.3e6 tentative merges were undone for a reflex corner, all but 17 of them at
+// a seam corner this finds, and the merge and undo each walk the whole merged loop.
+template <class T>
+double seam_reflex(const State<T>& S, int32_t f, int32_t hadj) {
+  const int32_t g = S.opposite_face(hadj);
+  Vec3<double> nn = convert<double>(S.f_n[f]) * double(S.f_area[f]) + convert<double>(S.f_n[g]) * double(S.f_area[g]);
+  const double len = length(nn);
+  if (!(len > 0)) return 0;
+  nn = nn * (1.0 / len);
+  // the shared run's ends, as merge_adjacent finds them
+  const int32_t hopp = S.e_twin[hadj];
+  int32_t adj_prev = S.e_prev[hadj], adj_next = S.e_next[hadj];
+  int32_t opp_prev = S.e_prev[hopp], opp_next = S.e_next[hopp];
+  int32_t guard = 0;
+  while (S.opposite_face(adj_prev) == g && guard++ < S.ecap) { adj_prev = S.e_prev[adj_prev]; opp_next = S.e_next[opp_next]; }
+  while (S.opposite_face(adj_next) == g && guard++ < S.ecap) { opp_prev = S.e_prev[opp_prev]; adj_next = S.e_next[adj_next]; }
+  double worst = 0;
+  for (const auto& io : {std::pair<int32_t, int32_t>{opp_prev, adj_next}, {adj_prev, opp_next}}) {
+    if (S.opposite_face(io.first) == S.opposite_face(io.second)) continue;  // the repair deletes it
+    const Vec3<double> A = convert<double>(S.p[S.tail(io.first)]), V = convert<double>(S.p[S.e_head[io.first]]),
+                       B = convert<double>(S.p[S.e_head[io.second]]);
+    worst = std::max(worst, corner_reflex(A, V, B, nn));
+  }
+  return worst;
 }
 
 // Checks the edges of f and merges across the first non-convex one; true if it merged.
@@ -546,9 +573,16 @@ bool merge_one(State<T>& S, int32_t f, MergeTest test) {
       } else {
         merge = (S.f_area[f] > S.f_area[g] || S.mutant == kOneWayConvexity) ? d1 > -S.eps : d2 > -S.eps;
       }
-      // coplanar (not concave) edges merge only when the merged face stays within the fat plane
-      if (merge && S.safety_nets && !(d1 > S.eps || d2 > S.eps) && !merge_is_flat(S, f, g)) merge = false;
       optional = merge && !(d1 > S.eps || d2 > S.eps);
+      // A coplanar merge that would leave a reflex corner where the shared run ends is refused
+      // before anything else (the undo below refuses it too, after the merge and a loop walk).
+      if (optional && S.safety_nets && seam_reflex(S, f, e) > kReflexMerge * double(S.eps)) {
+        ++S.count.merges_refused;
+        e = S.e_next[e];
+        continue;
+      }
+      // coplanar (not concave) edges merge only when the merged face stays within the fat plane
+      if (optional && S.safety_nets && !merge_is_flat(S, f, g)) merge = optional = false;
     }
     if (merge) {
       // Like the other safety nets, off under a mutant and in its baseline build (the two must
@@ -557,12 +591,13 @@ bool merge_one(State<T>& S, int32_t f, MergeTest test) {
       if (undoable) journal_begin(S);
       merge_adjacent(S, f, e);
       if (undoable) {
-        // also undone: a coplanar merge that leaves the merged polygon with a reflex corner (its
-        // two new corners, where the shared run ended, were never tested for their turn)
+        // also undone: a coplanar merge that leaves the merged polygon with a reflex corner
+        // (seam_reflex tested its two new corners in the predicted plane; the repairs and the
+        // rebuilt plane can still tilt one of them, or another corner, past the bound).
         // merge_adjacent ended with compute_plane(f) when f is alive (a repair that carries
         // on with a neighbour deletes f): its double normal is the one max_reflex would sum
         const bool bad = S.error || (!S.exact && S.f_alive[f] &&
-                                     max_reflex(S, f, S.plane_face == f ? &S.plane_nn : nullptr) > kReflexMerge * double(S.eps));
+                                     max_reflex(S, f, S.plane_face == f ? &S.plane_nn : nullptr, S.plane_k) > kReflexMerge * double(S.eps));
         if (bad && journal_undo(S)) {
           e = S.e_next[e];
           continue;

@@ -49,8 +49,9 @@ struct State {
   double diag = 0;  // the rescaled input's bounding-box diagonal (newell.h plane_ill_conditioned)
   // The double Newell normal (unnormalised) of the face compute_plane saw last, when it computed
   // one in double (float32 working precision): merge.h merge_one reads it for the merged face's
-  // reflex test instead of summing the same loop again. plane_face = -1: none.
-  int32_t plane_face = -1;
+  // reflex test instead of summing the same loop again (and its corner count, plane_k).
+  // plane_face = -1: none.
+  int32_t plane_face = -1, plane_k = 0;
   Vec3<double> plane_nn{0, 0, 0};
   bool exact = false;
   int mutant = 0;  // planted bug (mutants.h), 0 = none

@@ -178,7 +178,7 @@ void compute_plane(State<T>& S, int32_t f) {
     S.f_area[f] = T(0.5 * len);
     S.f_n[f] = lw > 0 ? convert<T>(nw * (W(1) / lw)) : Vec3<T>{0, 0, 0};
     S.f_c[f] = convert<T>(cw);
-    if constexpr (std::is_same_v<W, double>) { S.plane_face = f; S.plane_nn = nw; }
+    if constexpr (std::is_same_v<W, double>) { S.plane_face = f; S.plane_k = k; S.plane_nn = nw; }
     return;
   }
   const double len = length(nn);

@@ -60,8 +60,15 @@ constexpr int32_t kFoldMaxDegree = 12;
 
 // Deepest reflex corner of face f in the plane with unit normal nn: how far a corner V lies inside
 // the line through its neighbours A, B, -(V-A)x(B-A).n over the longest side of triangle A V B
-// (the convexity oracle's measure, oracles/convexity.py corner_reflex_depth). Returns the depth,
-// and in *corner the half-edge whose head is that corner (-1 when no corner turns inward).
+// (corner_reflex; the convexity oracle's measure, oracles/convexity.py corner_reflex_depth).
+// Returns the depth, and in *corner the half-edge whose head is that corner (-1 when no corner
+// turns inward).
+inline double corner_reflex(const Vec3<double>& A, const Vec3<double>& V, const Vec3<double>& B, const Vec3<double>& nn) {
+  const double turn = dot(cross(V - A, B - A), nn);
+  if (!(turn < 0)) return 0;  // only an inward turn needs its depth (the square root)
+  const double side = std::sqrt(std::max(length2(V - A), std::max(length2(B - V), length2(B - A))));
+  return side > 0 ? -turn / side : 0;
+}
 template <class T>
 double worst_corner(const State<T>& S, int32_t f, Vec3<double> nn, int32_t* corner) {
   double worst = 0;
@@ -71,12 +78,8 @@ double worst_corner(const State<T>& S, int32_t f, Vec3<double> nn, int32_t* corn
   do {
     const Vec3<double> A = convert<double>(S.p[S.e_head[S.e_prev[e]]]), V = convert<double>(S.p[S.e_head[e]]),
                        B = convert<double>(S.p[S.e_head[S.e_next[e]]]);
-    const double turn = dot(cross(V - A, B - A), nn);
-    if (turn < 0) {  // only an inward turn needs its depth (the square root)
-      const double side = std::sqrt(std::max(length2(V - A), std::max(length2(B - V), length2(B - A))));
-      const double d = side > 0 ? -turn / side : 0;
-      if (d > worst) { worst = d; if (corner) *corner = e; }
-    }
+    const double d = corner_reflex(A, V, B, nn);
+    if (d > worst) { worst = d; if (corner) *corner = e; }
     e = S.e_next[e];
   } while (e != e0 && ++guard <= S.ecap);
   return worst;
