@@ -547,6 +547,9 @@ class CoplanarPass {
   bool scanned_ = false;  // collect_candidates scanned every edge once
   std::vector<int32_t> touched_, redo_;  // faces kept trials wrote since; collect_candidates' edges
   std::vector<uint8_t> dirty_;
+  // shape_ok's verdict of a face slot and the loop fingerprint it was computed for
+  struct ShapeMemo { uint64_t hash = 0; int32_t edge = -1; Vec3<T> n{}, c{}; T area = 0; bool ok = false; };
+  std::vector<ShapeMemo> shape_;
   bool within_budget() const { return trials_ < kMaxTrials; }
   int nb_end_ = 0;  // run_neighbours: trial count at which it stops
   bool nb_budget() const { return within_budget() && trials_ < nb_end_; }
@@ -1125,14 +1128,44 @@ class CoplanarPass {
     return settle(ok, before, false, h >= 0);
   }
 
+  // A work face's shape bounds in settle: flat enough, and no corner reflex past the guard.
+  bool shape_ok_uncached(int32_t f, std::string& msg) {
+    const double eps = double(S.eps);
+    return flat_enough(f, msg) && !(min_turn(f) < -kReflexGuard * eps && max_reflex(S, f) > kReflexAccept * eps);
+  }
+  // shape_ok_uncached, remembered per face for the pass. Every settle judges the whole work list,
+  // and the faces around the merged pair (ring_) are on it only to take back points: a trial
+  // leaves them as they were, and judging them again after every trial refits their planes. The
+  // verdict depends on the loop alone (these bounds are constant within the pass), so it is kept
+  // under the loop's fingerprint -- its vertices in order and the plane compute_plane left -- and
+  // recomputed when that differs. A walk over the loop's indices is far cheaper than the fits.
+  bool shape_ok(int32_t f, std::string& msg) {
+    // A face the trial deleted has no shape. (Its stale loop used to be measured: min_turn
+    // walked it up to the edge capacity when it no longer closed, 1.1e6 steps a time, which was
+    // 2.2e9 of the ring's loop steps.)
+    if (!S.f_alive[f]) return true;
+    uint64_t h = 1469598103934665603ull;  // FNV-1a over the loop's vertex ids
+    const int32_t e0 = S.f_edge[f];
+    int32_t e = e0, steps = 0;
+    do {
+      h = (h ^ uint64_t(uint32_t(S.e_head[e]))) * 1099511628211ull;
+      e = S.e_next[e];
+    } while (e != e0 && ++steps <= S.ecap);
+    if (size_t(f) >= shape_.size()) shape_.resize(size_t(S.fcap));
+    ShapeMemo& m = shape_[size_t(f)];
+    if (m.edge == e0 && m.hash == h && m.area == S.f_area[f] && m.n.x == S.f_n[f].x && m.n.y == S.f_n[f].y &&
+        m.n.z == S.f_n[f].z && m.c.x == S.f_c[f].x && m.c.y == S.f_c[f].y && m.c.z == S.f_c[f].z)
+      return m.ok;
+    m.ok = shape_ok_uncached(f, msg);
+    m.hash = h; m.edge = e0; m.n = S.f_n[f]; m.c = S.f_c[f]; m.area = S.f_area[f];
+    return m.ok;
+  }
+
   // Judges the trial on the real state (the bounds in the header) and keeps it or rolls it back;
   // ok: the trial itself succeeded; before: the coplanar edges of ring_ before it (count_edges).
   bool settle(bool ok, int32_t before, bool split = false, bool group = false) {
-    const double eps = double(S.eps);
     std::string msg;
-    for (int32_t k = 0; ok && k < S.nwork; ++k)
-      ok = flat_enough(S.work[k], msg) &&
-           !(min_turn(S.work[k]) < -kReflexGuard * eps && max_reflex(S, S.work[k]) > kReflexAccept * eps);
+    for (int32_t k = 0; ok && k < S.nwork; ++k) ok = shape_ok(S.work[k], msg);
     // points now outside a touched face: absorbed when within the thick bound
     if (ok) cache_planes();
     drop_f_.clear();
