@@ -1151,7 +1151,8 @@ class CoplanarPass {
       h = (h ^ uint64_t(uint32_t(S.e_head[e]))) * 1099511628211ull;
       e = S.e_next[e];
     } while (e != e0 && ++steps <= S.ecap);
-    if (size_t(f) >= shape_.size()) shape_.resize(size_t(S.fcap));
+    // sized by the face slots in use, not the pool's capacity (4e6 slots, 190 MB, for 1e6 points)
+    if (size_t(f) >= shape_.size()) shape_.resize(std::max(size_t(f) + 1, size_t(S.ffree.bump)));
     ShapeMemo& m = shape_[size_t(f)];
     if (m.edge == e0 && m.hash == h && m.area == S.f_area[f] && m.n.x == S.f_n[f].x && m.n.y == S.f_n[f].y &&
         m.n.z == S.f_n[f].z && m.c.x == S.f_c[f].x && m.c.y == S.f_c[f].y && m.c.z == S.f_c[f].z)
