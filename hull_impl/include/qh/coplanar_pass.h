@@ -547,8 +547,8 @@ class CoplanarPass {
   bool scanned_ = false;  // collect_candidates scanned every edge once
   std::vector<int32_t> touched_, redo_;  // faces kept trials wrote since; collect_candidates' edges
   std::vector<uint8_t> dirty_;
-  // shape_ok's verdict of a face slot and the loop fingerprint it was computed for
-  struct ShapeMemo { uint64_t hash = 0; int32_t edge = -1; Vec3<T> n{}, c{}; T area = 0; bool ok = false; };
+  // shape_ok's verdict of a face slot and the fingerprint of the loop it was computed for
+  struct ShapeMemo { uint64_t key = 0; bool known = false, ok = false; };
   std::vector<ShapeMemo> shape_;
   bool within_budget() const { return trials_ < kMaxTrials; }
   int nb_end_ = 0;  // run_neighbours: trial count at which it stops
@@ -1144,21 +1144,27 @@ class CoplanarPass {
     // walked it up to the edge capacity when it no longer closed, 1.1e6 steps a time, which was
     // 2.2e9 of the ring's loop steps.)
     if (!S.f_alive[f]) return true;
-    uint64_t h = 1469598103934665603ull;  // FNV-1a over the loop's vertex ids
+    // FNV-1a over the loop's vertex ids, its first edge and the bits of its plane
+    uint64_t h = 1469598103934665603ull;
+    auto mix = [&h](uint32_t x) { h = (h ^ x) * 1099511628211ull; };
     const int32_t e0 = S.f_edge[f];
     int32_t e = e0, steps = 0;
     do {
-      h = (h ^ uint64_t(uint32_t(S.e_head[e]))) * 1099511628211ull;
+      mix(uint32_t(S.e_head[e]));
       e = S.e_next[e];
     } while (e != e0 && ++steps <= S.ecap);
-    // sized by the face slots in use, not the pool's capacity (4e6 slots, 190 MB, for 1e6 points)
+    mix(uint32_t(e0));
+    const T plane[7] = {S.f_n[f].x, S.f_n[f].y, S.f_n[f].z, S.f_c[f].x, S.f_c[f].y, S.f_c[f].z, S.f_area[f]};
+    uint32_t w[sizeof(plane) / 4];
+    std::memcpy(w, plane, sizeof(plane));
+    for (uint32_t x : w) mix(x);
+    // sized by the face slots in use, not the pool's capacity (4e6 slots for 1e6 points)
     if (size_t(f) >= shape_.size()) shape_.resize(std::max(size_t(f) + 1, size_t(S.ffree.bump)));
     ShapeMemo& m = shape_[size_t(f)];
-    if (m.edge == e0 && m.hash == h && m.area == S.f_area[f] && m.n.x == S.f_n[f].x && m.n.y == S.f_n[f].y &&
-        m.n.z == S.f_n[f].z && m.c.x == S.f_c[f].x && m.c.y == S.f_c[f].y && m.c.z == S.f_c[f].z)
-      return m.ok;
+    if (m.known && m.key == h) return m.ok;
     m.ok = shape_ok_uncached(f, msg);
-    m.hash = h; m.edge = e0; m.n = S.f_n[f]; m.c = S.f_c[f]; m.area = S.f_area[f];
+    m.key = h;
+    m.known = true;
     return m.ok;
   }
 
