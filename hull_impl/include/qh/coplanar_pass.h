@@ -550,6 +550,7 @@ class CoplanarPass {
   // shape_ok's verdict of a face slot and the fingerprint of the loop it was computed for
   struct ShapeMemo { uint64_t key = 0; bool known = false, ok = false; };
   std::vector<ShapeMemo> shape_;
+  std::vector<double> ax_, ay_, az_, bx_, by_, bz_, best_;  // absorbed_within's scratch
   bool within_budget() const { return trials_ < kMaxTrials; }
   int nb_end_ = 0;  // run_neighbours: trial count at which it stops
   bool nb_budget() const { return within_budget() && trials_ < nb_end_; }
@@ -1083,6 +1084,40 @@ class CoplanarPass {
     return best / eps;
   }
 
+  // height_of(i) <= thick_outside() for every point absorbed by earlier merges (ids_), evaluated
+  // plane by plane over gathered copies of the points: the same products and maxima as
+  // height_of, so the same verdict, but a plain sweep. (Each settle measures every absorbed
+  // point against every touched face: on a 94k-point ring, 1.3e7 points x ~110 planes, most of
+  // its build.)
+  bool absorbed_within() {
+    const size_t m = ids_.size();
+    if (m == 0) return true;
+    const double eps = double(S.eps), lim = thick_outside();
+    const bool fine = fine_input(), second = fine || fine_double();
+    for (auto* v : {&ax_, &ay_, &az_, &bx_, &by_, &bz_}) v->resize(m);
+    for (size_t k = 0; k < m; ++k) {
+      const int32_t i = ids_[k];
+      const Vec3<double> w = convert<double>(S.p[i]);
+      Vec3<double> a = w, b = w;
+      if (fine) {  // height_of: the input point, and the working one when rounding moved it
+        a = in_(i);
+        b = std::max(std::fabs(a.x - w.x), std::max(std::fabs(a.y - w.y), std::fabs(a.z - w.z))) <= 0.25 * eps ? a : w;
+      }
+      ax_[k] = a.x; ay_[k] = a.y; az_[k] = a.z;
+      bx_[k] = b.x; by_[k] = b.y; bz_[k] = b.z;
+    }
+    best_.assign(m, -INFINITY);
+    double* best = best_.data();
+    for (const auto& o : hp_) {
+      for (size_t k = 0; k < m; ++k) best[k] = std::max(best[k], o[0] * ax_[k] + o[1] * ay_[k] + o[2] * az_[k] - o[3]);
+      if (second)
+        for (size_t k = 0; k < m; ++k) best[k] = std::max(best[k], o[4] * bx_[k] + o[5] * by_[k] + o[6] * bz_[k] - o[7]);
+    }
+    for (size_t k = 0; k < m; ++k)
+      if (best[k] / eps > lim) return false;
+    return true;
+  }
+
   // One trial: g (across e) merged into f -- and, with h >= 0, the face h merged into the result
   // in the same trial (run_groups) -- kept when the thick-face bounds hold (see the header).
   bool try_merge(int32_t e, int32_t h = -1) {
@@ -1203,8 +1238,7 @@ class CoplanarPass {
       }
     }
     // points absorbed by earlier merges must stay within the bound of the faces that moved
-    for (size_t k = 0; ok && k < ids_.size(); ++k)
-      if (height_of(ids_[k]) > thick_outside()) ok = false;
+    if (ok) ok = absorbed_within();
     if (ok) {
       int32_t after = 0;
       bool concave_after = false;
