@@ -386,7 +386,7 @@ def replay(
     outcome); print still-failing / fixed / not judged (built, but judging overran
     --judge-timeout or crashed); exit 1 if any still fails."""
     from qhlab.harness.replay import replay as run_replay
-    from qhlab.oracles.findings import UNJUDGED_KINDS, finding_kind
+    from qhlab.oracles.findings import unjudged_findings
 
     _extend_path()
     t = Table(title="qhlab replay")
@@ -420,8 +420,7 @@ def replay(
                   + (f", {unjudged} not judged (try a longer --judge-timeout)" if unjudged else ""))
     for o in outcomes:
         # an unjudged entry has no error to show: its warning says what the judging ran into
-        shown = o.errors[:3] if o.still_failing else \
-            [f for f in o.findings if finding_kind(f) in UNJUDGED_KINDS][:1]
+        shown = o.errors[:3] if o.still_failing else unjudged_findings(o.findings)[:1]
         for f in shown:
             console.print(f"  {o.path.name}: {f['oracle']}: {f['message']}", markup=False)
     raise typer.Exit(1 if failing else 0)
@@ -459,7 +458,7 @@ def minimize(
     from qhlab.harness.cells import signature
     from qhlab.harness.replay import entry_cell, replay_points
     from qhlab.harness.shrink import defect_kind, minimize_isolated, recorded_kind
-    from qhlab.oracles.findings import UNJUDGED_KINDS, finding_kind
+    from qhlab.oracles.findings import unjudged_findings
 
     _extend_path()
     try:
@@ -479,7 +478,7 @@ def minimize(
         target = oracle or (meta.get("oracle") if meta.get("oracle") in oracles else None) or \
             (oracles[0] if oracles else None)
         if target is None or target not in oracles:
-            unjudged = [f for f in first["findings"] if finding_kind(f) in UNJUDGED_KINDS]
+            unjudged = unjudged_findings(first["findings"])
             if unjudged:  # no verdict at all: "does not fail" would be a claim nobody made
                 console.print(f"[yellow]{case}: not judged under {cell.key} "
                               f"({unjudged[0]['message']}); try a longer --judge-timeout"

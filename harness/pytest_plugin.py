@@ -37,7 +37,7 @@ class CorpusItem(pytest.Item):
 
         points, meta = corpus.load_entry(self.entry)
         cell = entry_cell(meta, self.config.getoption("qhlab_impl"))
-        from qhlab.oracles.findings import UNJUDGED_KINDS, finding_kind
+        from qhlab.oracles.findings import unjudged_findings
 
         result = replay_points(points, cell, timeout=self.config.getoption("qhlab_timeout"),
                                checker=meta.get("checker") or "qhlab.oracles:check",
@@ -45,7 +45,7 @@ class CorpusItem(pytest.Item):
         errors = [f for f in result["findings"] if f.get("severity", "error") == "error"]
         if errors:
             raise CorpusFailure(self.entry, cell.key, errors)
-        unjudged = [f for f in result["findings"] if finding_kind(f) in UNJUDGED_KINDS]
+        unjudged = unjudged_findings(result["findings"])
         if unjudged:  # built, but the oracles never finished: neither a pass nor a failure
             pytest.skip(f"not judged under {cell.key}: {unjudged[0]['message']}")
 

@@ -48,9 +48,9 @@ class ReplayOutcome:
     @property
     def unjudged(self) -> bool:
         """Built, but the oracles never finished (judge timeout or crash): not shown fixed."""
-        from qhlab.oracles.findings import UNJUDGED_KINDS, finding_kind
+        from qhlab.oracles.findings import unjudged_findings
 
-        return any(finding_kind(f) in UNJUDGED_KINDS for f in self.findings)
+        return bool(unjudged_findings(self.findings))
 
     @property
     def fixed(self) -> bool:

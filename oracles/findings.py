@@ -114,6 +114,12 @@ def finding_kind(f: object) -> str:
     return str(get("kind") or derive_kind(str(get("oracle") or ""), str(get("message") or "")))
 
 
+def unjudged_findings(findings) -> list:
+    """The findings (as ``finding_kind`` takes them) saying a built hull was not judged: kinds
+    ``UNJUDGED_KINDS``."""
+    return [f for f in findings if finding_kind(f) in UNJUDGED_KINDS]
+
+
 @dataclass
 class Finding:
     """One oracle's verdict on one kind of violation (all offending elements together)."""

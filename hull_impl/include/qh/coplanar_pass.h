@@ -1063,26 +1063,30 @@ class CoplanarPass {
   // the input one unless rounding moved it by more than eps/4 -- against the output planes),
   // so a point absorbed within thick_outside() is neither reported nor re-inserted.
   double height_of(int32_t i) {
-    const double eps = double(S.eps);
-    const Vec3<double> w = convert<double>(S.p[i]);
+    Vec3<double> a, b;
+    measured_points(i, a, b);
+    const bool second = second_planes();
     double best = -INFINITY;
-    if (!fine_input()) {
-      // with the higher float64 bound, the final containment pass's planes too
-      const bool out = fine_double();
-      for (const auto& o : hp_) {
-        best = std::max(best, o[0] * w.x + o[1] * w.y + o[2] * w.z - o[3]);
-        if (out) best = std::max(best, o[4] * w.x + o[5] * w.y + o[6] * w.z - o[7]);
-      }
-      return best / eps;
-    }
-    const Vec3<double> qi = in_(i);
-    const Vec3<double> qc = std::max(std::fabs(qi.x - w.x), std::max(std::fabs(qi.y - w.y), std::fabs(qi.z - w.z))) <= 0.25 * eps ? qi : w;
     for (const auto& o : hp_) {
-      best = std::max(best, o[0] * qi.x + o[1] * qi.y + o[2] * qi.z - o[3]);
-      best = std::max(best, o[4] * qc.x + o[5] * qc.y + o[6] * qc.z - o[7]);
+      best = std::max(best, o[0] * a.x + o[1] * a.y + o[2] * a.z - o[3]);
+      if (second) best = std::max(best, o[4] * b.x + o[5] * b.y + o[6] * b.z - o[7]);
     }
-    return best / eps;
+    return best / double(S.eps);
   }
+  // The points height_of measures for point i: a against the first plane of each cache_planes
+  // entry, b against the second. On the working coordinates both are the working point; with
+  // fine_input a is the input point and b the point the containment pass measures (the input one
+  // unless rounding moved it by more than eps/4).
+  void measured_points(int32_t i, Vec3<double>& a, Vec3<double>& b) const {
+    const Vec3<double> w = convert<double>(S.p[i]);
+    a = b = w;
+    if (!fine_input()) return;
+    a = in_(i);
+    if (std::max(std::fabs(a.x - w.x), std::max(std::fabs(a.y - w.y), std::fabs(a.z - w.z))) <= 0.25 * double(S.eps)) b = a;
+  }
+  // Whether height_of takes the second planes too: with fine_input (the containment pass's), and
+  // on float64 working coordinates with the higher bound (the final containment pass's).
+  bool second_planes() const { return fine_input() || fine_double(); }
 
   // height_of(i) <= thick_outside() for every point absorbed by earlier merges (ids_), evaluated
   // plane by plane over gathered copies of the points: the same products and maxima as
@@ -1093,16 +1097,11 @@ class CoplanarPass {
     const size_t m = ids_.size();
     if (m == 0) return true;
     const double eps = double(S.eps), lim = thick_outside();
-    const bool fine = fine_input(), second = fine || fine_double();
+    const bool second = second_planes();
     for (auto* v : {&ax_, &ay_, &az_, &bx_, &by_, &bz_}) v->resize(m);
     for (size_t k = 0; k < m; ++k) {
-      const int32_t i = ids_[k];
-      const Vec3<double> w = convert<double>(S.p[i]);
-      Vec3<double> a = w, b = w;
-      if (fine) {  // height_of: the input point, and the working one when rounding moved it
-        a = in_(i);
-        b = std::max(std::fabs(a.x - w.x), std::max(std::fabs(a.y - w.y), std::fabs(a.z - w.z))) <= 0.25 * eps ? a : w;
-      }
+      Vec3<double> a, b;
+      measured_points(ids_[k], a, b);
       ax_[k] = a.x; ay_[k] = a.y; az_[k] = a.z;
       bx_[k] = b.x; by_[k] = b.y; bz_[k] = b.z;
     }

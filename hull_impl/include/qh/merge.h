@@ -276,7 +276,6 @@ void connect_edges(State<T>& S, int32_t hp, int32_t h) {
 template <class T>
 void merge_adjacent(State<T>& S, int32_t f, int32_t hadj) {  // f may end as another face (see repairs)
   const int32_t g = S.opposite_face(hadj);
-  const int32_t hopp = S.e_twin[hadj];
   const int32_t f_in = f;
   // keep_plane: choose the plane before the topology changes
   bool take_g_plane = false;
@@ -288,19 +287,11 @@ void merge_adjacent(State<T>& S, int32_t f, int32_t hadj) {  // f may end as ano
   bool planar = S.exact && (S.f_alive[f] & kExactPlanar) && (S.f_alive[g] & kExactPlanar);
   for (int k = 0; k < 3 && planar; ++k) planar = exact_side(S, f, gtri[k]) == 0;
 
-  int32_t adj_prev = S.e_prev[hadj], adj_next = S.e_next[hadj];
-  int32_t opp_prev = S.e_prev[hopp], opp_next = S.e_next[hopp];
-  int32_t guard = 0;
-  while (S.opposite_face(adj_prev) == g && guard++ < S.ecap) {
-    adj_prev = S.e_prev[adj_prev];
-    opp_next = S.e_next[opp_next];
-  }
-  while (S.opposite_face(adj_next) == g && guard++ < S.ecap) {
-    opp_prev = S.e_prev[opp_prev];
-    adj_next = S.e_next[adj_next];
-  }
+  RunEnds run;
+  const bool run_ends = shared_run_ends(S, hadj, run);
+  const int32_t adj_prev = run.adj_prev, adj_next = run.adj_next, opp_prev = run.opp_prev, opp_next = run.opp_next;
   // shared run in f: next(adj_prev) .. prev(adj_next), twins in g
-  if (guard >= S.ecap || S.f_edge[g] < 0 || !S.f_alive[g] || g == f) {
+  if (!run_ends || S.f_edge[g] < 0 || !S.f_alive[g] || g == f) {
     S.set_error("merge across an edge with a broken neighbour");
     return;
   }
@@ -312,7 +303,7 @@ void merge_adjacent(State<T>& S, int32_t f, int32_t hadj) {  // f may end as ano
   }
   journal_face(S, f);
   journal_face(S, g);
-  guard = 0;
+  int32_t guard = 0;
   for (int32_t e = opp_next; e != S.e_next[opp_prev]; e = S.e_next[e]) {
     if (++guard > S.ecap) { S.set_error("merge: absorbed face loop does not close"); return; }
     journal_edge(S, e);
@@ -437,10 +428,8 @@ bool exact_nonconvex(State<T>& S, int32_t e) {
 // real merged hull (thick faces up to 1.75 eps), and rolls it back if that fails.
 template <class T>
 bool merge_is_flat(State<T>& S, int32_t f, int32_t g) {
-  Vec3<double> nn = convert<double>(S.f_n[f]) * double(S.f_area[f]) + convert<double>(S.f_n[g]) * double(S.f_area[g]);
-  const double len = length(nn);
-  if (!(len > 0)) return true;  // zero-area sliver: nothing to tilt
-  nn = nn * (1.0 / len);
+  Vec3<double> nn;
+  if (!merged_normal(S, f, g, nn)) return true;  // zero-area sliver: nothing to tilt
   const int32_t st = ++S.stamp, st2 = ++S.stamp;  // st: seen in f; st2: seen in f and g
   Vec3<double> c{0, 0, 0};
   int32_t k = 0;
@@ -499,13 +488,16 @@ constexpr double kReflexMerge = 2.0;
 // Deepest reflex corner of face f in its own (double Newell) plane: how far a corner V lies
 // inside the line through its neighbours A, B, measured as -(V-A)x(B-A).n over the longest side
 // of the triangle A V B (never more than the distance to the line; a spike whose neighbours
-// nearly coincide is not called reflex) -- the convexity oracle's measure. With nn (unnormalised)
-// and the corner count k given, those instead of summing the loop again.
+// nearly coincide is not called reflex) -- the convexity oracle's measure. With last_plane, the
+// double normal and corner count compute_plane left for f (mesh.h plane_face) when it is f's,
+// instead of summing the loop again.
 template <class T>
-double max_reflex(const State<T>& S, int32_t f, const Vec3<double>* given = nullptr, int32_t k = 0) {
+double max_reflex(const State<T>& S, int32_t f, bool last_plane = false) {
   Vec3<double> nn, c;
-  if (given) {
-    nn = *given;
+  int32_t k;
+  if (last_plane && S.plane_face == f) {
+    nn = S.plane_nn;
+    k = S.plane_k;
   } else {
     k = loop_plane<double>(S, f, nn, c);
   }
@@ -522,26 +514,16 @@ double max_reflex(const State<T>& S, int32_t f, const Vec3<double>* given = null
 // comes from (merge_one): testing them first spares the merge and its undo. On a 73k-point thin
 // torus, 1.0e6 of 2.3e6 tentative merges were undone for a reflex corner, all but 17 of them at
 // a seam corner this finds, and the merge and undo each walk the whole merged loop.
+// (vertex_removal.h hidden_fold measures the same two corners of a merge refused earlier.)
 template <class T>
 double seam_reflex(const State<T>& S, int32_t f, int32_t hadj) {
-  const int32_t g = S.opposite_face(hadj);
-  Vec3<double> nn = convert<double>(S.f_n[f]) * double(S.f_area[f]) + convert<double>(S.f_n[g]) * double(S.f_area[g]);
-  const double len = length(nn);
-  if (!(len > 0)) return 0;
-  nn = nn * (1.0 / len);
-  // the shared run's ends, as merge_adjacent finds them
-  const int32_t hopp = S.e_twin[hadj];
-  int32_t adj_prev = S.e_prev[hadj], adj_next = S.e_next[hadj];
-  int32_t opp_prev = S.e_prev[hopp], opp_next = S.e_next[hopp];
-  int32_t guard = 0;
-  while (S.opposite_face(adj_prev) == g && guard++ < S.ecap) { adj_prev = S.e_prev[adj_prev]; opp_next = S.e_next[opp_next]; }
-  while (S.opposite_face(adj_next) == g && guard++ < S.ecap) { opp_prev = S.e_prev[opp_prev]; adj_next = S.e_next[adj_next]; }
+  RunEnds r;
+  Vec3<double> nn;
+  if (!merged_normal(S, f, S.opposite_face(hadj), nn) || !shared_run_ends(S, hadj, r)) return 0;
   double worst = 0;
-  for (const auto& io : {std::pair<int32_t, int32_t>{opp_prev, adj_next}, {adj_prev, opp_next}}) {
+  for (const auto& io : {std::pair<int32_t, int32_t>{r.opp_prev, r.adj_next}, {r.adj_prev, r.opp_next}}) {
     if (S.opposite_face(io.first) == S.opposite_face(io.second)) continue;  // the repair deletes it
-    const Vec3<double> A = convert<double>(S.p[S.tail(io.first)]), V = convert<double>(S.p[S.e_head[io.first]]),
-                       B = convert<double>(S.p[S.e_head[io.second]]);
-    worst = std::max(worst, corner_reflex(A, V, B, nn));
+    worst = std::max(worst, turn_reflex(S, io.first, io.second, nn));
   }
   return worst;
 }
@@ -596,8 +578,7 @@ bool merge_one(State<T>& S, int32_t f, MergeTest test) {
         // rebuilt plane can still tilt one of them, or another corner, past the bound).
         // merge_adjacent ended with compute_plane(f) when f is alive (a repair that carries
         // on with a neighbour deletes f): its double normal is the one max_reflex would sum
-        const bool bad = S.error || (!S.exact && S.f_alive[f] &&
-                                     max_reflex(S, f, S.plane_face == f ? &S.plane_nn : nullptr, S.plane_k) > kReflexMerge * double(S.eps));
+        const bool bad = S.error || (!S.exact && S.f_alive[f] && max_reflex(S, f, true) > kReflexMerge * double(S.eps));
         if (bad && journal_undo(S)) {
           e = S.e_next[e];
           continue;

@@ -58,17 +58,24 @@ constexpr int32_t kFoldMergeMax = 64;
 // Largest vertex degree considered (the candidates' bookkeeping is on the stack).
 constexpr int32_t kFoldMaxDegree = 12;
 
-// Deepest reflex corner of face f in the plane with unit normal nn: how far a corner V lies inside
-// the line through its neighbours A, B, -(V-A)x(B-A).n over the longest side of triangle A V B
-// (corner_reflex; the convexity oracle's measure, oracles/convexity.py corner_reflex_depth).
-// Returns the depth, and in *corner the half-edge whose head is that corner (-1 when no corner
-// turns inward).
+// How far corner V lies inside the line through its neighbours A, B in the plane with unit normal
+// nn: -(V-A)x(B-A).n over the longest side of triangle A V B (the convexity oracle's measure,
+// oracles/convexity.py corner_reflex_depth); 0 when it turns outward.
 inline double corner_reflex(const Vec3<double>& A, const Vec3<double>& V, const Vec3<double>& B, const Vec3<double>& nn) {
   const double turn = dot(cross(V - A, B - A), nn);
   if (!(turn < 0)) return 0;  // only an inward turn needs its depth (the square root)
   const double side = std::sqrt(std::max(length2(V - A), std::max(length2(B - V), length2(B - A))));
   return side > 0 ? -turn / side : 0;
 }
+// corner_reflex of the corner a loop makes between its edges in -> out (head(in) == tail(out)).
+template <class T>
+double turn_reflex(const State<T>& S, int32_t in, int32_t out, const Vec3<double>& nn) {
+  return corner_reflex(convert<double>(S.p[S.tail(in)]), convert<double>(S.p[S.e_head[in]]),
+                       convert<double>(S.p[S.e_head[out]]), nn);
+}
+
+// Deepest reflex corner of face f in the plane with unit normal nn (corner_reflex). Returns the
+// depth, and in *corner the half-edge whose head is that corner (-1 when no corner turns inward).
 template <class T>
 double worst_corner(const State<T>& S, int32_t f, Vec3<double> nn, int32_t* corner) {
   double worst = 0;
@@ -83,6 +90,39 @@ double worst_corner(const State<T>& S, int32_t f, Vec3<double> nn, int32_t* corn
     e = S.e_next[e];
   } while (e != e0 && ++guard <= S.ecap);
   return worst;
+}
+
+// The unit normal of faces f and g merged, as merge_is_flat predicts it: the sum of their Newell
+// vectors (shared edges cancel: the vector area is additive), i.e. the area-weighted normal.
+// False when it is zero (zero-area slivers).
+template <class T>
+bool merged_normal(const State<T>& S, int32_t f, int32_t g, Vec3<double>& nn) {
+  nn = convert<double>(S.f_n[f]) * double(S.f_area[f]) + convert<double>(S.f_n[g]) * double(S.f_area[g]);
+  const double len = length(nn);
+  if (!(len > 0)) return false;
+  nn = nn * (1.0 / len);
+  return true;
+}
+
+// The ends of the run of edges face f shares with g = opposite_face(hadj), hadj in the run, as
+// merge_adjacent merges it: adj_prev -> run -> adj_next in f, opp_prev -> twins -> opp_next in g.
+// The merged loop then turns at two new corners: adj_prev -> opp_next (the run's start) and
+// opp_prev -> adj_next (its end). False when a walk does not end (a broken neighbour).
+struct RunEnds { int32_t adj_prev, adj_next, opp_prev, opp_next; };
+template <class T>
+bool shared_run_ends(const State<T>& S, int32_t hadj, RunEnds& r) {
+  const int32_t g = S.opposite_face(hadj), hopp = S.e_twin[hadj];
+  r = {S.e_prev[hadj], S.e_next[hadj], S.e_prev[hopp], S.e_next[hopp]};
+  int32_t guard = 0;
+  while (S.opposite_face(r.adj_prev) == g && guard++ < S.ecap) {
+    r.adj_prev = S.e_prev[r.adj_prev];
+    r.opp_next = S.e_next[r.opp_next];
+  }
+  while (S.opposite_face(r.adj_next) == g && guard++ < S.ecap) {
+    r.opp_prev = S.e_prev[r.opp_prev];
+    r.adj_next = S.e_next[r.adj_next];
+  }
+  return guard < S.ecap;
 }
 
 // Plane of a vertex list in double: unit normal (Newell about the centroid; a triangle's
@@ -414,25 +454,15 @@ int32_t hidden_fold(const State<T>& S, int32_t f, double lim, double* depth, int
       const bool nonconvex = S.dist_point(f, S.f_c[g]) > -eps || S.dist_point(g, S.f_c[f]) > -eps;
       const bool concave = S.dist_point(f, S.f_c[g]) > eps || S.dist_point(g, S.f_c[f]) > eps;
       if (nonconvex && !concave && dot(convert<double>(S.f_n[f]), convert<double>(S.f_n[g])) > kHiddenFoldCos) {
-        int32_t last = e, steps = 0;
-        while (S.opposite_face(S.e_next[last]) == g && ++steps <= S.ecap) last = S.e_next[last];
-        Vec3<double> nn = convert<double>(S.f_n[f]) * double(S.f_area[f]) + convert<double>(S.f_n[g]) * double(S.f_area[g]);
-        const double len = length(nn);
-        if (len > 0) {
-          nn = nn * (1.0 / len);
-          // merged loop: ... f's corner before the run, a (run start's tail), g's corner after a
-          // ... g's corner before b, b (run end's head), f's corner after the run ...
-          const int32_t te = S.e_twin[e], tl = S.e_twin[last];
-          const int32_t a = S.tail(e), b = S.e_head[last];
-          const int32_t corners[2][4] = {{S.tail(S.e_prev[e]), a, S.e_head[S.e_next[te]], S.e_prev[e]},
-                                         {S.tail(S.e_prev[tl]), b, S.e_head[S.e_next[last]], last}};
+        RunEnds r;
+        Vec3<double> nn;
+        if (shared_run_ends(S, e, r) && merged_normal(S, f, g, nn)) {
+          // the merged loop's two new corners, each with the in-edge of f whose head it is: the
+          // run's start a = tail(e) (f's edge into a), its end b (the run's last edge of f)
+          const int32_t corners[2][3] = {{r.adj_prev, r.opp_next, r.adj_prev}, {r.opp_prev, r.adj_next, S.e_prev[r.adj_next]}};
           for (const auto& c : corners) {
-            const Vec3<double> A = convert<double>(S.p[c[0]]), V = convert<double>(S.p[c[1]]), B = convert<double>(S.p[c[2]]);
-            const double turn = dot(cross(V - A, B - A), nn);
-            if (!(turn < 0)) continue;
-            const double side = std::sqrt(std::max(length2(V - A), std::max(length2(B - V), length2(B - A))));
-            const double d = side > 0 ? -turn / side : 0;
-            if (d > worst) { worst = d; found = c[3]; *partner = g; }
+            const double d = turn_reflex(S, c[0], c[1], nn);
+            if (d > worst) { worst = d; found = c[2]; *partner = g; }
           }
         }
       }
