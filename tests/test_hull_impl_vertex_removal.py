@@ -91,7 +91,7 @@ def test_exact_never_collapses(precision):
     assert not errors(p, h)
 
 
-@pytest.mark.parametrize("index", [367, 941, 2071, 5707])
+@pytest.mark.parametrize("index", [367, 941, 2071, 4713, 5707])
 def test_campaign_cases_end_without_reflex_corners(index):
     """Whole campaign cases (seed 7, talk/float32) that ended ``ok`` with a reflex polygon corner
     400-8000ε deep: now clean by the oracles, the fold prevented or removed."""
@@ -126,3 +126,23 @@ def test_hidden_fold_collapse_is_a_safety_net():
     p = repro(FOLDED[0])
     h = quickhull(p, epsilon="talk", precision="float32", safety_nets=False)
     assert h.stats["folds_removed"] == 0
+
+
+def test_deep_fold_is_collapsed_with_its_vertex_up_to_kfoldtop_above():
+    """An 11-point shrink of a campaign case (seed 7 case 4713, polytope_edges on an icosahedron,
+    994 points) whose mandatory merge left a reflex corner over 1000ε deep: every collapse of the
+    corner vertex put it 1.06ε above a changed face, past the ε a collapse allowed, so the hull
+    ended ``ok`` with the corner. A fold deeper than kFoldDeep (64ε) may now leave its vertex up
+    to kFoldTop (1.5ε) above: it is collapsed, repartitioned, and the final hull is clean and
+    contains every point within ε."""
+    p = repro("talk-float32-deep-fold-polytope_edges")
+    assert len(p) == 11
+    for trace in (False, True):
+        h = quickhull(p, epsilon="talk", precision="float32", trace=trace)
+        check_ok_hull(p, h)
+        assert h.stats["folds_removed"] >= 1
+        assert not errors(p, h)
+        assert reflex_depth(p, h) <= 1.0
+        out = p @ h.planes[:, :3].T - h.planes[:, 3]
+        assert out.max() <= h.epsilon * (1 + 1e-6)
+    assert quickhull(p, epsilon="talk", precision="float32", safety_nets=False).stats["folds_removed"] == 0

@@ -43,6 +43,14 @@ constexpr double kFoldReflex = 1.5;
 // Limits on what a collapse may produce (eps): the coplanar pass's thick-face flatness bound, and a reflex
 // corner below the oracles' warning band's upper half.
 constexpr double kFoldFlat = 1.75, kFoldReflexKeep = 1.5;
+// How far (eps) the collapsed vertex may end above a changed face's plane: eps, the containment
+// pass's bound, except for a fold deeper than kFoldDeep eps, where up to kFoldTop is accepted (the
+// point is then repartitioned like any orphan, and taken back as an eye if it is outside). A fold
+// that deep is a reflex corner no later merge removes; the oracles' containment bound is 2 eps.
+// Measured (seed 7, talk/float32 6950): 1.5 for every fold made 2 reflex-corner cases clean but 4
+// builds "failed" with a point 2.06-2.45 eps outside; from 64 eps deep, one case (polytope_edges,
+// 994 points, a 1250 eps corner) ends clean and one failed build ends ok; talk/float64 3000 unchanged.
+constexpr double kFoldTop = 1.5, kFoldDeep = 64;
 // A corner at most this deep (eps) is within the oracles' warning band: it is collapsed only when
 // that leaves no coplanar edge on the changed faces (measured: collapsing them on the same terms
 // as deep folds changed later iterations into a face facing inward, fuzz 5436 case 138, capsule).
@@ -191,7 +199,7 @@ Vec3<double> list_area(const State<T>& S, const int32_t* vs, int32_t k) {
 // either of them alone: 1.3 eps in the fixture talk-float32-folded-vertex-lens), and the edge
 // between them is not tested.
 template <class T>
-bool collapse_fold(State<T>& S, int32_t ein, bool shallow, int32_t mf = -1, int32_t mg = -1) {
+bool collapse_fold(State<T>& S, int32_t ein, bool shallow, int32_t mf = -1, int32_t mg = -1, bool deep = false) {
   const int32_t v = S.e_head[ein];
   const double eps = double(S.eps);
   // out-edges of v, in order around it; the faces around v are their faces
@@ -298,7 +306,7 @@ bool collapse_fold(State<T>& S, int32_t ein, bool shallow, int32_t mf = -1, int3
       if (flat > std::max(kFoldFlat * eps, old_flat[j])) ok = false;               // bent
       if (reflex > kFoldReflexKeep * eps) ok = false;                               // still folded
       // v outside the plane through the face's highest corner (output_plane, the containment pass)
-      if ((j != jmf && j != jmg) && dot(cn[j], pv - cc[j]) - top > eps) ok = false;
+      if ((j != jmf && j != jmg) && dot(cn[j], pv - cc[j]) - top > (deep ? kFoldTop : 1.0) * eps) ok = false;
     }
     if (ok && jmf >= 0) {
       // the merged face of mf and mg: area-weighted normal (merge_is_flat's), centroid of the
@@ -491,7 +499,7 @@ bool remove_folds(State<T>& S, int64_t merges0) {
       int32_t corner;
       const double depth = worst_corner(S, f, convert<double>(S.f_n[f]), &corner);
       if (!(depth > lim) || corner < 0) break;
-      if (!collapse_fold(S, corner, depth <= kFoldShallow * double(S.eps))) break;
+      if (!collapse_fold(S, corner, depth <= kFoldShallow * double(S.eps), -1, -1, depth > kFoldDeep * double(S.eps))) break;
       any = true;
     }
     // then the folds a coplanar edge of f hides (hidden_fold)
