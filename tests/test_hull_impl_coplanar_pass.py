@@ -188,8 +188,10 @@ REPARTITIONED = [
     # neighbour's plane; cut along a diagonal, both pieces are clearly convex to it and each other
     ("talk-float32-bent-polygon-split-triangle_fan", "coplanar_splits"),
     # 7 of 52 points (case 3207): merging the two faces leaves their common vertex with two
-    # faces and notches the merged polygon; the third face at that vertex merged with them is flat
-    ("talk-float32-three-face-group-lens", "coplanar_groups"),
+    # faces and notches the merged polygon; the third face at that vertex merged with them is flat.
+    # Since a trial collapses the folded corner its own merge leaves (vertex_removal.h, called by
+    # CoplanarPass::try_merge), the pairwise merge with that collapse resolves it first.
+    ("talk-float32-three-face-group-lens", ("coplanar_groups", "folds_removed")),
     # 7 of 8 points (case 5640): the merge would delete a vertex whose third face is a quad; the
     # quad cut from that vertex keeps it, then the merge is clean
     ("talk-float32-split-then-merge-polygon_ring", "coplanar_splits"),
@@ -204,7 +206,8 @@ def test_coplanar_edge_resolved_by_repartition(name, counter, trace):
     p = np.load(REPROS / f"{name}.npy")
     h = quickhull(p, epsilon="talk", precision="float32", trace=trace)
     check_ok_hull(p, h)
-    assert h.stats[counter] > 0
+    counters = counter if isinstance(counter, tuple) else (counter,)
+    assert any(h.stats[c] > 0 for c in counters), {c: h.stats[c] for c in counters}
     assert errors(p, h) == []
 
 
@@ -270,3 +273,21 @@ def test_absorbed_point_beyond_the_rounded_bound_stays_absorbed():
     assert h.stats["coplanar_merges"] >= 1
     assert 1.75 < outside_eps(case.points, h) <= 1.9 + 1e-6
     assert errors(case.points, h) == []
+
+
+@pytest.mark.parametrize("index", [1284, 4651, 6673, 6727])
+def test_trial_collapses_the_corner_its_merge_folds(index):
+    """Seed 7, talk/float32 campaign cases (lens 1601, 1752, 794; triangle_fan 481) that ended
+    ``ok`` with a coplanar edge whose pairwise merge was refused for a seam corner 2.7-6.7ε reflex
+    (two nearly coplanar triangles whose union is a dart). A trial now collapses that corner
+    (vertex_removal.h remove_folds, on the terms of the main loop) before it is judged; the
+    collapse's writes are in the trial's undo log, so a rejected trial restores edge heads too.
+    The hulls end clean, and plain and trace builds agree."""
+    p = draw_case(7, index).points
+    h = quickhull(p, epsilon="talk", precision="float32")
+    check_ok_hull(p, h)
+    assert h.stats["folds_removed"] >= 1
+    assert errors(p, h) == []
+    t = quickhull(p, epsilon="talk", precision="float32", trace=True)
+    assert t.status == "ok", t.message
+    assert [f.tolist() for f in t.faces] == [f.tolist() for f in h.faces]

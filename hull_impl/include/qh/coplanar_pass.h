@@ -35,6 +35,11 @@
 // cut from that vertex before f and g merge (run_split_merges). With float32 working coordinates
 // flatness and the edge measures are taken on the unrounded input, as the oracles take them
 // (fine_input, kThickPlanarInput).
+// A trial's merge may leave a seam corner folded: two nearly coplanar triangles whose union is a
+// dart (a corner 2.7-6.7 eps inside the line through its neighbours, fuzz seed 7 talk/float32).
+// The trial then collapses that corner as the main loop would (vertex_removal.h remove_folds)
+// before it is judged; measured on talk/float32 6950, error cases 28 -> 24 and failed 12 -> 11,
+// on talk/float64 3000 error cases 15 -> 13, no case worse.
 // Points are measured against the plane the oracles fit (support_plane: Newell, or least squares
 // when flatter, through the highest corner).
 // Left with coplanar edges, a hull whose input lies within kThinVerdict eps of a point, a line or
@@ -229,7 +234,7 @@ class TrialUndo {
     S.tlog = nullptr;
     for (size_t k = log_.edges.size(); k-- > 0;) {
       const auto& r = log_.edges[k];
-      S.e_twin[r.e] = r.twin; S.e_next[r.e] = r.next; S.e_prev[r.e] = r.prev; S.e_face[r.e] = r.face; S.e_alive[r.e] = r.alive;
+      S.e_twin[r.e] = r.twin; S.e_next[r.e] = r.next; S.e_prev[r.e] = r.prev; S.e_face[r.e] = r.face; S.e_head[r.e] = r.head; S.e_alive[r.e] = r.alive;
     }
     for (size_t k = log_.faces.size(); k-- > 0;) {
       const auto& r = log_.faces[k];
@@ -1135,6 +1140,7 @@ class CoplanarPass {
     S.norph = 0;
     ++S.wstamp;
     S.nwork = 0;
+    const int64_t merges0 = S.count.merges;
     merge_adjacent(S, f, e);
     if (!S.error && h >= 0) {
       // the merged face is the last one merge_adjacent put on the work list (a repair may have
@@ -1150,6 +1156,9 @@ class CoplanarPass {
       merge_adjacent(S, m, eh);
     }
     if (!S.error) merge_faces(S);
+    // a corner the trial's own merge left folded (merge_faces removes folds only after merges of
+    // its own)
+    if (!S.error && remove_folds(S, merges0) && !S.error) merge_faces(S);
     bool ok = !S.error;
     if (ok) {
       const int32_t nprimary = S.nwork;

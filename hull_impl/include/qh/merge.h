@@ -116,10 +116,10 @@ void journal_begin(State<T>& S) {
 }
 template <class T>
 void journal_edge(State<T>& S, int32_t e) {
-  if (S.tlog) S.tlog->edges.push_back({e, S.e_twin[e], S.e_next[e], S.e_prev[e], S.e_face[e], S.e_alive[e]});
+  if (S.tlog) S.tlog->edges.push_back({e, S.e_twin[e], S.e_next[e], S.e_prev[e], S.e_face[e], S.e_head[e], S.e_alive[e]});
   if (!S.j_on) return;
   if (S.nj_edge >= State<T>::kJournalEdges) { S.j_overflow = true; return; }
-  S.j_edge[S.nj_edge++] = {e, S.e_twin[e], S.e_next[e], S.e_prev[e], S.e_face[e], S.e_alive[e]};
+  S.j_edge[S.nj_edge++] = {e, S.e_twin[e], S.e_next[e], S.e_prev[e], S.e_face[e], S.e_head[e], S.e_alive[e]};
 }
 template <class T>
 void journal_face(State<T>& S, int32_t f) {
@@ -147,7 +147,7 @@ bool journal_undo(State<T>& S) {
   if (S.j_overflow) return false;
   for (int32_t k = S.nj_edge - 1; k >= 0; --k) {
     const auto& r = S.j_edge[k];
-    S.e_twin[r.e] = r.twin; S.e_next[r.e] = r.next; S.e_prev[r.e] = r.prev; S.e_face[r.e] = r.face; S.e_alive[r.e] = r.alive;
+    S.e_twin[r.e] = r.twin; S.e_next[r.e] = r.next; S.e_prev[r.e] = r.prev; S.e_face[r.e] = r.face; S.e_head[r.e] = r.head; S.e_alive[r.e] = r.alive;
   }
   for (int32_t k = S.nj_face - 1; k >= 0; --k) {
     const auto& r = S.j_face[k];

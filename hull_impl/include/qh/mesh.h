@@ -152,7 +152,7 @@ struct State {
   // whose log overflows cannot be undone and keeps the old behaviour (its error stands).
   static constexpr int32_t kJournalEdges = 1024, kJournalFaces = 256, kJournalVerts = 128;  // ~40 kB
   struct JEdge {
-    int32_t e, twin, next, prev, face;
+    int32_t e, twin, next, prev, face, head;
     uint8_t alive;
   };
   struct JFace {

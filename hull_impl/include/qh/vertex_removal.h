@@ -24,8 +24,10 @@
 // When no candidate passes, the face is left as it was (the oracle then reports the corner).
 //
 // Used by merge_faces after its passes, on the faces of the work list, fat-plane strategies only
-// (`exact` merges only exactly coplanar faces and has no fold), with safety nets on, never inside
-// a coplanar-pass trial or a journaled merge (their undo logs do not record edge heads).
+// (`exact` merges only exactly coplanar faces and has no fold), with safety nets on, and by a
+// coplanar-pass trial after its merge (coplanar_pass.h try_merge): a collapse journals what it
+// writes, edge heads included, so the trial's undo log takes it back. Never inside a journaled
+// merge of the main loop (merge_one undoes only merge_adjacent's writes).
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -35,6 +37,12 @@
 #include "vec3.h"
 
 namespace qh {
+
+// The undo journal of a tentative merge and of a coplanar-pass trial (merge.h): a collapse
+// records what it writes there.
+template <class T> void journal_edge(State<T>& S, int32_t e);
+template <class T> void journal_face(State<T>& S, int32_t f);
+template <class T> void journal_vertex(State<T>& S, int32_t v, bool pushed);
 
 // A corner deeper than this (eps) is a fold worth removing (the oracles fail from 2 eps). The
 // depth is measured in the face's stored plane, not the oracle's; a 2 eps trigger was measured to
@@ -392,17 +400,24 @@ bool collapse_fold(State<T>& S, int32_t ein, bool shallow, int32_t mf = -1, int3
   }
   if (best < 0) return false;
 
-  // apply: in-edges of v now end at u; v -> u leaves P, u -> v leaves Q
+  // apply: in-edges of v now end at u; v -> u leaves P, u -> v leaves Q. Every write is
+  // journaled (merge.h journal_*): inside a coplanar-pass trial its undo log takes it back.
   const int32_t o = out[best], t = S.e_twin[o], u = S.e_head[o];
   const int32_t P = S.e_face[o], Q = S.e_face[t];
+  for (int32_t j = 0; j < deg; ++j) journal_face(S, face[j]);
   for (int32_t j = 0; j < deg; ++j)
-    if (out[j] != o) S.e_head[S.e_twin[out[j]]] = u;
+    if (out[j] != o) { journal_edge(S, S.e_twin[out[j]]); S.e_head[S.e_twin[out[j]]] = u; }
   int32_t gone = -1;
   for (int32_t x : {o, t}) {
     const int32_t f = S.e_face[x], pp = S.e_prev[x], nn = S.e_next[x];
+    journal_edge(S, x);
+    journal_edge(S, pp);
+    journal_edge(S, nn);
     if (S.e_next[nn] == pp) {
       // a triangle: delete it, its two other edges' twins become twins of each other
       const int32_t a = S.e_twin[pp], b = S.e_twin[nn];
+      journal_edge(S, a);
+      journal_edge(S, b);
       S.e_twin[a] = b;
       S.e_twin[b] = a;
       S.kill_face(f);
@@ -425,7 +440,7 @@ bool collapse_fold(State<T>& S, int32_t ein, bool shallow, int32_t mf = -1, int3
     S.add_work(face[j]);
   }
   // v is a point on the hull's surface now; repartitioned once, as a repair's deleted vertex
-  if (!S.v_readded[v]) { S.v_readded[v] = 1; S.push_orphan(v); }
+  if (!S.v_readded[v]) { journal_vertex(S, v, true); S.v_readded[v] = 1; S.push_orphan(v); }
   ++S.count.folds_removed;
   if (jmf >= 0 && !S.error && S.f_alive[mf] && S.f_alive[mg]) {
     // the pair is merged now: its planes were recomputed without v, and the edge between them
@@ -486,7 +501,7 @@ int32_t hidden_fold(const State<T>& S, int32_t f, double lim, double* depth, int
 // without one costs nothing here.
 template <class T>
 bool remove_folds(State<T>& S, int64_t merges0) {
-  if (S.exact || !S.safety_nets || S.mutant || S.tlog || S.j_on || S.count.merges == merges0) return false;
+  if (S.exact || !S.safety_nets || S.mutant || S.j_on || S.count.merges == merges0) return false;
   const double lim = kFoldReflex * double(S.eps);
   bool any = false;
   for (int32_t k = 0; k < S.nwork && !S.error; ++k) {  // nwork grows with the faces a collapse touches
