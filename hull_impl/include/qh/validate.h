@@ -158,8 +158,10 @@ bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool
     // conflict and coplanar points
     const auto* r = S.seg + S.f_seg[f];
     int32_t far = -1;
+    bool far_listed = false;
     for (int32_t k = 0; k < S.f_cnt[f]; ++k) {
       const int32_t i = r[k].i;
+      far_listed |= i == S.f_far[f];
       T d;
       const bool out = outside(S, f, i, d);
       if (out) {
@@ -172,7 +174,13 @@ bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool
         if (double(d) > max_cop) max_cop = double(d);
       }
     }
-    if ((far < 0) != (S.f_far[f] < 0)) return fail("face " + std::to_string(f) + " farthest conflict point is stale");
+    // A face with a point outside must offer an eye, and its eye must be one of its points. The
+    // eye need not be outside by the face's own fat plane: the final containment pass forces a
+    // point back that is outside by the output or the oracle's plane (Quickhull::containment_pass,
+    // State::force_conflict), and it stays the face's eye until the loop takes it (trace mode
+    // failed there on builds plain mode finished ok: seed 7, talk/float32, case 6727).
+    if ((far >= 0 && S.f_far[f] < 0) || (S.f_far[f] >= 0 && !far_listed))
+      return fail("face " + std::to_string(f) + " farthest conflict point is stale");
   }
   if (E != live_edges) return fail("live edges outside every face loop: " + std::to_string(live_edges - E));
   if (E % 2) return fail("odd number of half-edges");
