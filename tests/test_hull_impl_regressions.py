@@ -294,3 +294,32 @@ def test_containment_pass_measures_by_the_oracles_planes(index):
     bad = [f for f in check(p, h.faces, hull=h, epsilon=h.epsilon)
            if f.severity == "error" and f.oracle in ("containment", "lost_vertex")]
     assert not bad, [f.message for f in bad]
+
+
+@pytest.mark.parametrize("name", ["talk-float32-forced-point-stays-recorded-cylinder",
+                                  "talk-float32-forced-point-stays-recorded-lens"])
+def test_point_forced_back_leaves_its_old_face(name):
+    """7-point shrinks of seed 7 cases 1252 (cylinder) and 4621 (lens): the final containment pass
+    forced a point back onto one face while it was still a coplanar record of another, and that
+    record outlived the point's becoming a vertex (a later eye that is already a vertex pinches
+    the surface: case 4621 ended "failed" with Euler characteristic 0). The pass now removes the
+    other records (mesh.h drop_other_records), and validate() checks that no hull vertex is a
+    recorded point, so trace mode fails where the record would stay."""
+    p = repro(name)
+    plain = quickhull(p, epsilon="talk", precision="float32")
+    traced = quickhull(p, epsilon="talk", precision="float32", trace=True)
+    assert traced.status == "ok", traced.message
+    check_ok_hull(p, plain)
+    assert [f.tolist() for f in plain.faces] == [f.tolist() for f in traced.faces]
+    assert not [f for f in check(p, epsilon=plain.epsilon, hull=plain) if f.severity == "error"]
+
+
+def test_campaign_case_with_a_recorded_vertex_is_ok():
+    """Seed 7 case 4621 (a lens of 813 points), whole: "failed" (Euler characteristic 0) once the
+    coplanar pass's trials collapsed folds, because a vertex recorded on a face became an eye."""
+    from qhlab.generators.cases import draw_case
+
+    p = draw_case(7, 4621).points
+    h = quickhull(p, epsilon="talk", precision="float32")
+    assert h.status == "ok", h.message
+    assert not [f for f in check(p, epsilon=h.epsilon, hull=h) if f.severity == "error"]

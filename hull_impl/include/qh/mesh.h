@@ -330,6 +330,37 @@ struct State {
     ++f_ver[f];
     if (f_far[f] >= 0) heap_push(f);
   }
+  // Removes every record of a point forced back by the final containment pass (forced_to[i]: the
+  // face it was forced onto, or -1) from the other faces. When the main loop ends no point is
+  // outside any face, but a point within a face's fat plane stays on it as a coplanar record; the
+  // pass may force that point onto another face, and a record left behind outlives its becoming a
+  // vertex: it can be taken as an eye again, whose fan pinches the surface at a vertex it already
+  // has (seed 7, talk/float32, lens 4621: Euler characteristic 0 at the final check).
+  template <class Out>
+  void drop_other_records(const std::vector<int32_t>& forced_to, Out is_out) {
+    for (int32_t f = 0; f < ffree.bump; ++f) {
+      if (!f_alive[f]) continue;
+      Rec* r = seg + f_seg[f];
+      bool far_gone = false, changed = false;
+      for (int32_t k = 0; k < f_cnt[f];) {
+        const int32_t t = forced_to[size_t(r[k].i)];
+        if (t < 0 || t == f) { ++k; continue; }
+        far_gone |= r[k].i == f_far[f];
+        r[k] = r[--f_cnt[f]];
+        changed = true;
+      }
+      if (!changed) continue;
+      ++f_ver[f];
+      if (!far_gone) continue;
+      f_far[f] = -1;
+      f_fardist[f] = T(0);
+      for (int32_t k = 0; k < f_cnt[f]; ++k) {
+        T d;
+        if (is_out(f, r[k].i, d) && (f_far[f] < 0 || d > f_fardist[f])) { f_far[f] = r[k].i; f_fardist[f] = d; }
+      }
+      if (f_far[f] >= 0) heap_push(f);
+    }
+  }
   // Appends point i to face f's segment as its (new) farthest conflict point; false when the
   // segment buffers are full. Used by the final containment pass to re-insert a point.
   bool force_conflict(int32_t f, int32_t i, T d) {

@@ -191,6 +191,14 @@ bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool
     const int32_t v = S.e_head[e];
     if (S.v_mark[v] != vst) { S.v_mark[v] = vst; ++V; }
   }
+  // no hull vertex is a conflict or coplanar record of a face: taken as an eye again, its fan
+  // would pinch the surface at the vertex it already is (mesh.h drop_other_records)
+  for (int32_t f = 0; f < S.ffree.bump; ++f) {
+    if (!S.f_alive[f]) continue;
+    const auto* r = S.seg + S.f_seg[f];
+    for (int32_t k = 0; k < S.f_cnt[f]; ++k)
+      if (S.v_mark[r[k].i] == vst) return fail("hull vertex " + std::to_string(r[k].i) + " is also a point recorded on face " + std::to_string(f));
+  }
   // degree >= 3: walk around each vertex once (from one incoming edge), counting faces
   const int32_t dst = ++S.stamp;
   for (int32_t e = 0; e < S.efree.bump; ++e) {
