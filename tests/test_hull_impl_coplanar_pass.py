@@ -275,14 +275,15 @@ def test_absorbed_point_beyond_the_rounded_bound_stays_absorbed():
     assert errors(case.points, h) == []
 
 
-@pytest.mark.parametrize("index", [1284, 4651, 6673, 6727])
+@pytest.mark.parametrize("index", [1284, 1451, 3398, 3617, 4651, 6673, 6727])
 def test_trial_collapses_the_corner_its_merge_folds(index):
-    """Seed 7, talk/float32 campaign cases (lens 1601, 1752, 794; triangle_fan 481) that ended
-    ``ok`` with a coplanar edge whose pairwise merge was refused for a seam corner 2.7-6.7ε reflex
-    (two nearly coplanar triangles whose union is a dart). A trial now collapses that corner
-    (vertex_removal.h remove_folds, on the terms of the main loop) before it is judged; the
-    collapse's writes are in the trial's undo log, so a rejected trial restores edge heads too.
-    The hulls end clean, and plain and trace builds agree."""
+    """Seed 7, talk/float32 campaign cases (lenses, a triangle fan, a cone_disk, coincident pairs)
+    that ended ``ok`` with a coplanar edge whose pairwise merge was refused for a seam corner
+    2.4-680ε reflex (two nearly coplanar faces whose union is a dart). A trial now collapses
+    that corner (vertex_removal.h remove_folds; the collapsed point may end up to kFoldTopTrial,
+    1.75ε, above a changed face, and the trial measures it again as a point its faces absorb)
+    before it is judged; the collapse's writes are in the trial's undo log, so a rejected trial
+    restores edge heads too. The hulls end clean, and plain and trace builds agree."""
     p = draw_case(7, index).points
     h = quickhull(p, epsilon="talk", precision="float32")
     check_ok_hull(p, h)

@@ -59,6 +59,12 @@ constexpr double kFoldFlat = 1.75, kFoldReflexKeep = 1.5;
 // builds "failed" with a point 2.06-2.45 eps outside; from 64 eps deep, one case (polytope_edges,
 // 994 points, a 1250 eps corner) ends clean and one failed build ends ok; talk/float64 3000 unchanged.
 constexpr double kFoldTop = 1.5, kFoldDeep = 64;
+// Inside a coplanar-pass trial (S.tlog) the bound is the pass's thick-face bound instead
+// (coplanar_pass.h kThickOutside): the trial measures the collapsed vertex again as a point its
+// faces absorb (settle: at most thick_outside() eps above, on the input where it has it), and
+// rolls back beyond that. Seed 7, talk/float32: two nearly coplanar triangles whose union is a
+// dart kept their coplanar edge because the dart's corner ended 1.11 eps above (case 1451).
+constexpr double kFoldTopTrial = 1.75;
 // A corner at most this deep (eps) is within the oracles' warning band: it is collapsed only when
 // that leaves no coplanar edge on the changed faces (measured: collapsing them on the same terms
 // as deep folds changed later iterations into a face facing inward, fuzz 5436 case 138, capsule).
@@ -314,7 +320,7 @@ bool collapse_fold(State<T>& S, int32_t ein, bool shallow, int32_t mf = -1, int3
       if (flat > std::max(kFoldFlat * eps, old_flat[j])) ok = false;               // bent
       if (reflex > kFoldReflexKeep * eps) ok = false;                               // still folded
       // v outside the plane through the face's highest corner (output_plane, the containment pass)
-      if ((j != jmf && j != jmg) && dot(cn[j], pv - cc[j]) - top > (deep ? kFoldTop : 1.0) * eps) ok = false;
+      if ((j != jmf && j != jmg) && dot(cn[j], pv - cc[j]) - top > (S.tlog ? kFoldTopTrial : deep ? kFoldTop : 1.0) * eps) ok = false;
     }
     if (ok && jmf >= 0) {
       // the merged face of mf and mg: area-weighted normal (merge_is_flat's), centroid of the
