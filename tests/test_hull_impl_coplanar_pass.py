@@ -292,3 +292,18 @@ def test_trial_collapses_the_corner_its_merge_folds(index):
     t = quickhull(p, epsilon="talk", precision="float32", trace=True)
     assert t.status == "ok", t.message
     assert [f.tolist() for f in t.faces] == [f.tolist() for f in h.faces]
+
+
+def test_face_left_bent_past_the_final_bound_is_cut():
+    """Seed 7 case 3660 (a float32 torus of 1800 points) ended "failed": a face 2.42ε bent at the
+    final check (the loop lets faces bend up to 4ε between iterations). The final check now cuts
+    such a face along a diagonal into two flat pieces (coplanar_pass.h run_bent) and runs the
+    pass once more; the hull is ok and clean, in plain and trace mode alike."""
+    p = draw_case(7, 3660).points
+    h = quickhull(p, epsilon="talk", precision="float32")
+    check_ok_hull(p, h)
+    assert h.stats["coplanar_splits"] >= 1
+    assert errors(p, h) == []
+    t = quickhull(p, epsilon="talk", precision="float32", trace=True)
+    assert t.status == "ok", t.message
+    assert [f.tolist() for f in t.faces] == [f.tolist() for f in h.faces]

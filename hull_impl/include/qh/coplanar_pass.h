@@ -187,6 +187,8 @@ constexpr int kGroupTrials = 48;
 // Split trials (run_splits): diagonals per polygon, trials per pass.
 constexpr int kSplitTries = 12;
 constexpr int kSplitTrials = 64;
+// run_bent: trials per call (a face of m corners has m(m-3)/2 diagonals).
+constexpr int kBentTrials = 256;
 // Rollback of one trial: the trial log (mesh.h TrialLog) holds every edge and face record the
 // merge and its repairs wrote, in order, each as it was before the write (the hooks are the
 // main loop's own journal_* calls, so nothing a merge writes escapes them), plus the faces the
@@ -540,6 +542,41 @@ class CoplanarPass {
     return accepted;
   }
 
+  // Last resort for faces still bent past the final bound once the loop and the pass are done
+  // (validate()'s final check, kPlanarFinal = 2 eps, would fail the build): each such polygon is
+  // cut along a diagonal into two pieces, each flat within the thick bound, that meet at an edge
+  // no nearer coplanar than the hull's edges were, on the terms of every trial (settle). The
+  // main loop lets a face bend up to kPlanarIteration (4 eps) between iterations and later merges
+  // flatten most; fuzz seed 7, talk/float32: 3 of 6950 builds ended "failed" 2.4-2.7 eps bent (a
+  // prism, a torus, a cone_disk). Only called when the final check finds such a face, so a
+  // proper hull pays nothing. Returns the number of faces cut.
+  int run_bent() {
+    if (S.exact || !S.safety_nets || S.error) return 0;
+    ran_ = true;
+    std::vector<int32_t> bent;
+    std::string msg;
+    for (int32_t f = 0; f < S.ffree.bump; ++f)
+      if (S.f_alive[f] && !face_shape_ok(S, f, msg, kPlanarFinal)) bent.push_back(f);
+    int cut = 0;
+    for (int32_t x : bent) {
+      if (S.error || !S.f_alive[x]) continue;
+      std::vector<int32_t> loop;
+      const int32_t e0 = S.f_edge[x];
+      int32_t y = e0, steps = 0;
+      do { loop.push_back(y); y = S.e_next[y]; } while (y != e0 && ++steps <= S.ecap);
+      const int32_t m = int32_t(loop.size());
+      bool done = false;
+      for (int32_t i = 0; i < m && !done && !S.error; ++i)
+        for (int32_t j = i + 2; j < m && !done && !S.error; ++j) {
+          if (i == 0 && j == m - 1) continue;  // adjacent corners
+          if (trials_ >= kBentTrials) return cut;
+          done = try_bent_split(x, loop[size_t(i)], loop[size_t(j)]);
+        }
+      cut += done ? 1 : 0;
+    }
+    return cut;
+  }
+
  private:
   State<T>& S;
   std::vector<uint8_t>& absorbed_;
@@ -747,6 +784,26 @@ class CoplanarPass {
     bool ok = split_face(x, ea, eb);
     if (ok) ok = repartition();
     return settle(ok, before, true);
+  }
+
+  // One run_bent trial: face x cut from head(ea) to head(eb). Accepted when both pieces are flat
+  // (settle's shape test) and no touched edge is nearer coplanar or concave than before.
+  bool try_bent_split(int32_t x, int32_t ea, int32_t eb) {
+    ++trials_;
+    if (!can_split(ea, eb)) return false;
+    collect_ring(x, x);
+    int32_t before = 0;
+    bool concave_before = false;
+    count_edges(ring_.data(), int32_t(ring_.size()), before, concave_before);
+    verts_.clear();
+    face_vertices(ring_.data(), int32_t(ring_.size()), &verts_, ++S.stamp);
+    undo_.begin(S);
+    S.norph = 0;
+    ++S.wstamp;
+    S.nwork = 0;
+    bool ok = split_face(x, ea, eb);
+    if (ok) ok = repartition();
+    return settle(ok, before + 1, true);  // + 1: no worse (settle asks for fewer)
   }
 
   // Fifth phase: split, then merge. Merging f and g across e leaves a vertex v at an end of the

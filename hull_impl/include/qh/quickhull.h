@@ -235,7 +235,23 @@ class Quickhull {
       if (bad < 0) { R.message = "final check: containment: " + msg; return; }
     }
     ValidateReport rep;
-    if (!validate(S, msg, &rep, true) && S.mutant != kSkipValidate) { R.message = "final check: " + msg; return; }
+    if (!validate(S, msg, &rep, true) && S.mutant != kSkipValidate) {
+      // a face left bent past the final bound: cut it (coplanar_pass.h run_bent), then the
+      // containment check and the final check once more
+      std::string msg2;
+      bool again = false;
+      if (S.safety_nets && !S.exact && msg.find("off its face plane") != std::string::npos) {
+        CoplanarPass<T> pass(S, absorbed_, absorbed_ids_);
+        pass.set_input(InputPoints{in_, in_k_, in_ex_});
+        if (pass.run_bent() > 0 && !S.error && (pass.run(), !S.error)) {
+          const int32_t bad = containment_pass(false, msg2);
+          if (bad < 0) { R.message = "final check: containment: " + msg2; return; }
+          again = validate(S, msg2, &rep, true);
+          if (!again) msg = msg2;
+        }
+      }
+      if (!again) { R.message = "final check: " + msg; return; }
+    }
     if (S.safety_nets && !S.exact && !outward_in_input(msg)) { R.message = "final check: " + msg; return; }
     if (S.eps > 0) {
       R.max_vertex_offset_eps = rep.max_vertex_offset / double(S.eps);
