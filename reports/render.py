@@ -218,6 +218,7 @@ def _signatures(run_dir: Path, draw: bool) -> list[dict]:
     out = list(sigs.values())
     for i, s in enumerate(out):
         s["figure"] = None
+        s["figure_error"] = None  # the template reads both (StrictUndefined)
         # The harness keeps a case's original beside its minimized form: show the minimized first.
         s["entries"].sort(key=lambda e: (e["meta"].get("role") != "minimized", e["file"]))
         e = next((e for e in s["entries"] if e["points"] is not None), None)
@@ -236,6 +237,9 @@ def _signatures(run_dir: Path, draw: bool) -> list[dict]:
                                                 f"{len(e['points'])} points", _outline(e["points"]))
             except Exception as err:  # an illustration: its failure must not cost the report
                 s["figure_error"] = f"figure not drawn: {type(err).__name__}: {err}"
+        elif draw and e is not None:
+            s["figure_error"] = (f"figure not drawn: only the first {MAX_DRAWN_SIGNATURES} "
+                                 "signatures are")
     return out
 
 

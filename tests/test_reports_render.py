@@ -255,3 +255,18 @@ def test_unjudged_hulls_are_shown_apart_from_failures(tmp_path):
     assert re.search(r"<b>3</b><span>not judged</span>", html)
     md = (run / "summary.md").read_text()
     assert "3 hull(s) built but not judged" in md and "--judge-timeout" in md
+
+
+def test_signatures_beyond_the_drawing_cap_render_without_a_figure(tmp_path, monkeypatch):
+    """A campaign with more signatures than MAX_DRAWN_SIGNATURES (the 2026-12-15 nightly had 53
+    of 40) crashed the report: the template asked the undrawn signatures for a figure error they
+    did not have. They are listed with a note instead."""
+    import qhlab.reports.render as render
+
+    d = make_fixture_run(tmp_path / "many", strategies=("talk",), cases_per_cell=8, seed=1,
+                         with_mutants=False)
+    assert any((d / "corpus").iterdir())
+    monkeypatch.setattr(render, "MAX_DRAWN_SIGNATURES", 0)
+    html = write_report(d, history=False).read_text()
+    assert "figure not drawn: only the first 0 signatures are" in html
+    assert 'class="sig"' in html
