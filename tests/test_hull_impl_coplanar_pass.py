@@ -307,3 +307,27 @@ def test_face_left_bent_past_the_final_bound_is_cut():
     t = quickhull(p, epsilon="talk", precision="float32", trace=True)
     assert t.status == "ok", t.message
     assert [f.tolist() for f in t.faces] == [f.tolist() for f in h.faces]
+
+
+def test_trial_that_breaks_a_face_loop_is_rolled_back():
+    """A 435-point lens (shrunk from the 2026-12-15 nightly, talk/float32): a coplanar-pass trial's
+    merge left a face whose loop ran through another face's edges, and the trial was kept (its
+    checks are geometric). The build ended "failed" at the final check; once trials collapsed
+    folds, a later trial walked that loop forever (the nightly's "hang"). A trial now also checks
+    the touched faces' half-edge structure (loops close through their own live edges, twins
+    point back, no vertex twice) and is rolled back when it is broken. Run in a subprocess with
+    a time bound, so a regression fails here instead of stalling the suite."""
+    import subprocess
+
+    code = ("import numpy as np, sys; from qhlab.hull_impl import quickhull; "
+            f"p = np.load({str(REPROS / 'talk-float32-trial-breaks-a-loop-lens.npy')!r}); "
+            "h = quickhull(p, epsilon='talk', precision='float32'); print(h.status); print(h.message)")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    status = r.stdout.split("\n")[0]
+    assert status == "ok", r.stdout
+    p = np.load(REPROS / "talk-float32-trial-breaks-a-loop-lens.npy")
+    h = quickhull(p, epsilon="talk", precision="float32")
+    check_ok_hull(p, h)
+    assert not [f for f in check(p, epsilon=h.epsilon, hull=h)
+                if f.severity == "error" and f.oracle != "convexity"]

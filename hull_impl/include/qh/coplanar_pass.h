@@ -1228,6 +1228,31 @@ class CoplanarPass {
     return settle(ok, before, false, h >= 0);
   }
 
+  // The touched faces' half-edge structure is sound: each loop closes through live edges of its
+  // own face, with live twins that point back, and visits each vertex once. A trial whose repairs broke it (seen: a merge in
+  // a neighbour trial left a face whose loop ran through another face's edges, fuzz nightly
+  // 2026-12-15, a 442-point lens) is rolled back like any other; kept, it had ended the build
+  // as "failed" at the final check, or looped in a later trial's walk of that face.
+  bool loops_ok() {
+    for (int32_t k = 0; k < S.nwork; ++k) {
+      const int32_t f = S.work[k];
+      if (!S.f_alive[f]) continue;
+      const int32_t e0 = S.f_edge[f];
+      if (e0 < 0 || e0 >= S.ecap || !S.e_alive[e0]) return false;
+      const int32_t st = ++S.stamp;  // a face visits each vertex once
+      int32_t e = e0, steps = 0;
+      do {
+        const int32_t t = S.e_twin[e];
+        if (!S.e_alive[e] || S.e_face[e] != f || t < 0 || !S.e_alive[t] || S.e_twin[t] != e || S.e_face[t] == f) return false;
+        if (S.v_mark[S.e_head[e]] == st) return false;
+        S.v_mark[S.e_head[e]] = st;
+        e = S.e_next[e];
+      } while (e != e0 && ++steps <= S.ecap);
+      if (steps > S.ecap) return false;
+    }
+    return true;
+  }
+
   // A work face's shape bounds in settle: flat enough, and no corner reflex past the guard.
   bool shape_ok_uncached(int32_t f, std::string& msg) {
     const double eps = double(S.eps);
@@ -1272,6 +1297,7 @@ class CoplanarPass {
   // ok: the trial itself succeeded; before: the coplanar edges of ring_ before it (count_edges).
   bool settle(bool ok, int32_t before, bool split = false, bool group = false) {
     std::string msg;
+    ok = ok && loops_ok();
     for (int32_t k = 0; ok && k < S.nwork; ++k) ok = shape_ok(S.work[k], msg);
     // points now outside a touched face: absorbed when within the thick bound
     if (ok) cache_planes();

@@ -292,8 +292,9 @@ bool collapse_fold(State<T>& S, int32_t ein, bool shallow, int32_t mf = -1, int3
       if (S.v_mark[z] == st && z != xP && z != yQ) ok = false;
       const int32_t f = face[j];
       if (f == P || f == Q) continue;
-      int32_t e = S.f_edge[f];
-      do { if (S.e_head[e] == u) ok = false; e = S.e_next[e]; } while (e != S.f_edge[f]);
+      int32_t e = S.f_edge[f], steps = 0;
+      do { if (S.e_head[e] == u) ok = false; e = S.e_next[e]; } while (e != S.f_edge[f] && ++steps <= S.ecap);
+      if (steps > S.ecap) { S.set_error("collapse: a face loop does not close"); return false; }
     }
     if (!ok) continue;
     const int32_t gone = triP ? P : triQ ? Q : -1;
@@ -376,7 +377,7 @@ bool collapse_fold(State<T>& S, int32_t ein, bool shallow, int32_t mf = -1, int3
     for (int32_t j = 0; j < deg && ok; ++j) {
       const int32_t f = face[j], e0 = S.f_edge[f];
       if (f == gone) continue;
-      int32_t e = e0;
+      int32_t e = e0, steps = 0;
       do {
         if (e != o && e != t && !paired(f, S.opposite_face(e))) {
           int32_t g = S.opposite_face(e);
@@ -392,7 +393,8 @@ bool collapse_fold(State<T>& S, int32_t ein, bool shallow, int32_t mf = -1, int3
           if (s > -eps) ++coplanar;
         }
         e = S.e_next[e];
-      } while (e != e0);
+      } while (e != e0 && ++steps <= S.ecap);
+      if (steps > S.ecap) { S.set_error("collapse: a face loop does not close"); return false; }
       double flat, top, reflex;
       list_shape(S, S.shared + off[j], off[j + 1] - off[j], cn[j], cc[j], flat, top, reflex);
       worst_flat = std::max(worst_flat, flat);
