@@ -433,7 +433,9 @@ def minimize(
     strategy: Optional[str] = typer.Option(None, help="Epsilon strategy (qhlab)."),
     precision: Optional[str] = typer.Option(None, help="Precision (qhlab)."),
     oracle: Optional[str] = typer.Option(None, help="Failure to keep (default: the entry's oracle, "
-                                         "else the first finding)."),
+                                         "else the first finding). self_check: shrink while the "
+                                         "build ends with status 'failed' (judged by the "
+                                         "self-check checker, as qhlab mutants does)."),
     seconds: float = typer.Option(60.0, help="Time bound for shrinking."),
     timeout: float = typer.Option(10.0, help="Seconds per trial to be built before it counts as "
                                   "a hang (judging after the build: --judge-timeout)."),
@@ -469,6 +471,12 @@ def minimize(
             points, meta = corpus_mod.load_entry(case)
         cell = entry_cell(meta, impl, strategy, precision)
         checker = meta.get("checker")
+        if checker is None and oracle == "self_check":
+            # a "failed" build is a status, not an oracle finding; the self-check checker adds
+            # one, so the shrink keeps builds that still fail (and replay judges the entries so)
+            from qhlab.harness.mutants import SELF_CHECK_CHECKER
+
+            checker = SELF_CHECK_CHECKER
         sys_path = [p for p in meta.get("sys_path") or [] if Path(p).is_dir()]
         first = replay_points(points, cell, timeout=timeout, checker=checker or "qhlab.oracles:check",
                               executor=executor, scheduler=scheduler, sys_path=sys_path,
@@ -483,6 +491,9 @@ def minimize(
                 console.print(f"[yellow]{case}: not judged under {cell.key} "
                               f"({unjudged[0]['message']}); try a longer --judge-timeout"
                               "[/yellow]")
+            elif first.get("status") == "failed" and target != "self_check":
+                console.print(f"[yellow]{case}: no oracle finding under {cell.key}, but the build "
+                              "ends 'failed'; shrink that with --oracle self_check[/yellow]")
             else:
                 console.print(f"[yellow]{case}: does not fail under {cell.key}; nothing to "
                               "minimize[/yellow]")
@@ -502,7 +513,8 @@ def minimize(
     gen = meta.get("generator", "unknown")
     sig = signature(target, cell, gen)
     dest = out or (case.parent.parent if case.suffix == ".json" else Path("corpus"))
-    orig_meta = {**meta, "signature": sig, "impl": cell.impl, "strategy": cell.strategy,
+    orig_meta = {**meta, **({"checker": checker} if checker else {}),
+                 "signature": sig, "impl": cell.impl, "strategy": cell.strategy,
                  "precision": cell.precision, "oracle": target, "faces": first.get("faces"),
                  "findings": [f for f in errors if f["oracle"] == target], "kind": kind,
                  "role": "original"}

@@ -225,3 +225,33 @@ def test_an_entry_built_but_not_judged_is_neither_failing_nor_fixed(tmp_path):
     p = cli("replay", str(js), "--judge-timeout", "0.3")
     assert p.returncode == 0, p.stdout + p.stderr
     assert "0 still failing, 0 fixed, 1 not judged" in p.stdout and "not judged" in p.stdout
+
+
+def test_minimize_shrinks_a_failed_build_with_oracle_self_check(tmp_path):
+    """A build that ends "failed" has no oracle finding (its status is the verdict), so minimize
+    said "does not fail". With --oracle self_check it judges with the self-check checker (as
+    qhlab mutants does), keeps builds that still fail, and writes that checker into the entries,
+    so replay judges them the same way. Seed 7 case 1729 (a 378-point capsule, talk/float32)
+    still ends "failed" ("repair left a face with fewer than 3 edges"); if a fix makes it ok,
+    pick another failing build."""
+    from qhlab.generators.cases import draw_case
+    from qhlab.harness.mutants import SELF_CHECK_CHECKER
+    from qhlab.hull_impl import quickhull
+
+    pts = draw_case(7, 1729).points
+    assert quickhull(pts, epsilon="talk", precision="float32").status == "failed"
+    src = tmp_path / "case.npy"
+    np.save(src, pts)
+    cell = ("--impl", "qhlab", "--strategy", "talk", "--precision", "float32")
+    p = cli("minimize", str(src), *cell, "--out", str(tmp_path / "c"), "--seconds", "60")
+    assert p.returncode == 1 and "--oracle self_check" in p.stdout, p.stdout + p.stderr
+    p = cli("minimize", str(src), *cell, "--oracle", "self_check", "--out", str(tmp_path / "c"),
+            "--seconds", "60")
+    assert p.returncode == 0, p.stdout + p.stderr
+    mins = [e for e in corpus.list_entries(tmp_path / "c") if corpus.load_entry(e)[1].get("minimized_from")]
+    small, meta = corpus.load_entry(mins[0])
+    assert len(small) < len(pts) // 10
+    assert meta["checker"] == SELF_CHECK_CHECKER and meta["kind"] == "failed_status"
+    assert quickhull(small, epsilon="talk", precision="float32").status == "failed"
+    outcomes = replay([tmp_path / "c"], include_superseded=True)
+    assert outcomes and all(o.still_failing for o in outcomes)
