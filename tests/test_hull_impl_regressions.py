@@ -323,3 +323,24 @@ def test_campaign_case_with_a_recorded_vertex_is_ok():
     h = quickhull(p, epsilon="talk", precision="float32")
     assert h.status == "ok", h.message
     assert not [f for f in check(p, epsilon=h.epsilon, hull=h) if f.severity == "error"]
+
+
+@pytest.mark.xfail(reason="known: `exact` on a float32 cone_disk keeps a face facing inward "
+                          "(the 2026-12-15 nightly: 35 inward faces on 1131 points)", strict=True)
+def test_exact_cone_disk_has_no_inward_face():
+    """277 points, shrunk by the lab from the 2026-12-15 nightly (exact/float32, cone_disk). The
+    seed-7 exact case sets show no such hull; kept visible here until `exact` is fixed."""
+    p = repro("exact-float32-inward-face-cone_disk")
+    h = quickhull(p, epsilon="exact", precision="float32")
+    assert h.status == "ok", h.message
+    assert not [f for f in check(p, epsilon=h.epsilon, hull=h) if f.severity == "error"]
+
+
+@pytest.mark.xfail(reason="known: `exact` on a float32 cone_disk keeps a reflex polygon corner "
+                          "(the 2026-12-15 nightly)", strict=True)
+def test_exact_cone_disk_has_no_reflex_corner():
+    """11 points, shrunk by the lab from the 2026-12-15 nightly (exact/float32, cone_disk)."""
+    p = repro("exact-float32-reflex-corner-cone_disk")
+    h = quickhull(p, epsilon="exact", precision="float32")
+    assert h.status == "ok", h.message
+    assert not [f for f in check(p, epsilon=h.epsilon, hull=h) if f.severity == "error"]
