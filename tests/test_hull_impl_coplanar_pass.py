@@ -284,10 +284,15 @@ def test_trial_collapses_the_corner_its_merge_folds(index):
     1.75ε, above a changed face, and the trial measures it again as a point its faces absorb)
     before it is judged; the collapse's writes are in the trial's undo log, so a rejected trial
     restores edge heads too. The hulls end clean, and plain and trace builds agree."""
-    p = draw_case(7, index).points
+    assert_clean_in_plain_and_trace(draw_case(7, index).points, "folds_removed")
+
+
+def assert_clean_in_plain_and_trace(p: np.ndarray, counter: str) -> None:
+    """talk/float32: an ok hull the strict oracles accept, the trial named by its stats counter
+    kept at least once, and a trace build with the same faces."""
     h = quickhull(p, epsilon="talk", precision="float32")
     check_ok_hull(p, h)
-    assert h.stats["folds_removed"] >= 1
+    assert h.stats[counter] >= 1
     assert errors(p, h) == []
     t = quickhull(p, epsilon="talk", precision="float32", trace=True)
     assert t.status == "ok", t.message
@@ -299,14 +304,7 @@ def test_face_left_bent_past_the_final_bound_is_cut():
     final check (the loop lets faces bend up to 4ε between iterations). The final check now cuts
     such a face along a diagonal into two flat pieces (coplanar_pass.h run_bent) and runs the
     pass once more; the hull is ok and clean, in plain and trace mode alike."""
-    p = draw_case(7, 3660).points
-    h = quickhull(p, epsilon="talk", precision="float32")
-    check_ok_hull(p, h)
-    assert h.stats["coplanar_splits"] >= 1
-    assert errors(p, h) == []
-    t = quickhull(p, epsilon="talk", precision="float32", trace=True)
-    assert t.status == "ok", t.message
-    assert [f.tolist() for f in t.faces] == [f.tolist() for f in h.faces]
+    assert_clean_in_plain_and_trace(draw_case(7, 3660).points, "coplanar_splits")
 
 
 def test_trial_that_breaks_a_face_loop_is_rolled_back():

@@ -25,6 +25,11 @@ def repro(name: str) -> np.ndarray:
     return np.load(REPROS / f"{name}.npy")
 
 
+def error_findings(points: np.ndarray, h) -> list:
+    """The oracles' error findings on hull h of points."""
+    return [f for f in check(points, epsilon=h.epsilon, hull=h) if f.severity == "error"]
+
+
 def outside_eps(points: np.ndarray, h) -> float:
     """Largest distance of an input point above the hull's own planes, in units of h.epsilon."""
     d = points @ h.planes[:, :3].T - h.planes[:, 3]
@@ -311,7 +316,7 @@ def test_point_forced_back_leaves_its_old_face(name):
     assert traced.status == "ok", traced.message
     check_ok_hull(p, plain)
     assert [f.tolist() for f in plain.faces] == [f.tolist() for f in traced.faces]
-    assert not [f for f in check(p, epsilon=plain.epsilon, hull=plain) if f.severity == "error"]
+    assert not error_findings(p, plain)
 
 
 def test_campaign_case_with_a_recorded_vertex_is_ok():
@@ -322,25 +327,21 @@ def test_campaign_case_with_a_recorded_vertex_is_ok():
     p = draw_case(7, 4621).points
     h = quickhull(p, epsilon="talk", precision="float32")
     assert h.status == "ok", h.message
-    assert not [f for f in check(p, epsilon=h.epsilon, hull=h) if f.severity == "error"]
+    assert not error_findings(p, h)
 
 
-@pytest.mark.xfail(reason="known: `exact` on a float32 cone_disk keeps a face facing inward "
-                          "(the 2026-12-15 nightly: 35 inward faces on 1131 points)", strict=True)
-def test_exact_cone_disk_has_no_inward_face():
-    """277 points, shrunk by the lab from the 2026-12-15 nightly (exact/float32, cone_disk). The
-    seed-7 exact case sets show no such hull; kept visible here until `exact` is fixed."""
-    p = repro("exact-float32-inward-face-cone_disk")
+@pytest.mark.parametrize("name", [
+    pytest.param("exact-float32-inward-face-cone_disk", marks=pytest.mark.xfail(
+        reason="known: `exact` on a float32 cone_disk keeps a face facing inward (the 2026-12-15 "
+               "nightly: 35 inward faces on 1131 points)", strict=True)),
+    pytest.param("exact-float32-reflex-corner-cone_disk", marks=pytest.mark.xfail(
+        reason="known: `exact` on a float32 cone_disk keeps a reflex polygon corner (the "
+               "2026-12-15 nightly)", strict=True)),
+])
+def test_exact_cone_disk_is_clean(name):
+    """277 and 11 points, shrunk by the lab from the 2026-12-15 nightly (exact/float32, cone_disk).
+    The seed-7 exact case sets show no such hull; kept visible here until `exact` is fixed."""
+    p = repro(name)
     h = quickhull(p, epsilon="exact", precision="float32")
     assert h.status == "ok", h.message
-    assert not [f for f in check(p, epsilon=h.epsilon, hull=h) if f.severity == "error"]
-
-
-@pytest.mark.xfail(reason="known: `exact` on a float32 cone_disk keeps a reflex polygon corner "
-                          "(the 2026-12-15 nightly)", strict=True)
-def test_exact_cone_disk_has_no_reflex_corner():
-    """11 points, shrunk by the lab from the 2026-12-15 nightly (exact/float32, cone_disk)."""
-    p = repro("exact-float32-reflex-corner-cone_disk")
-    h = quickhull(p, epsilon="exact", precision="float32")
-    assert h.status == "ok", h.message
-    assert not [f for f in check(p, epsilon=h.epsilon, hull=h) if f.severity == "error"]
+    assert not error_findings(p, h)

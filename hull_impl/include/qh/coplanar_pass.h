@@ -570,7 +570,7 @@ class CoplanarPass {
         for (int32_t j = i + 2; j < m && !done && !S.error; ++j) {
           if (i == 0 && j == m - 1) continue;  // adjacent corners
           if (trials_ >= kBentTrials) return cut;
-          done = try_bent_split(x, loop[size_t(i)], loop[size_t(j)]);
+          done = try_split(x, loop[size_t(i)], loop[size_t(j)], x, true);
         }
       cut += done ? 1 : 0;
     }
@@ -766,14 +766,13 @@ class CoplanarPass {
     return !S.error;
   }
 
-  // One split trial: face x cut from head(ea) to head(eb) (split_face); g: the face across the
-  // coplanar edge, whose neighbourhood is counted too.
-  bool try_split(int32_t x, int32_t ea, int32_t eb, int32_t g) {
-    ++trials_;
-    if (!can_split(ea, eb)) return false;
-    collect_ring(x, g);
+  // The start of every trial: the ring of faces it may change (collect_ring), their coplanar
+  // edges counted, their vertices listed (verts_), the undo log opened and the scratch lists
+  // emptied. Returns the count settle compares against.
+  int32_t begin_trial(int32_t f, int32_t g, int32_t h = -1) {
+    collect_ring(f, g, h);
     int32_t before = 0;
-    bool concave_before = false;
+    bool concave_before = false;  // not used: a trial may never leave a near-concave edge
     count_edges(ring_.data(), int32_t(ring_.size()), before, concave_before);
     verts_.clear();
     face_vertices(ring_.data(), int32_t(ring_.size()), &verts_, ++S.stamp);
@@ -781,29 +780,20 @@ class CoplanarPass {
     S.norph = 0;
     ++S.wstamp;
     S.nwork = 0;
-    bool ok = split_face(x, ea, eb);
-    if (ok) ok = repartition();
-    return settle(ok, before, true);
+    return before;
   }
 
-  // One run_bent trial: face x cut from head(ea) to head(eb). Accepted when both pieces are flat
-  // (settle's shape test) and no touched edge is nearer coplanar or concave than before.
-  bool try_bent_split(int32_t x, int32_t ea, int32_t eb) {
+  // One split trial: face x cut from head(ea) to head(eb) (split_face); g: the face across the
+  // coplanar edge, whose neighbourhood is counted too. no_worse (run_bent, g = x): accepted when
+  // both pieces are flat (settle's shape test) and the touched edges are no nearer coplanar or
+  // concave than before, where other trials must leave fewer coplanar edges.
+  bool try_split(int32_t x, int32_t ea, int32_t eb, int32_t g, bool no_worse = false) {
     ++trials_;
     if (!can_split(ea, eb)) return false;
-    collect_ring(x, x);
-    int32_t before = 0;
-    bool concave_before = false;
-    count_edges(ring_.data(), int32_t(ring_.size()), before, concave_before);
-    verts_.clear();
-    face_vertices(ring_.data(), int32_t(ring_.size()), &verts_, ++S.stamp);
-    undo_.begin(S);
-    S.norph = 0;
-    ++S.wstamp;
-    S.nwork = 0;
+    const int32_t before = begin_trial(x, g);
     bool ok = split_face(x, ea, eb);
     if (ok) ok = repartition();
-    return settle(ok, before + 1, true);  // + 1: no worse (settle asks for fewer)
+    return settle(ok, before + (no_worse ? 1 : 0), true);
   }
 
   // Fifth phase: split, then merge. Merging f and g across e leaves a vertex v at an end of the
@@ -847,16 +837,7 @@ class CoplanarPass {
     ++trials_;
     if (!can_split(ea, eb)) return false;
     const int32_t f = S.e_face[e], g = S.opposite_face(e);
-    collect_ring(f, g, h);
-    int32_t before = 0;
-    bool concave_before = false;
-    count_edges(ring_.data(), int32_t(ring_.size()), before, concave_before);
-    verts_.clear();
-    face_vertices(ring_.data(), int32_t(ring_.size()), &verts_, ++S.stamp);
-    undo_.begin(S);
-    S.norph = 0;
-    ++S.wstamp;
-    S.nwork = 0;
+    const int32_t before = begin_trial(f, g, h);
     bool ok = split_face(h, ea, eb);
     if (ok) {
       merge_adjacent(S, f, e);
@@ -1185,18 +1166,8 @@ class CoplanarPass {
     ++trials_;
     const int32_t f = S.e_face[e], g = S.opposite_face(e);
     if (h == f || h == g) h = -1;
-    collect_ring(f, g, h);
-    int32_t before = 0;
-    bool concave_before = false;  // not used: a trial may never leave a near-concave edge
-    count_edges(ring_.data(), int32_t(ring_.size()), before, concave_before);
-    verts_.clear();
-    face_vertices(ring_.data(), int32_t(ring_.size()), &verts_, ++S.stamp);
-    undo_.begin(S);
-
+    const int32_t before = begin_trial(f, g, h);
     // the merge as the main loop does it: merge, settle the touched faces, repartition
-    S.norph = 0;
-    ++S.wstamp;
-    S.nwork = 0;
     const int64_t merges0 = S.count.merges;
     merge_adjacent(S, f, e);
     if (!S.error && h >= 0) {

@@ -321,23 +321,17 @@ struct State {
     Rec* r = seg + f_seg[f];
     for (int32_t k = 0; k < f_cnt[f]; ++k)
       if (r[k].i == i) { r[k] = r[f_cnt[f] - 1]; --f_cnt[f]; break; }
-    f_far[f] = -1;
-    f_fardist[f] = T(0);
-    for (int32_t k = 0; k < f_cnt[f]; ++k) {
-      T d;
-      if (is_out(f, r[k].i, d) && (f_far[f] < 0 || d > f_fardist[f])) { f_far[f] = r[k].i; f_fardist[f] = d; }
-    }
-    ++f_ver[f];
-    if (f_far[f] >= 0) heap_push(f);
+    refresh_far(f, is_out);
   }
-  // Removes every record of a point forced back by the final containment pass (forced_to[i]: the
-  // face it was forced onto, or -1) from the other faces. When the main loop ends no point is
+  // Removes every record of a point forced back since the last call (force_conflict: forced_to[i]
+  // is the face it was forced onto, or -1) from the other faces, and forgets the forcing. When the main loop ends no point is
   // outside any face, but a point within a face's fat plane stays on it as a coplanar record; the
   // pass may force that point onto another face, and a record left behind outlives its becoming a
   // vertex: it can be taken as an eye again, whose fan pinches the surface at a vertex it already
   // has (seed 7, talk/float32, lens 4621: Euler characteristic 0 at the final check).
   template <class Out>
-  void drop_other_records(const std::vector<int32_t>& forced_to, Out is_out) {
+  void drop_other_records(Out is_out) {
+    if (nforced_points == 0) return;
     for (int32_t f = 0; f < ffree.bump; ++f) {
       if (!f_alive[f]) continue;
       Rec* r = seg + f_seg[f];
@@ -349,17 +343,27 @@ struct State {
         r[k] = r[--f_cnt[f]];
         changed = true;
       }
-      if (!changed) continue;
-      ++f_ver[f];
-      if (!far_gone) continue;
-      f_far[f] = -1;
-      f_fardist[f] = T(0);
-      for (int32_t k = 0; k < f_cnt[f]; ++k) {
-        T d;
-        if (is_out(f, r[k].i, d) && (f_far[f] < 0 || d > f_fardist[f])) { f_far[f] = r[k].i; f_fardist[f] = d; }
-      }
-      if (f_far[f] >= 0) heap_push(f);
+      if (far_gone) refresh_far(f, is_out);
+      else if (changed) ++f_ver[f];
     }
+    std::fill(forced_to.begin(), forced_to.end(), -1);
+    nforced_points = 0;
+  }
+  std::vector<int32_t> forced_to;  // per point: the face force_conflict put it on, or -1
+  int32_t nforced_points = 0;
+  // Face f's farthest outside point found again among its records (is_out: the outside test and
+  // its distance), a new version of f, and f back on the eye heap when it has one.
+  template <class Out>
+  void refresh_far(int32_t f, Out is_out) {
+    const Rec* r = seg + f_seg[f];
+    f_far[f] = -1;
+    f_fardist[f] = T(0);
+    for (int32_t k = 0; k < f_cnt[f]; ++k) {
+      T d;
+      if (is_out(f, r[k].i, d) && (f_far[f] < 0 || d > f_fardist[f])) { f_far[f] = r[k].i; f_fardist[f] = d; }
+    }
+    ++f_ver[f];
+    if (f_far[f] >= 0) heap_push(f);
   }
   // Appends point i to face f's segment as its (new) farthest conflict point; false when the
   // segment buffers are full. Used by the final containment pass to re-insert a point.
@@ -378,6 +382,10 @@ struct State {
     f_fardist[f] = d;
     ++f_ver[f];
     heap_push(f);
+    // after the loop (containment passes): growing the vector here is no per-iteration allocation
+    if (forced_to.empty()) forced_to.assign(size_t(n), -1);
+    forced_to[size_t(i)] = f;
+    ++nforced_points;
     return true;
   }
   // ---- eye heap

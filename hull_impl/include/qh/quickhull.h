@@ -240,7 +240,7 @@ class Quickhull {
       // containment check and the final check once more
       std::string msg2;
       bool again = false;
-      if (S.safety_nets && !S.exact && msg.find("off its face plane") != std::string::npos) {
+      if (S.safety_nets && !S.exact && rep.bent_face >= 0) {
         CoplanarPass<T> pass(S, absorbed_, absorbed_ids_);
         pass.set_input(InputPoints{in_, in_k_, in_ex_});
         if (pass.run_bent() > 0 && !S.error && (pass.run(), !S.error)) {
@@ -680,7 +680,6 @@ class Quickhull {
     ++containment_passes_;
     const double eps = double(S.eps);
     int32_t added = 0;
-    std::vector<int32_t> forced_to;  // per point: the face it is forced onto (drop_other_records)
     int64_t next_sample = offset;
     for (int32_t i = 0; i < S.n; ++i) {
       const bool sampled = i == next_sample;
@@ -765,8 +764,6 @@ class Quickhull {
         continue;
       }
       if (!S.force_conflict(faces[bf], i, T(best))) { msg = "conflict buffer full"; return -1; }
-      if (forced_to.empty()) forced_to.assign(size_t(S.n), -1);
-      forced_to[size_t(i)] = faces[bf];
       S.v_mark[i] = st;  // once per pass
       if (reinserted_.empty()) reinserted_.assign(size_t(S.n), 0);
       // from the third time on, beyond the final check's 2 eps: the loop deleted it again, and
@@ -778,7 +775,7 @@ class Quickhull {
       if (reinserted_[size_t(i)] < 255) ++reinserted_[size_t(i)];
       ++added;
     }
-    if (added > 0) S.drop_other_records(forced_to, [this](int32_t f, int32_t i, T& d) { return outside(S, f, i, d); });
+    S.drop_other_records([this](int32_t f, int32_t i, T& d) { return outside(S, f, i, d); });
     return added;
   }
 
@@ -798,7 +795,6 @@ class Quickhull {
     for (int32_t e = 0; e < S.efree.bump; ++e)
       if (S.e_alive[e]) S.v_mark[S.e_head[e]] = st;
     int32_t added = 0;
-    std::vector<int32_t> forced_to;
     for (int32_t i = 0; i < S.n; ++i) {
       if (S.v_mark[i] == st) continue;
       int32_t bf = -1;
@@ -812,12 +808,10 @@ class Quickhull {
       T d = S.dist(bf, i);
       if (!(d > T(0))) d = T(0);
       if (!S.force_conflict(bf, i, d)) { msg = "conflict buffer full"; return -1; }
-      if (forced_to.empty()) forced_to.assign(size_t(S.n), -1);
-      forced_to[size_t(i)] = bf;
       S.v_mark[i] = st;
       ++added;
     }
-    if (added > 0) S.drop_other_records(forced_to, [this](int32_t f, int32_t i, T& d) { return outside(S, f, i, d); });
+    S.drop_other_records([this](int32_t f, int32_t i, T& d) { return outside(S, f, i, d); });
     return added;
   }
 

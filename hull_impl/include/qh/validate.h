@@ -33,6 +33,7 @@ struct ValidateReport {
   double max_vertex_offset = 0;  // max |distance| of a face vertex to its face plane (working units)
   double max_concavity = 0;      // max distance of a face centroid above a neighbour plane
   double max_coplanar = 0;       // max distance of a kept coplanar point above its face
+  int32_t bent_face = -1;        // the face that failed the planarity bound, when one did
 };
 
 // Shape of one merged face: every vertex within `planar_tol` of its plane, no corner reflex by
@@ -135,7 +136,10 @@ bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool
     } else if (!(S.dist_point(f, S.interior) < T(0))) {
       return fail("face " + std::to_string(f) + " plane does not face outward");
     }
-    if (!face_shape_ok(S, f, msg, final_check ? kPlanarFinal : kPlanarIteration)) return false;
+    if (!face_shape_ok(S, f, msg, final_check ? kPlanarFinal : kPlanarIteration)) {
+      if (rep) rep->bent_face = f;
+      return false;
+    }
     e = e0;
     do {
       // planarity is checked for merged polygons; a triangle's own vertices define its plane
