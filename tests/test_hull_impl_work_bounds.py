@@ -16,24 +16,74 @@ def test_needle_far_off_origin_does_not_repartition_its_coplanar_points_forever(
     assert h.stats["orphans"] < 100 * len(c.points), h.stats["orphans"]
 
 
+def _heights_eps(p, h):
+    """Every point's height above the hull's highest plane, in eps (numpy, every pair)."""
+    import numpy as np
+
+    planes = np.asarray(h.planes)
+    return (p @ planes[:, :3].T - planes[:, 3]).max(axis=1) / h.epsilon
+
+
+def _assert_contained_by_the_walk(p, h):
+    """ok, every point within the final bound (2 eps, with room for the rounding of p @ n), and
+    judged by the containment check's walk (walk.h) on every pass, not by a sample."""
+    assert h.status == "ok", h.message
+    worst = _heights_eps(p, h)
+    assert worst.max() <= 2 + 1e-6, (worst.max(), int((worst > 2).sum()))
+    assert h.stats["contain_partial"] == 0, h.stats
+    assert h.stats["contain_walked"] > 0, h.stats
+
+
 def test_gross_loss_on_a_large_hull_is_not_returned_as_ok():
     """A 20k-point float32 cone 0.004 across (the large cone_disk case of seed 11, index 307, at
-    20k points): the main loop loses most of its points, and the containment pass, which checks
-    every point only while points x faces <= 2^24, used to return the hull as ok with 93 % of the
-    points up to 8e4 eps outside. Beyond the bound it now also checks an even sample, so the hull
-    is either repaired or honestly failed; whatever is returned ok is contained."""
-    import numpy as np
+    20k points): the main loop once lost most of its points, and the containment pass, which
+    checked every point only while points x faces <= 2^24, returned the hull as ok with 93 % of
+    the points up to 8e4 eps outside. Beyond that bound every point is now judged by a walk on
+    the hull's face graph, so whatever is returned ok is contained."""
     from qhlab.generators.cases import make_points
 
     c = draw_large_case(11, 307)
     p = make_points(c.generator, 20_000, c.params, c.transforms, c.case_seed)
     h = quickhull(p)
     if h.status == "ok":
-        planes = np.asarray(h.planes)
-        worst = (p @ planes[:, :3].T - planes[:, 3]).max(axis=1)
-        assert (worst <= 2 * h.epsilon).mean() > 0.999, worst.max() / h.epsilon
+        _assert_contained_by_the_walk(p, h)
     else:
         assert h.status == "failed" and "containment" in h.message, h.message
+
+
+def test_large_capsule_ok_is_contained():
+    """The 2026-12-15 nightly's 15242-point float32 capsule came out ok with 95 points up to
+    11.7 eps outside: beyond 2^24 plane tests the containment pass judged only the
+    repair-deleted points and a sample. The walk judges every point the prefilter kept, and the
+    build re-inserts those more than 2 eps out."""
+    c = draw_large_case(20261215, 482)
+    assert c.generator == "capsule" and len(c.points) == 15242
+    h = quickhull(c.points)
+    _assert_contained_by_the_walk(c.points, h)
+    assert h.stats["contain_reinserted"] > 0, h.stats
+
+
+def test_containment_walk_crosses_a_face_with_thousands_of_edges():
+    """A flat float32 torus (the nightly's case 69, 11966 points; its caps border every face of
+    its rim): a walk that stops on a cap decides by the cap's fan (walk.h Fan), not by the
+    cap's thousands of neighbours. Before the walk it ended failed."""
+    c = draw_large_case(20261215, 69)
+    assert c.generator == "torus"
+    h = quickhull(c.points)
+    _assert_contained_by_the_walk(c.points, h)
+    assert max(len(f) for f in h.faces) >= 32  # the fan's threshold, FaceGraph::kFanMin
+
+
+def test_small_hulls_judge_every_point_against_every_plane():
+    """Below 2^24 plane tests the check takes every pair: every point that is not a vertex is
+    judged on every pass, and no walk is needed."""
+    import numpy as np
+
+    p = np.random.default_rng(3).normal(size=(2000, 3))
+    h = quickhull(p)
+    assert h.status == "ok"
+    assert h.stats["contain_walked"] == 0 and h.stats["contain_partial"] == 0
+    assert h.stats["contain_tested"] >= len(p) - len(h.vertex_ids)
 
 
 def test_exact_merge_test_into_a_big_planar_face_costs_what_the_edge_needs():
@@ -53,3 +103,18 @@ def test_exact_merge_test_into_a_big_planar_face_costs_what_the_edge_needs():
     assert h.stats["exact_tests"] < 10 * len(c.points) ** 2, h.stats["exact_tests"]
     assert sorted(int(i) for i in h.vertex_ids) == sorted(int(i) for i in exact_hull(c.points).vertex_ids)
     assert max(len(f) for f in h.faces) == 993
+
+
+def test_exact_large_hull_judges_every_point():
+    """`exact` beyond 2^24 plane tests: the walk over the double planes names the faces a point is
+    near, and orient3d decides on those (the pass used to check nothing at that size)."""
+    import numpy as np
+
+    p = np.random.default_rng(1).normal(size=(200_000, 3))
+    h = quickhull(p, epsilon="exact")
+    assert h.status == "ok", h.message
+    assert h.stats["contain_partial"] == 0 and h.stats["contain_walked"] > 0, h.stats
+    planes = np.asarray(h.planes)
+    scale = np.abs(p).max()
+    for a in range(0, len(p), 8192):
+        assert (p[a:a + 8192] @ planes[:, :3].T - planes[:, 3]).max() <= 1e-12 * scale

@@ -108,6 +108,10 @@ py::dict build(py::array_t<double, py::array::c_style | py::array::forcecast> pt
   st["coplanar_groups"] = R.count.coplanar_groups;
   st["horizons_widened"] = R.count.horizons_widened;
   st["exact_planes"] = R.count.exact_planes;
+  st["contain_tested"] = R.count.contain_tested;
+  st["contain_walked"] = R.count.contain_walked;
+  st["contain_reinserted"] = R.count.contain_reinserted;
+  st["contain_partial"] = R.count.contain_partial;
   st["pool_bytes"] = R.pool_bytes;
   st["scale_exponent"] = R.scale_exponent;
   st["seconds"] = R.seconds;

@@ -133,18 +133,19 @@ struct Prefilter {
   bool active() const { return !planes.empty(); }
 };
 
-// Appends every point not thrown away by `pre` (all points when it is inactive) to the orphan
-// arrays, in index order. Blocks of points in structure-of-arrays form, planes in the outer loop: the inner
-// loop is a branch-free multiply-add and max the compiler vectorises. Working precision T is
-// enough: the margin (4 eps) dwarfs the rounding of one dot product.
-template <class T>
-void collect_candidates(State<T>& S, const Prefilter* pre) {
+// Calls keep(i) for every point not thrown away by `pre` (every point when it is inactive), in
+// index order, until keep returns false; returns false then. Blocks of points in
+// structure-of-arrays form, planes in the outer loop: the inner loop is a branch-free multiply-add
+// and max the compiler vectorises. Working precision T is enough: the margin (4 eps) dwarfs the
+// rounding of one dot product. Deterministic, so the final containment check (quickhull.h) can
+// scan again for the same points instead of keeping a flag per point.
+template <class T, class Keep>
+bool prefilter_scan(const State<T>& S, const Prefilter* pre, Keep keep) {
   const int32_t n = S.n;
-  S.norph = 0;
   if (!pre || !pre->active()) {
-    for (int32_t i = 0; i < n; ++i) S.set_orphan(i, S.p[i], i);
-    S.norph = n;
-    return;
+    for (int32_t i = 0; i < n; ++i)
+      if (!keep(i)) return false;
+    return true;
   }
   constexpr int32_t kBlock = 256;
   T bx[kBlock], by[kBlock], bz[kBlock], mx[kBlock];
@@ -174,13 +175,21 @@ void collect_candidates(State<T>& S, const Prefilter* pre) {
         mx[k] = mx[k] > v ? mx[k] : v;
       }
     }
-    for (int32_t k = 0; k < k2; ++k) {
-      if (!(mx[k] > T(0))) continue;
-      const int32_t i = idx[k];
-      S.set_orphan(S.norph++, S.p[i], i);
-    }
+    for (int32_t k = 0; k < k2; ++k)
+      if (mx[k] > T(0) && !keep(idx[k])) return false;
   }
-  S.count.prefiltered = n - S.norph;
+  return true;
+}
+
+// Appends every point not thrown away by `pre` to the orphan arrays, in index order.
+template <class T>
+void collect_candidates(State<T>& S, const Prefilter* pre) {
+  S.norph = 0;
+  prefilter_scan(S, pre, [&S](int32_t i) {
+    S.set_orphan(S.norph++, S.p[i], i);
+    return true;
+  });
+  S.count.prefiltered = S.n - S.norph;
 }
 
 template <class T>

@@ -32,7 +32,12 @@ struct Counters {
           coplanar_groups = 0,  // of those, merges of three faces in one trial (coplanar_pass.h run_groups)
           coplanar_splits = 0,  // polygon splits the coplanar pass kept (coplanar_pass.h run_splits)
           horizons_widened = 0,  // horizons widened over faces a folded fan triangle covered (horizon.h)
-          exact_planes = 0;      // float64 sliver planes taken from exact cross products (newell.h)
+          exact_planes = 0,      // float64 sliver planes taken from exact cross products (newell.h)
+          // the final containment check (quickhull.h containment_pass), summed over its passes:
+          contain_tested = 0,      // points judged against the planes (every plane, or a walk's)
+          contain_walked = 0,      // of those, points beyond the walk's inner ball (walk.h)
+          contain_reinserted = 0,  // points put back into the loop
+          contain_partial = 0;     // passes that did not judge every point (a sample, or none)
 };
 
 // A visible face holding more records than this has its coplanar points dropped when it is

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <cstring>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "coplanar_pass.h"
@@ -26,6 +27,7 @@
 #include "newell.h"
 #include "pool.h"
 #include "validate.h"
+#include "walk.h"
 
 namespace qh {
 
@@ -110,6 +112,11 @@ class Quickhull {
   bool built_3d_ = false;  // the initial tetrahedron was built (S holds the input and eps)
   bool flat_verdict_ = true;
   int64_t containment_passes_ = 0;  // containment_pass: moves the sample's offset
+  // The Akl-Toussaint throw-away of the current build (initial.h): the final containment check
+  // scans again for the points it kept, the others being inside by construction.
+  Prefilter pre_;
+  FaceGraph graph_;
+  DualWalk walk_[2];
   const double* in_ = nullptr;  // the input of the current build (valid during build())
   int in_ex_ = 0;               // its rescale exponent (run())
   double in_k_ = 0;             // 2^-in_ex_ when a normal double (the product is exact), else 0
@@ -204,9 +211,9 @@ class Quickhull {
     if (S.mutant == kAbsoluteEpsilon) S.eps = T(1e-6 * scale_in);  // 1e-6 in input units
     R.epsilon = std::ldexp(double(S.eps), ex);
 
-    Prefilter pre;
-    if (want_filter) make_prefilter(pre, xt);
-    InitialResult I = initial_hull(S, &pre);
+    pre_ = Prefilter();
+    if (want_filter) make_prefilter(pre_, xt);
+    InitialResult I = initial_hull(S, &pre_);
     if (I.dimension < 0) { R.message = "pool exhausted building the initial hull"; return; }
     if (I.dimension < 3) {
       R.status = Status::Degenerate;
@@ -594,6 +601,10 @@ class Quickhull {
   // this pass let stay within 2 eps of it measured 2.00-2.92 eps for the oracle (fuzz seed 8,
   // talk/float32, 20000 cases: 9 "ok" hulls with such points).
   static constexpr double kOracleReinsert = 1.9, kOracleMinExtent = 32;
+  // walk.h: a fan's verdict stands for a point at least this far (eps) below the cut-off
+  static constexpr double kFanSlack = 4;
+  // exact containment beyond the all-pairs bound: faces near one point tested exactly, at most
+  static constexpr size_t kExactNear = 64;
   void oracle_plane(int32_t f, double o[4]) {
     const double eps = double(S.eps);
     const InputPoints ip{in_, in_k_, in_ex_};
@@ -627,11 +638,13 @@ class Quickhull {
   }
 
   // Checks input points against the output planes (double, n . x <= d + eps; for re-insertion
-  // also against the oracle's, oracle_plane, see below). Every point for
-  // small inputs (n x faces <= 2^24 plane tests); for large ones the points a repair deleted as
-  // vertices (the only points the loop can lose by more than rounding), if that fits the bound. Returns 0 when all are
-  // inside, the number re-inserted when `reinsert` and some were more than eps outside, -1 with
-  // `msg` when a point is more than 2 eps outside and may not be re-inserted (or cannot be).
+  // also against the oracle's, oracle_plane, see below). Small inputs (n x faces <= 2^24 plane
+  // tests): every point against every plane. Large ones: every point the prefilter kept (the
+  // others lie 4 eps inside a polytope whose corners are input points this pass checks, so at
+  // least 3 eps inside every plane) by a walk on the polar dual (walk.h); on a hull too thin for
+  // that, the points a repair deleted as vertices and a sample. Returns 0 when all are inside,
+  // the number re-inserted when `reinsert` and some were more than eps outside, -1 with `msg`
+  // when a point is more than 2 eps outside and may not be re-inserted (or cannot be).
   int32_t containment_pass(bool reinsert, std::string& msg) {
     // planted bugs must stay observable by the oracles (and their baselines are built without
     // the pass too, Options::safety_nets); `exact` decides containment by orient3d
@@ -657,19 +670,23 @@ class Quickhull {
     const int32_t st = ++S.stamp;
     for (int32_t e = 0; e < S.efree.bump; ++e)
       if (S.e_alive[e]) S.v_mark[S.e_head[e]] = st;
-    // Work bound: 2^24 plane tests per pass (a 1e5 sphere has 2e5 faces and thousands of
-    // repair-deleted points; checking those against every face would cost seconds).
+    const double eps = double(S.eps);
+    // Not on a hull a few eps across (diagonal below kOracleMinExtent eps): every plane fit
+    // of its faces is a choice within the tolerance there, and re-inserting by one of them
+    // turned five clean small spheres (4.5 eps across) into failed builds.
+    const bool by_oracle = reinsert && S.diag > kOracleMinExtent * eps;
+    // Work bound for testing every pair: 2^24 plane tests per pass (a 1e5 sphere has 2e5 faces).
     const int64_t budget = int64_t(1) << 24, nf = int64_t(faces.size());
     const bool all = int64_t(S.n) * nf <= budget;
-    // Beyond the bound, the repair-deleted points (the usual suspects) and an even sample of all
-    // points, one in `stride`, at an offset that moves each pass: a gross loss in the main loop
-    // (seen: a 20k-point float32 cone 0.004 across, ok with 93% of its points up to 8e4 eps
-    // outside, which no repair-deleted point showed) is caught in the first pass and its points
-    // go back into the loop. 2^19 tests for the sample (~60 points on a 1e6 ball, ~190 on a 1e5
-    // one: a loss of a few percent of the points shows within a pass or two; 2^21 cost 3-5 ms
-    // on a 1e5 ball).
+    const bool walk = !all && init_walks(faces, P, by_oracle);
+    // Without the walk, beyond the bound: the repair-deleted points (the usual suspects) and an
+    // even sample of all points, one in `stride`, at an offset that moves each pass: a gross
+    // loss in the main loop (seen: a 20k-point float32 cone 0.004 across, ok with 93% of its
+    // points up to 8e4 eps outside, which no repair-deleted point showed) is caught in the first
+    // pass and its points go back into the loop. 2^19 tests for the sample.
     int64_t stride = 1, offset = 0;
-    if (!all) {
+    if (!all && !walk) {
+      ++S.count.contain_partial;
       int64_t cand = 0;
       for (int32_t i = 0; i < S.n; ++i) cand += S.v_readded[i] && S.v_mark[i] != st;
       if (cand * nf > budget) return 0;  // beyond the bound: the oracles measure it instead
@@ -678,13 +695,40 @@ class Quickhull {
       offset = (containment_passes_ * 7919) % stride;  // a prime step: other points each pass
     }
     ++containment_passes_;
-    const double eps = double(S.eps);
+    const size_t nfaces = faces.size();
+    // the largest height over one plane set, every plane (a max reduction the compiler
+    // vectorises), for `all`
+    auto highest = [&](const std::vector<double>* A, const Vec3<double>& q) {
+      const double* __restrict ax = A[0].data();
+      const double* __restrict ay = A[1].data();
+      const double* __restrict az = A[2].data();
+      const double* __restrict aw = A[3].data();
+      // four running maxima: independent chains the CPU overlaps (a max reduction in double
+      // is not vectorised without -ffast-math)
+      double m4[4] = {-INFINITY, -INFINITY, -INFINITY, -INFINITY};
+      double top = -INFINITY;
+      size_t k = 0;
+      for (; k + 4 <= nfaces; k += 4)
+        for (int j = 0; j < 4; ++j) {
+          const double d = ax[k + j] * q.x + ay[k + j] * q.y + az[k + j] * q.z - aw[k + j];
+          m4[j] = d > m4[j] ? d : m4[j];
+        }
+      for (; k < nfaces; ++k) {
+        const double d = ax[k] * q.x + ay[k] * q.y + az[k] * q.z - aw[k];
+        top = d > top ? d : top;
+      }
+      for (int j = 0; j < 4; ++j) top = m4[j] > top ? m4[j] : top;
+      return top;
+    };
+    // Large hulls re-insert from 2 eps above an output plane, not eps, and from 2 eps above an
+    // oracle plane, not kOracleReinsert: each round of the loop costs a pass over the whole hull,
+    // and a 94k-point ring had 5675 points between, whose re-insertion took ten rounds (2x the
+    // build) for a hull no closer (1.93 eps after, 1.87 before); a 1e5 sphere, one point 1.91 eps
+    // above an oracle plane (1.2x the build).
+    const double lift = walk ? 2 * eps : eps;
     int32_t added = 0;
-    int64_t next_sample = offset;
-    for (int32_t i = 0; i < S.n; ++i) {
-      const bool sampled = i == next_sample;
-      if (sampled) next_sample += stride;
-      if (S.v_mark[i] == st || (!all && !S.v_readded[i] && !sampled)) continue;
+    // One point: 0 inside (or left as it is), 1 re-inserted, -1 failed (msg).
+    auto check = [&](int32_t i, int32_t hint) -> int {
       // the unrounded input point, as the containment oracle measures it (float32 rounding moves
       // a point by up to ~0.2 eps: an 11-point cone came out ok with a point 1.97 eps outside
       // in the rounded coordinates and 2.007 in the input's) -- unless rounding moved it by more
@@ -697,31 +741,6 @@ class Quickhull {
         const Vec3<double> qi = input_point(i);
         if (std::max(std::fabs(qi.x - qr.x), std::max(std::fabs(qi.y - qr.y), std::fabs(qi.z - qr.z))) <= 0.25 * eps) q = qi;
       }
-      // the largest height first (a max reduction the compiler vectorises), the face only for
-      // the rare point that is outside
-      const size_t nfaces = faces.size();
-      auto highest = [&](const std::vector<double>* A) {
-        const double* __restrict ax = A[0].data();
-        const double* __restrict ay = A[1].data();
-        const double* __restrict az = A[2].data();
-        const double* __restrict aw = A[3].data();
-        // four running maxima: independent chains the CPU overlaps (a max reduction in double
-        // is not vectorised without -ffast-math)
-        double m4[4] = {-INFINITY, -INFINITY, -INFINITY, -INFINITY};
-        double top = -INFINITY;
-        size_t k = 0;
-        for (; k + 4 <= nfaces; k += 4)
-          for (int j = 0; j < 4; ++j) {
-            const double d = ax[k + j] * q.x + ay[k + j] * q.y + az[k + j] * q.z - aw[k + j];
-            m4[j] = d > m4[j] ? d : m4[j];
-          }
-        for (; k < nfaces; ++k) {
-          const double d = ax[k] * q.x + ay[k] * q.y + az[k] * q.z - aw[k];
-          top = d > top ? d : top;
-        }
-        for (int j = 0; j < 4; ++j) top = m4[j] > top ? m4[j] : top;
-        return top;
-      };
       // Outside: more than eps above an output plane (the fat-plane rule), or more than
       // kOracleReinsert eps above a plane the oracle measures by. Re-inserting on the second
       // measure alone from eps up re-inserted points the output planes keep inside, and those
@@ -730,24 +749,34 @@ class Quickhull {
       // The final check (!reinsert) keeps to the output planes: the oracle refines a point above
       // its plane against the polygon itself, which this pass does only at corners (near_vertex),
       // so a plane value alone can overstate (measured: no change in the campaigns' counts).
-      // Not on a hull a few eps across (diagonal below kOracleMinExtent eps): every plane fit
-      // of its faces is a choice within the tolerance there, and re-inserting by one of them
-      // turned five clean small spheres (4.5 eps across) into failed builds.
-      const bool by_oracle = reinsert && S.diag > kOracleMinExtent * eps;
-      const double out_plane = highest(P[0]), out_oracle = by_oracle ? highest(P[1]) : -INFINITY;
-      if (!(out_plane > eps) && !(out_oracle > kOracleReinsert * eps)) continue;
-      const int set = out_oracle > out_plane ? 1 : 0;
       int32_t bf = 0;
       double best = -INFINITY;
-      for (size_t k = 0; k < nfaces; ++k) {
-        const double d = P[set][0][k] * q.x + P[set][1][k] * q.y + P[set][2][k] * q.z - P[set][3][k];
-        if (d > best) { best = d; bf = int32_t(k); }
+      if (walk) {
+        const double x[3] = {q.x, q.y, q.z};
+        int32_t k0, k1 = -1;
+        double out_plane = walk_[0].height(x, lift, k0, hint);
+        double out_oracle = by_oracle ? walk_[1].height(x, lift, k1, k0 >= 0 ? k0 : hint) : -INFINITY;
+        if (!(out_plane > lift) && !(out_oracle > lift)) return 0;
+        // outside: the exact heights (a bound decided only the cut-off)
+        out_plane = walk_[0].height(x, -INFINITY, k0, k0);
+        if (by_oracle) out_oracle = walk_[1].height(x, -INFINITY, k1, k1);
+        const int set = out_oracle > out_plane ? 1 : 0;
+        best = set ? out_oracle : out_plane;
+        bf = set ? k1 : k0;
+      } else {
+        const double out_plane = highest(P[0], q), out_oracle = by_oracle ? highest(P[1], q) : -INFINITY;
+        if (!(out_plane > eps) && !(out_oracle > kOracleReinsert * eps)) return 0;
+        const int set = out_oracle > out_plane ? 1 : 0;
+        for (size_t k = 0; k < nfaces; ++k) {
+          const double d = P[set][0][k] * q.x + P[set][1][k] * q.y + P[set][2][k] * q.z - P[set][3][k];
+          if (d > best) { best = d; bf = int32_t(k); }
+        }
       }
       // absorbed by a thick face (coplanar_pass.h): re-inserting it would recreate the gray zone
-      if (reinsert && !absorbed_.empty() && absorbed_[size_t(i)] && best <= thick_outside_ * eps) continue;
+      if (reinsert && !absorbed_.empty() && absorbed_[size_t(i)] && best <= thick_outside_ * eps) return 0;
       // outside the extended plane but next to a corner (a cluster at a vertex): within eps of
       // the hull's surface, which is what containment means (the oracles judge the same way)
-      if (near_vertex(q, faces[bf], reinsert ? eps : 2 * eps)) continue;
+      if (near_vertex(q, faces[size_t(bf)], reinsert ? eps : 2 * eps)) return 0;
       // Re-inserted once already and outside again, within the final bound: on the hull. On hulls
       // a few eps thick the point's fan merges straight back (its edges are coplanar with every
       // neighbour), a repair deletes it again, and re-inserting it each round only repeats that
@@ -755,15 +784,18 @@ class Quickhull {
       // iteration limit). Within kThickOutside eps (the bound thick faces absorb points to, with
       // room below the oracles' 2 eps for their recomputation from the unrounded input) it stays
       // as it is, like an absorbed point; farther out it is re-inserted again.
-      if (reinsert && !reinserted_.empty() && reinserted_[size_t(i)] && best <= kThickOutside * eps) continue;
+      // Large hulls (walk): within the final bound, as each round of the loop costs a pass over
+      // the whole hull (a 99k-point torus cycled three points 1.91-1.96 eps above oracle planes
+      // for all ten rounds, 3x its build).
+      if (reinsert && !reinserted_.empty() && reinserted_[size_t(i)] && best <= (walk ? 2.0 : kThickOutside) * eps) return 0;
       if (!reinsert) {
         if (best > 2 * eps) {
-          msg = "point " + std::to_string(i) + " lies " + std::to_string(best / eps) + " eps outside face " + std::to_string(faces[bf]);
+          msg = "point " + std::to_string(i) + " lies " + std::to_string(best / eps) + " eps outside face " + std::to_string(faces[size_t(bf)]);
           return -1;
         }
-        continue;
+        return 0;
       }
-      if (!S.force_conflict(faces[bf], i, T(best))) { msg = "conflict buffer full"; return -1; }
+      if (!S.force_conflict(faces[size_t(bf)], i, T(best))) { msg = "conflict buffer full"; return -1; }
       S.v_mark[i] = st;  // once per pass
       if (reinserted_.empty()) reinserted_.assign(size_t(S.n), 0);
       // from the third time on, beyond the final check's 2 eps: the loop deleted it again, and
@@ -773,10 +805,122 @@ class Quickhull {
       // second time on, 7 of 6950 talk/float32 builds that ended clean got coplanar edges).
       if (reinserted_[size_t(i)] >= kProtectAfter && best > 2 * eps) S.v_readded[i] = State<T>::kReinserted;
       if (reinserted_[size_t(i)] < 255) ++reinserted_[size_t(i)];
-      ++added;
+      return 1;
+    };
+    bool failed = false;
+    if (walk) {
+      // the rounded point first, its ball test allowing for the input point's distance (<= 0.25
+      // eps per coordinate, check): most of a full input is decided without reading the input
+      const double near = lift - 0.44 * eps;
+      auto one = [&](int32_t i, int32_t hint) {
+        const double x[3] = {double(S.p[i].x), double(S.p[i].y), double(S.p[i].z)};
+        ++S.count.contain_tested;
+        if (walk_[0].in_ball(x, near) && (!by_oracle || walk_[1].in_ball(x, near))) return true;
+        ++S.count.contain_walked;
+        const int r = check(i, hint);
+        if (r < 0) { failed = true; return false; }
+        added += r;
+        return true;
+      };
+      // First the points the faces keep as coplanar records (within eps of the face's plane),
+      // each walked from its face: on a dense surface most points that can be outside are these,
+      // and a cube-map cell can hold dozens of thin faces (a 9779-face prism: 10 steps a walk
+      // from the map, 1/3 of its build). The stamp keeps the second scan from repeating them.
+      // Gathered first: a re-insertion adds a record, which may compact the segments.
+      std::vector<std::pair<int32_t, int32_t>> recorded;
+      for (size_t k = 0; k < nfaces; ++k) {
+        const int32_t f = faces[k];
+        const typename State<T>::Rec* r = S.seg + S.f_seg[f];
+        for (int32_t j = 0; j < S.f_cnt[f]; ++j) {
+          const int32_t i = r[j].i;
+          if (S.v_mark[i] == st) continue;
+          S.v_mark[i] = st;
+          recorded.emplace_back(i, int32_t(k));
+        }
+      }
+      for (size_t j = 0; j < recorded.size() && !failed; ++j) one(recorded[j].first, recorded[j].second);
+      if (!failed)
+        prefilter_scan(S, &pre_, [&](int32_t i) { return S.v_mark[i] == st || one(i, -1); });
+    } else {
+      int64_t next_sample = offset;
+      for (int32_t i = 0; i < S.n && !failed; ++i) {
+        const bool sampled = i == next_sample;
+        if (sampled) next_sample += stride;
+        if (S.v_mark[i] == st || (!all && !S.v_readded[i] && !sampled)) continue;
+        ++S.count.contain_tested;
+        const int r = check(i, -1);
+        if (r < 0) failed = true;
+        else added += r;
+      }
     }
+    if (failed) return -1;
+    S.count.contain_reinserted += added;
     S.drop_other_records([this](int32_t f, int32_t i, T& d) { return outside(S, f, i, d); });
     return added;
+  }
+
+  // The dual walks for containment_pass: the face graph of `faces` and one walk per plane set
+  // (the second only with by_oracle), about the mean of the hull's vertices. False when a plane
+  // does not have that point strictly below it.
+  bool init_walks(const std::vector<int32_t>& faces, const std::vector<double> (*P)[4], bool by_oracle) {
+    const int32_t nf = int32_t(faces.size());
+    std::vector<int32_t> kof(size_t(S.ffree.bump), -1);
+    for (int32_t k = 0; k < nf; ++k) kof[size_t(faces[size_t(k)])] = k;
+    graph_.clear(nf);
+    // adjacency by one linear pass over the edges (a counting sort by face): a walk around each
+    // face's loop reads the edge arrays at random, 2/3 of the graph's cost on a 1e5 sphere
+    double c[3] = {0, 0, 0}, lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    int64_t nv = 0;
+    for (int32_t e = 0; e < S.efree.bump; ++e) {
+      if (!S.e_alive[e]) continue;
+      const int32_t k = kof[size_t(S.e_face[e])];
+      if (k < 0) return false;  // an edge of a dead face: not a hull to walk on
+      ++graph_.off[size_t(k) + 1];
+      // each vertex once per edge it heads: the mean weights a vertex by its degree, which
+      // keeps it inside all the same
+      const Vec3<double> v = convert<double>(S.p[S.e_head[e]]);
+      c[0] += v.x; c[1] += v.y; c[2] += v.z;
+      lo[0] = std::min(lo[0], v.x); lo[1] = std::min(lo[1], v.y); lo[2] = std::min(lo[2], v.z);
+      hi[0] = std::max(hi[0], v.x); hi[1] = std::max(hi[1], v.y); hi[2] = std::max(hi[2], v.z);
+      ++nv;
+    }
+    for (int32_t k = 0; k < nf; ++k) graph_.off[size_t(k) + 1] += graph_.off[size_t(k)];
+    graph_.adj.resize(size_t(graph_.off[size_t(nf)]));
+    std::vector<int32_t> fill(graph_.off.begin(), graph_.off.end() - 1);
+    for (int32_t e = 0; e < S.efree.bump; ++e) {
+      if (!S.e_alive[e]) continue;
+      const int32_t m = kof[size_t(S.e_face[S.e_twin[e]])];
+      if (m < 0) return false;
+      graph_.adj[size_t(fill[size_t(kof[size_t(S.e_face[e])])]++)] = m;
+    }
+    std::vector<double> corners;
+    std::vector<int32_t> nbs;
+    for (int32_t k = 0; k < nf; ++k) {
+      if (graph_.off[size_t(k) + 1] - graph_.off[size_t(k)] < FaceGraph::kFanMin) continue;
+      // corner j: the tail of edge j (the head of its prev), then the face across edge j
+      corners.clear();
+      nbs.clear();
+      const int32_t e0 = S.f_edge[faces[size_t(k)]];
+      int32_t e = e0;
+      for (int32_t guard = 0; guard < S.ecap; ++guard) {
+        const Vec3<double> v = convert<double>(S.p[S.e_head[S.e_prev[e]]]);
+        corners.push_back(v.x); corners.push_back(v.y); corners.push_back(v.z);
+        nbs.push_back(kof[size_t(S.e_face[S.e_twin[e]])]);
+        e = S.e_next[e];
+        if (e == e0) break;
+      }
+      const double n[3] = {P[0][0][size_t(k)], P[0][1][size_t(k)], P[0][2][size_t(k)]};
+      if (e == e0) graph_.add_fan(k, corners, nbs, n);
+    }
+    if (nv == 0) return false;
+    for (int k = 0; k < 3; ++k) c[k] /= double(nv);
+    double ext[3];
+    for (int k = 0; k < 3; ++k) ext[k] = std::max(hi[k] - c[k], c[k] - lo[k]);
+    for (int s = 0; s < (by_oracle ? 2 : 1); ++s) {
+      const double* planes[4] = {P[s][0].data(), P[s][1].data(), P[s][2].data(), P[s][3].data()};
+      if (!walk_[s].init(planes, nf, graph_, c, ext, kFanSlack * double(S.eps), s ? &walk_[0] : nullptr)) return false;
+    }
+    return true;
   }
 
   // `exact`: a point strictly above the plane of some face (exact orient3d against its reference
@@ -784,22 +928,55 @@ class Quickhull {
   // conflict points to faces outside the work list (fuzz: lattice and clustered inputs came out
   // ok with whole clusters outside); such a point goes back as a conflict point of that face and
   // the loop resumes, as in the fat-plane pass above, and if it is still outside after the last
-  // round the build fails. Same work bound (2^24 plane tests, most decided by the filter).
+  // round the build fails. Every pair up to 2^24 plane tests (most decided by the filter).
   int32_t exact_containment_pass(bool reinsert, std::string& msg) {
     std::vector<int32_t> faces;
     for (int32_t f = 0; f < S.ffree.bump; ++f)
       if (S.f_alive[f]) faces.push_back(f);
     const int64_t budget = int64_t(1) << 24;
-    if (int64_t(S.n) * int64_t(faces.size()) > budget) return 0;
+    // Beyond the bound, the walk (walk.h) over the double output planes names the faces a point
+    // is within `near` of or above, and orient3d decides on those only. `near` is some 500x the
+    // rounding of those planes (normals from exactly rounded cross products, working
+    // coordinates below 1 in magnitude: height errors below 2e-15), and no more: near the apex
+    // of a 17k-point cone_disk thousands of sliver faces are within 1e-9 (50M exact tests).
+    const bool walk = int64_t(S.n) * int64_t(faces.size()) > budget;
+    std::vector<double> P[2][4];
+    if (walk) {
+      for (auto& a : P[0]) a.reserve(faces.size());
+      for (int32_t f : faces) {
+        double o[4];
+        output_plane(S, f, o);
+        for (int j = 0; j < 4; ++j) P[0][j].push_back(o[j]);
+      }
+      if (!init_walks(faces, P, false)) {
+        ++S.count.contain_partial;
+        return 0;
+      }
+    }
+    const double near = -1e-12;
+    std::vector<int32_t> cand;
+    bool partial = false;
     const int32_t st = ++S.stamp;
     for (int32_t e = 0; e < S.efree.bump; ++e)
       if (S.e_alive[e]) S.v_mark[S.e_head[e]] = st;
     int32_t added = 0;
     for (int32_t i = 0; i < S.n; ++i) {
       if (S.v_mark[i] == st) continue;
+      ++S.count.contain_tested;
       int32_t bf = -1;
-      for (int32_t f : faces)
-        if (exact_side(S, f, i) > 0) { bf = f; break; }
+      if (walk) {
+        const double x[3] = {S.pd[3 * size_t(i)], S.pd[3 * size_t(i) + 1], S.pd[3 * size_t(i) + 2]};
+        if (walk_[0].in_ball(x, near)) continue;
+        ++S.count.contain_walked;
+        // a point near many faces at once (the apex of a thin cone) gets its first kExactNear
+        // tested, and the pass counts as partial
+        if (!walk_[0].faces_above(x, near, kExactNear, cand)) partial = true;
+        for (int32_t k : cand)
+          if (exact_side(S, faces[size_t(k)], i) > 0) { bf = faces[size_t(k)]; break; }
+      } else {
+        for (int32_t f : faces)
+          if (exact_side(S, f, i) > 0) { bf = f; break; }
+      }
       if (bf < 0) continue;
       if (!reinsert) {
         msg = "point " + std::to_string(i) + " lies outside face " + std::to_string(bf) + " (exact)";
@@ -811,6 +988,8 @@ class Quickhull {
       S.v_mark[i] = st;
       ++added;
     }
+    S.count.contain_partial += partial;
+    S.count.contain_reinserted += added;
     S.drop_other_records([this](int32_t f, int32_t i, T& d) { return outside(S, f, i, d); });
     return added;
   }

@@ -1,0 +1,372 @@
+// The highest plane of a large hull above a point, without testing every plane: a walk on the
+// polar dual, for the final containment check (quickhull.h containment_pass) once points x faces
+// is past its all-pairs bound.
+//
+// With c strictly inside every face plane n_k . x = d_k (h_k = d_k - n_k . c > 0), the hull is
+// {x : n_k . (x - c) <= h_k for all k}. Its polar dual is conv{u_k = n_k / h_k}: one dual vertex
+// per face, one dual edge per pair of adjacent faces. For a point q, max_k u_k . (q - c) is a
+// linear objective over that dual polytope, so a steepest-ascent walk along its edges (the
+// simplex method: on a convex polytope a local maximum is the global one) finds the face of
+// largest ratio. That maximum is <= 1 exactly when q is inside every plane (G. M. Ziegler,
+// "Lectures on Polytopes", Springer 1995, 2.3 polarity; the walk is Dantzig's simplex rule).
+//
+// The height q is above the worst plane, max_k (n_k . (q - c) - h_k) = max_k h_k (ratio_k - 1),
+// follows only in bounds from the largest ratio: <= h_max (ratio - 1) when the ratio is > 1, and
+// <= h_min (ratio - 1) when it is <= 1. Where the bound does not decide a cut-off the faces q sees
+// are visited (a search over the faces with positive height: on a convex polytope the faces a
+// point outside sees form one connected patch) and the height is exact.
+//
+// A ball about c of radius h_min is inside every plane: a point within it is decided by one
+// distance. A cube map of directions from c (6 x side_^2 cells, each with the face of largest
+// ratio along its centre direction) starts each walk near its end, unless the caller knows a
+// face near the point (the face that keeps it as a coplanar record).
+//
+// A hull within the fat-plane tolerance of convex, not exactly convex, may have a local maximum
+// of the ratio that is not the global one; such a walk stops early and can miss a plane a point
+// is above. The check is then weaker there, never wrong about a point it does report.
+#pragma once
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace qh {
+
+// The exit test of a face with many edges (a cap of a flat hull borders thousands of faces, and
+// a walk that stops there would compare every one): is the point where the ray leaves the face's
+// plane inside its polygon? The corners' angles about their mean o are monotone around a convex
+// polygon (checked when built), so a binary search finds the wedge (o, V_j, V_j+1) the point is
+// in and one edge test decides it. Inside the polygon, the face is the one the ray leaves the
+// hull by (up to the fat-plane tolerance of the mesh against its planes: callers check again by
+// the planes near their cut-off); outside, the face across that edge is the next step.
+struct Fan {
+  int32_t off = 0, deg = 0;  // into FaceGraph::fan_x, fan_y, fan_a, fan_nb
+  double o[3], e1[3], e2[3];  // the corners' mean and an orthonormal basis of the face's plane
+};
+
+// A monotone stand-in for the angle of (x, y) in [0, 4): no atan2 in the walk.
+inline double diamond_angle(double x, double y) {
+  const double s = std::fabs(x) + std::fabs(y);
+  if (!(s > 0)) return 0;
+  if (y >= 0) return x >= 0 ? y / s : 1 - x / s;
+  return x < 0 ? 2 - y / s : 3 + x / s;
+}
+
+// Face adjacency of the live faces, compacted: faces k = 0..nf-1, neighbours adj[off[k]..off[k+1]).
+struct FaceGraph {
+  static constexpr int32_t kFanMin = 32;  // edges from which a face gets a fan
+  std::vector<int32_t> off, adj;
+  std::vector<int32_t> fan_of;  // per face: its fan, or -1
+  std::vector<Fan> fans;
+  std::vector<double> fan_x, fan_y, fan_a;  // corners in the face's basis, their angles
+  std::vector<int32_t> fan_nb;              // the face across the edge from corner j to j + 1
+
+  void clear(int32_t nf) {
+    off.assign(size_t(nf) + 1, 0);
+    adj.clear();
+    fan_of.assign(size_t(nf), -1);
+    fans.clear();
+    fan_x.clear(); fan_y.clear(); fan_a.clear(); fan_nb.clear();
+  }
+
+  // Face k's corners in loop order (CCW seen from outside, normal n), corner j followed by the
+  // edge to corner j + 1 whose other face is nb[j]. Nothing when the angles are not monotone (a
+  // polygon not convex about its mean).
+  void add_fan(int32_t k, const std::vector<double>& xyz, const std::vector<int32_t>& nb, const double n[3]) {
+    const int32_t d = int32_t(nb.size());
+    Fan F;
+    F.off = int32_t(fan_a.size());
+    F.deg = d;
+    for (int i = 0; i < 3; ++i) F.o[i] = 0;
+    for (int32_t j = 0; j < d; ++j)
+      for (int i = 0; i < 3; ++i) F.o[i] += xyz[size_t(3 * j + i)] / d;
+    double a[3] = {xyz[0] - F.o[0], xyz[1] - F.o[1], xyz[2] - F.o[2]};
+    const double an = a[0] * n[0] + a[1] * n[1] + a[2] * n[2];
+    for (int i = 0; i < 3; ++i) a[i] -= an * n[i];
+    const double al = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+    if (!(al > 0)) return;
+    for (int i = 0; i < 3; ++i) F.e1[i] = a[i] / al;
+    F.e2[0] = n[1] * F.e1[2] - n[2] * F.e1[1];
+    F.e2[1] = n[2] * F.e1[0] - n[0] * F.e1[2];
+    F.e2[2] = n[0] * F.e1[1] - n[1] * F.e1[0];
+    // corner 0 is on e1 (angle 0): the angles increase from there, or the fan is not kept
+    double prev = -1;
+    for (int32_t j = 0; j < d; ++j) {
+      const double r[3] = {xyz[size_t(3 * j)] - F.o[0], xyz[size_t(3 * j + 1)] - F.o[1], xyz[size_t(3 * j + 2)] - F.o[2]};
+      const double x = r[0] * F.e1[0] + r[1] * F.e1[1] + r[2] * F.e1[2];
+      const double y = r[0] * F.e2[0] + r[1] * F.e2[1] + r[2] * F.e2[2];
+      const double ang = j == 0 ? 0.0 : diamond_angle(x, y);
+      if (!(ang > prev)) {
+        fan_x.resize(size_t(F.off)); fan_y.resize(size_t(F.off)); fan_a.resize(size_t(F.off)); fan_nb.resize(size_t(F.off));
+        return;
+      }
+      prev = ang;
+      fan_x.push_back(x); fan_y.push_back(y); fan_a.push_back(ang); fan_nb.push_back(nb[size_t(j)]);
+    }
+    fan_of[size_t(k)] = int32_t(fans.size());
+    fans.push_back(F);
+  }
+
+  // The ray's point p (3-D, on the face's plane): -1 inside fan F's polygon, else the face across
+  // the edge it is outside of.
+  int32_t fan_exit(const Fan& F, const double p[3]) const {
+    const double r[3] = {p[0] - F.o[0], p[1] - F.o[1], p[2] - F.o[2]};
+    const double x = r[0] * F.e1[0] + r[1] * F.e1[1] + r[2] * F.e1[2];
+    const double y = r[0] * F.e2[0] + r[1] * F.e2[1] + r[2] * F.e2[2];
+    const double ang = diamond_angle(x, y);
+    const double* A = &fan_a[size_t(F.off)];
+    // the last corner at or below the angle (corner 0 has angle 0)
+    int32_t lo = 0, hi = F.deg;
+    while (hi - lo > 1) {
+      const int32_t mid = (lo + hi) / 2;
+      if (A[mid] <= ang) lo = mid; else hi = mid;
+    }
+    const int32_t j = lo, j1 = j + 1 == F.deg ? 0 : j + 1;
+    const double* X = &fan_x[size_t(F.off)];
+    const double* Y = &fan_y[size_t(F.off)];
+    const double ex = X[j1] - X[j], ey = Y[j1] - Y[j];
+    const double side = ex * (y - Y[j]) - ey * (x - X[j]);  // > 0: left of the CCW edge, inside
+    return side >= 0 ? -1 : fan_nb[size_t(F.off + j)];
+  }
+};
+
+class DualWalk {
+ public:
+  static constexpr int32_t kPatchCap = 4096;  // faces visited per exact height (a point far out)
+
+  // planes: four coefficient arrays over the same nf faces as g; c: a point inside the hull.
+  // False when c is not strictly inside every plane (a hull too thin for the dual: the caller
+  // falls back to its own check).
+  // scale: the hull's half-extents about c per axis; the cube map is laid over directions
+  // divided by them, so that a flat or long hull's directions spread over its cells (a torus
+  // 1000x wider than thick had every point in the cells about its equator, whose centres look
+  // at its caps).
+  // slack: how far below the cut-off a fan's verdict must leave a point (the mesh's tolerance
+  // against its planes) to stand without a scan of the face's neighbours.
+  // cells: another walk over the same faces and c whose cube map this one may share, or null.
+  bool init(const double* const* planes, int32_t nf, const FaceGraph& g, const double c[3], const double scale[3], double slack,
+            const DualWalk* cells = nullptr) {
+    g_ = &g;
+    slack_ = slack;
+    nf_ = nf;
+    for (int k = 0; k < 3; ++k) {
+      c_[k] = c[k];
+      s_[k] = scale[k] > 0 ? scale[k] : 1;
+    }
+    if (nf <= 0) return false;
+    u_.resize(size_t(nf));
+    nx_ = planes[0]; ny_ = planes[1]; nz_ = planes[2]; nd_ = planes[3];
+    hmin_ = INFINITY;
+    hmax_ = 0;
+    for (int32_t k = 0; k < nf; ++k) {
+      const double h = nd_[k] - (nx_[k] * c[0] + ny_[k] * c[1] + nz_[k] * c[2]);
+      if (!(h > 0) || !std::isfinite(h)) return false;
+      hmin_ = std::min(hmin_, h);
+      hmax_ = std::max(hmax_, h);
+      u_[size_t(k)] = {nx_[k] / h, ny_[k] / h, nz_[k] / h, h};
+    }
+    seen_.assign(size_t(nf), 0);
+    stamp_ = 0;
+    // Cube map, two levels: a coarse one walked now, each cell from the previous one's end to
+    // its centre direction, and a fine one (a few faces per cell) whose cells are walked from
+    // their coarse cell when a point first needs them: a 1e5 sphere (2e5 faces) has a few
+    // hundred points to walk, a 1e6 ball (9e3 faces) 2e4, and the fine map's 2.5e4 walks
+    // made up all of the sphere's pass.
+    side_ = int(std::sqrt(double(nf) / 8));
+    side_ = side_ < kCoarse ? kCoarse : (side_ > 64 ? 64 : side_);
+    cells_.assign(size_t(6 * side_ * side_), -1);
+    if (cells) {  // the other plane set's coarse map: starts only, and its planes are close to these
+      coarse_ = cells->coarse_;
+      return true;
+    }
+    coarse_.resize(size_t(6 * kCoarse * kCoarse));
+    int32_t k = 0;
+    double v;
+    for (int a = 0; a < 6; ++a)
+      for (int i = 0; i < kCoarse; ++i)
+        for (int j = 0; j < kCoarse; ++j) {
+          double w[3];
+          cube_direction(a, -1 + (2 * i + 1.0) / kCoarse, -1 + (2 * j + 1.0) / kCoarse, w);
+          bool approx;
+          k = ascend(k, w, v, true, approx);
+          coarse_[size_t((a * kCoarse + i) * kCoarse + j)] = k;
+        }
+    return true;
+  }
+
+  // The faces q may be more than `threshold` above (threshold < 0: the faces it is near), for an
+  // exact test of each: none when the walk's bound rules them out, else the patch of such faces
+  // about the walk's end (compact indices, in out), the walk's end first. False when the patch
+  // had more than `cap` faces (out holds the first cap).
+  bool faces_above(const double q[3], double threshold, size_t cap, std::vector<int32_t>& out) {
+    out.clear();
+    const double dx = q[0] - c_[0], dy = q[1] - c_[1], dz = q[2] - c_[2];
+    if (std::sqrt(dx * dx + dy * dy + dz * dz) - hmin_ <= threshold) return true;
+    double v;
+    const double w[3] = {dx, dy, dz};
+    bool approx;
+    int32_t k = ascend(start(dx, dy, dz), w, v, true, approx);
+    if (approx && bound(v) > threshold - slack_) k = ascend(k, w, v, false, approx);
+    if (bound(v) <= threshold) return true;
+    out.push_back(k);  // the largest ratio: the face q is most likely above
+    bool whole = true;
+    search(k, dx, dy, dz, threshold, [&](int32_t m, double) {
+      if (m == k) return true;
+      if (out.size() >= cap) { whole = false; return false; }
+      out.push_back(m);
+      return true;
+    });
+    return whole;
+  }
+
+  // Whether q is inside the ball about c that is at least -cutoff below every plane.
+  bool in_ball(const double q[3], double cutoff) const {
+    const double dx = q[0] - c_[0], dy = q[1] - c_[1], dz = q[2] - c_[2];
+    return std::sqrt(dx * dx + dy * dy + dz * dz) - hmin_ <= cutoff;
+  }
+
+  // An upper bound on the height of q above the hull's planes when that is <= cutoff; otherwise
+  // the exact height, with `face` set to the face (compact index) it is above most (-INFINITY as
+  // the cut-off asks for the exact height of any point that is outside some plane).
+  // hint: a face to start the walk from (compact index), or -1 for the cube map's.
+  double height(const double q[3], double cutoff, int32_t& face, int32_t hint = -1) {
+    const double dx = q[0] - c_[0], dy = q[1] - c_[1], dz = q[2] - c_[2];
+    face = -1;
+    // inside the ball: n_k . (q - c) - h_k <= |q - c| - h_min for every unit n_k
+    const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
+    if (r - hmin_ <= cutoff) return r - hmin_;
+    double v;
+    const double w[3] = {dx, dy, dz};
+    bool approx;
+    int32_t k = ascend(hint >= 0 ? hint : start(dx, dy, dz), w, v, true, approx);
+    // a fan's verdict near the cut-off: the neighbours' planes decide
+    if (approx && bound(v) > cutoff - slack_) k = ascend(k, w, v, false, approx);
+    const double ub = bound(v);
+    if (ub <= cutoff || !(v > 1)) { face = k; return ub; }
+    return patch(k, dx, dy, dz, face);
+  }
+
+ private:
+  const FaceGraph* g_ = nullptr;
+  int32_t nf_ = 0;
+  double c_[3] = {0, 0, 0}, s_[3] = {1, 1, 1};
+  const double *nx_ = nullptr, *ny_ = nullptr, *nz_ = nullptr, *nd_ = nullptr;
+  // a dual vertex and h_k in one half cache line: the walks' loads are random over the faces
+  struct Dual {
+    double x, y, z, h;
+  };
+  std::vector<Dual> u_;
+  double hmin_ = 0, hmax_ = 0, slack_ = 0;
+  int side_ = 4;  // cube-map cells along each edge of a cube face
+  static constexpr int kCoarse = 8;
+  std::vector<int32_t> coarse_, cells_, seen_, stack_;
+  int32_t stamp_ = 0;
+
+  void cube_direction(int a, double x, double y, double w[3]) const {
+    const int ax = a >> 1;
+    w[ax] = (a & 1) ? -1.0 : 1.0;
+    w[(ax + 1) % 3] = x;
+    w[(ax + 2) % 3] = y;
+    for (int k = 0; k < 3; ++k) w[k] *= s_[k];
+  }
+
+  // The start of a walk for q - c: its fine cell's face, walked to first from the coarse cell's.
+  int32_t start(double dx, double dy, double dz) {
+    const double d[3] = {dx / s_[0], dy / s_[1], dz / s_[2]};
+    const double ad[3] = {std::fabs(d[0]), std::fabs(d[1]), std::fabs(d[2])};
+    const int ax = (ad[0] >= ad[1] && ad[0] >= ad[2]) ? 0 : (ad[1] >= ad[2] ? 1 : 2);
+    if (!(ad[ax] > 0)) return 0;
+    const int a = 2 * ax + (d[ax] < 0 ? 1 : 0);
+    const double tx = d[(ax + 1) % 3] / ad[ax], ty = d[(ax + 2) % 3] / ad[ax];
+    auto cell = [](double t, int side) {
+      const int c = int((t + 1) * 0.5 * side);
+      return c < 0 ? 0 : (c >= side ? side - 1 : c);
+    };
+    const int i = cell(tx, side_), j = cell(ty, side_);
+    int32_t& k = cells_[size_t((a * side_ + i) * side_ + j)];
+    if (k < 0) {
+      double w[3], v;
+      cube_direction(a, -1 + (2 * i + 1.0) / side_, -1 + (2 * j + 1.0) / side_, w);
+      bool approx;
+      k = ascend(coarse_[size_t((a * kCoarse + cell(tx, kCoarse)) * kCoarse + cell(ty, kCoarse))], w, v, true, approx);
+    }
+    return k;
+  }
+
+  // the height bound of a point whose largest ratio is v (see the top)
+  double bound(double v) const { return v > 1 ? hmax_ * (v - 1) : hmin_ * (v - 1); }
+  double ratio(int32_t k, const double w[3]) const {
+    const Dual& u = u_[size_t(k)];
+    return u.x * w[0] + u.y * w[1] + u.z * w[2];
+  }
+
+  // Steepest ascent of u_k . w from face k; strictly increasing, so it ends (bounded anyway).
+  // With `fans`, a face with a fan is left across the edge the ray passes outside of, or ends
+  // the walk (`approx`) when the ray leaves the hull through its polygon.
+  int32_t ascend(int32_t k, const double w[3], double& v, bool fans, bool& approx) const {
+    const double wx = w[0], wy = w[1], wz = w[2];
+    approx = false;
+    v = ratio(k, w);
+    for (int32_t steps = 0; steps < nf_; ++steps) {
+      const int32_t fi = fans ? g_->fan_of[size_t(k)] : -1;
+      if (fi >= 0 && v > 0) {
+        const double p[3] = {c_[0] + wx / v, c_[1] + wy / v, c_[2] + wz / v};
+        const int32_t m = g_->fan_exit(g_->fans[size_t(fi)], p);
+        if (m < 0) { approx = true; return k; }
+        const double x = ratio(m, w);
+        if (x > v) { k = m; v = x; continue; }
+      }
+      int32_t best = -1;
+      double bv = v;
+      for (int32_t a = g_->off[size_t(k)]; a < g_->off[size_t(k) + 1]; ++a) {
+        const int32_t m = g_->adj[size_t(a)];
+        const Dual& u = u_[size_t(m)];
+        const double x = u.x * wx + u.y * wy + u.z * wz;
+        if (x > bv) { bv = x; best = m; }
+      }
+      if (best < 0) break;
+      k = best;
+      v = bv;
+    }
+    return k;
+  }
+
+  // The exact height over the patch of faces with positive height about face k (which has one).
+  double patch(int32_t k, double dx, double dy, double dz, int32_t& face) {
+    double best = -INFINITY;
+    face = k;
+    search(k, dx, dy, dz, 0.0, [&](int32_t m, double x) {
+      if (x > best) { best = x; face = m; }
+      return true;
+    });
+    return best;
+  }
+
+  // Visits face k and every face reached from it through faces more than `threshold` above q
+  // (d = q - c), calling visit(m, height) for each of those (kPatchCap faces at most) until
+  // visit returns false.
+  template <class Visit>
+  void search(int32_t k, double dx, double dy, double dz, double threshold, Visit visit) {
+    if (++stamp_ == 0) { std::fill(seen_.begin(), seen_.end(), 0); stamp_ = 1; }
+    auto hgt = [&](int32_t m) { return nx_[m] * dx + ny_[m] * dy + nz_[m] * dz - u_[size_t(m)].h; };
+    stack_.clear();
+    stack_.push_back(k);
+    seen_[size_t(k)] = stamp_;
+    const double h0 = hgt(k);
+    if (h0 > threshold && !visit(k, h0)) return;
+    for (int32_t visited = 0; !stack_.empty() && visited < kPatchCap; ++visited) {
+      const int32_t f = stack_.back();
+      stack_.pop_back();
+      for (int32_t a = g_->off[size_t(f)]; a < g_->off[size_t(f) + 1]; ++a) {
+        const int32_t m = g_->adj[size_t(a)];
+        if (seen_[size_t(m)] == stamp_) continue;
+        seen_[size_t(m)] = stamp_;
+        const double x = hgt(m);
+        if (!(x > threshold)) continue;
+        if (!visit(m, x)) return;
+        stack_.push_back(m);
+      }
+    }
+  }
+};
+
+}  // namespace qh
