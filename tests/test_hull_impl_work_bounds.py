@@ -63,15 +63,15 @@ def test_large_capsule_ok_is_contained():
     assert h.stats["contain_reinserted"] > 0, h.stats
 
 
-def test_containment_walk_crosses_a_face_with_thousands_of_edges():
-    """A flat float32 torus (the nightly's case 69, 11966 points; its caps border every face of
-    its rim): a walk that stops on a cap decides by the cap's fan (walk.h Fan), not by the
-    cap's thousands of neighbours. Before the walk it ended failed."""
+def test_containment_walk_crosses_a_face_with_many_edges():
+    """A flat float32 torus (the nightly's case 69, 11966 points): its caps border the faces of
+    its rim (193 edges), so a walk across a cap compares all of them. Before the walk it ended
+    failed."""
     c = draw_large_case(20261215, 69)
     assert c.generator == "torus"
     h = quickhull(c.points)
     _assert_contained_by_the_walk(c.points, h)
-    assert max(len(f) for f in h.faces) >= 32  # the fan's threshold, FaceGraph::kFanMin
+    assert max(len(f) for f in h.faces) >= 100
 
 
 def test_small_hulls_judge_every_point_against_every_plane():

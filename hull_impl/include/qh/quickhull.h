@@ -601,8 +601,6 @@ class Quickhull {
   // this pass let stay within 2 eps of it measured 2.00-2.92 eps for the oracle (fuzz seed 8,
   // talk/float32, 20000 cases: 9 "ok" hulls with such points).
   static constexpr double kOracleReinsert = 1.9, kOracleMinExtent = 32;
-  // walk.h: a fan's verdict stands for a point at least this far (eps) below the cut-off
-  static constexpr double kFanSlack = 4;
   // exact containment beyond the all-pairs bound: faces near one point tested exactly, at most
   static constexpr size_t kExactNear = 64;
   void oracle_plane(int32_t f, double o[4]) {
@@ -825,7 +823,8 @@ class Quickhull {
       // First the points the faces keep as coplanar records (within eps of the face's plane),
       // each walked from its face: on a dense surface most points that can be outside are these,
       // and a cube-map cell can hold dozens of thin faces (a 9779-face prism: 10 steps a walk
-      // from the map, 1/3 of its build). The stamp keeps the second scan from repeating them.
+      // from the map, 1/3 of its build; it also makes a walk that would stop on a face with
+      // thousands of edges, a flat hull's cap, rare). The stamp keeps the second scan from repeating them.
       // Gathered first: a re-insertion adds a record, which may compact the segments.
       std::vector<std::pair<int32_t, int32_t>> recorded;
       for (size_t k = 0; k < nfaces; ++k) {
@@ -893,32 +892,13 @@ class Quickhull {
       if (m < 0) return false;
       graph_.adj[size_t(fill[size_t(kof[size_t(S.e_face[e])])]++)] = m;
     }
-    std::vector<double> corners;
-    std::vector<int32_t> nbs;
-    for (int32_t k = 0; k < nf; ++k) {
-      if (graph_.off[size_t(k) + 1] - graph_.off[size_t(k)] < FaceGraph::kFanMin) continue;
-      // corner j: the tail of edge j (the head of its prev), then the face across edge j
-      corners.clear();
-      nbs.clear();
-      const int32_t e0 = S.f_edge[faces[size_t(k)]];
-      int32_t e = e0;
-      for (int32_t guard = 0; guard < S.ecap; ++guard) {
-        const Vec3<double> v = convert<double>(S.p[S.e_head[S.e_prev[e]]]);
-        corners.push_back(v.x); corners.push_back(v.y); corners.push_back(v.z);
-        nbs.push_back(kof[size_t(S.e_face[S.e_twin[e]])]);
-        e = S.e_next[e];
-        if (e == e0) break;
-      }
-      const double n[3] = {P[0][0][size_t(k)], P[0][1][size_t(k)], P[0][2][size_t(k)]};
-      if (e == e0) graph_.add_fan(k, corners, nbs, n);
-    }
     if (nv == 0) return false;
     for (int k = 0; k < 3; ++k) c[k] /= double(nv);
     double ext[3];
     for (int k = 0; k < 3; ++k) ext[k] = std::max(hi[k] - c[k], c[k] - lo[k]);
     for (int s = 0; s < (by_oracle ? 2 : 1); ++s) {
       const double* planes[4] = {P[s][0].data(), P[s][1].data(), P[s][2].data(), P[s][3].data()};
-      if (!walk_[s].init(planes, nf, graph_, c, ext, kFanSlack * double(S.eps), s ? &walk_[0] : nullptr)) return false;
+      if (!walk_[s].init(planes, nf, graph_, c, ext, s ? &walk_[0] : nullptr)) return false;
     }
     return true;
   }

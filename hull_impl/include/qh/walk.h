@@ -31,101 +31,13 @@
 
 namespace qh {
 
-// The exit test of a face with many edges (a cap of a flat hull borders thousands of faces, and
-// a walk that stops there would compare every one): is the point where the ray leaves the face's
-// plane inside its polygon? The corners' angles about their mean o are monotone around a convex
-// polygon (checked when built), so a binary search finds the wedge (o, V_j, V_j+1) the point is
-// in and one edge test decides it. Inside the polygon, the face is the one the ray leaves the
-// hull by (up to the fat-plane tolerance of the mesh against its planes: callers check again by
-// the planes near their cut-off); outside, the face across that edge is the next step.
-struct Fan {
-  int32_t off = 0, deg = 0;  // into FaceGraph::fan_x, fan_y, fan_a, fan_nb
-  double o[3], e1[3], e2[3];  // the corners' mean and an orthonormal basis of the face's plane
-};
-
-// A monotone stand-in for the angle of (x, y) in [0, 4): no atan2 in the walk.
-inline double diamond_angle(double x, double y) {
-  const double s = std::fabs(x) + std::fabs(y);
-  if (!(s > 0)) return 0;
-  if (y >= 0) return x >= 0 ? y / s : 1 - x / s;
-  return x < 0 ? 2 - y / s : 3 + x / s;
-}
-
 // Face adjacency of the live faces, compacted: faces k = 0..nf-1, neighbours adj[off[k]..off[k+1]).
 struct FaceGraph {
-  static constexpr int32_t kFanMin = 32;  // edges from which a face gets a fan
   std::vector<int32_t> off, adj;
-  std::vector<int32_t> fan_of;  // per face: its fan, or -1
-  std::vector<Fan> fans;
-  std::vector<double> fan_x, fan_y, fan_a;  // corners in the face's basis, their angles
-  std::vector<int32_t> fan_nb;              // the face across the edge from corner j to j + 1
 
   void clear(int32_t nf) {
     off.assign(size_t(nf) + 1, 0);
     adj.clear();
-    fan_of.assign(size_t(nf), -1);
-    fans.clear();
-    fan_x.clear(); fan_y.clear(); fan_a.clear(); fan_nb.clear();
-  }
-
-  // Face k's corners in loop order (CCW seen from outside, normal n), corner j followed by the
-  // edge to corner j + 1 whose other face is nb[j]. Nothing when the angles are not monotone (a
-  // polygon not convex about its mean).
-  void add_fan(int32_t k, const std::vector<double>& xyz, const std::vector<int32_t>& nb, const double n[3]) {
-    const int32_t d = int32_t(nb.size());
-    Fan F;
-    F.off = int32_t(fan_a.size());
-    F.deg = d;
-    for (int i = 0; i < 3; ++i) F.o[i] = 0;
-    for (int32_t j = 0; j < d; ++j)
-      for (int i = 0; i < 3; ++i) F.o[i] += xyz[size_t(3 * j + i)] / d;
-    double a[3] = {xyz[0] - F.o[0], xyz[1] - F.o[1], xyz[2] - F.o[2]};
-    const double an = a[0] * n[0] + a[1] * n[1] + a[2] * n[2];
-    for (int i = 0; i < 3; ++i) a[i] -= an * n[i];
-    const double al = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-    if (!(al > 0)) return;
-    for (int i = 0; i < 3; ++i) F.e1[i] = a[i] / al;
-    F.e2[0] = n[1] * F.e1[2] - n[2] * F.e1[1];
-    F.e2[1] = n[2] * F.e1[0] - n[0] * F.e1[2];
-    F.e2[2] = n[0] * F.e1[1] - n[1] * F.e1[0];
-    // corner 0 is on e1 (angle 0): the angles increase from there, or the fan is not kept
-    double prev = -1;
-    for (int32_t j = 0; j < d; ++j) {
-      const double r[3] = {xyz[size_t(3 * j)] - F.o[0], xyz[size_t(3 * j + 1)] - F.o[1], xyz[size_t(3 * j + 2)] - F.o[2]};
-      const double x = r[0] * F.e1[0] + r[1] * F.e1[1] + r[2] * F.e1[2];
-      const double y = r[0] * F.e2[0] + r[1] * F.e2[1] + r[2] * F.e2[2];
-      const double ang = j == 0 ? 0.0 : diamond_angle(x, y);
-      if (!(ang > prev)) {
-        fan_x.resize(size_t(F.off)); fan_y.resize(size_t(F.off)); fan_a.resize(size_t(F.off)); fan_nb.resize(size_t(F.off));
-        return;
-      }
-      prev = ang;
-      fan_x.push_back(x); fan_y.push_back(y); fan_a.push_back(ang); fan_nb.push_back(nb[size_t(j)]);
-    }
-    fan_of[size_t(k)] = int32_t(fans.size());
-    fans.push_back(F);
-  }
-
-  // The ray's point p (3-D, on the face's plane): -1 inside fan F's polygon, else the face across
-  // the edge it is outside of.
-  int32_t fan_exit(const Fan& F, const double p[3]) const {
-    const double r[3] = {p[0] - F.o[0], p[1] - F.o[1], p[2] - F.o[2]};
-    const double x = r[0] * F.e1[0] + r[1] * F.e1[1] + r[2] * F.e1[2];
-    const double y = r[0] * F.e2[0] + r[1] * F.e2[1] + r[2] * F.e2[2];
-    const double ang = diamond_angle(x, y);
-    const double* A = &fan_a[size_t(F.off)];
-    // the last corner at or below the angle (corner 0 has angle 0)
-    int32_t lo = 0, hi = F.deg;
-    while (hi - lo > 1) {
-      const int32_t mid = (lo + hi) / 2;
-      if (A[mid] <= ang) lo = mid; else hi = mid;
-    }
-    const int32_t j = lo, j1 = j + 1 == F.deg ? 0 : j + 1;
-    const double* X = &fan_x[size_t(F.off)];
-    const double* Y = &fan_y[size_t(F.off)];
-    const double ex = X[j1] - X[j], ey = Y[j1] - Y[j];
-    const double side = ex * (y - Y[j]) - ey * (x - X[j]);  // > 0: left of the CCW edge, inside
-    return side >= 0 ? -1 : fan_nb[size_t(F.off + j)];
   }
 };
 
@@ -140,13 +52,10 @@ class DualWalk {
   // divided by them, so that a flat or long hull's directions spread over its cells (a torus
   // 1000x wider than thick had every point in the cells about its equator, whose centres look
   // at its caps).
-  // slack: how far below the cut-off a fan's verdict must leave a point (the mesh's tolerance
-  // against its planes) to stand without a scan of the face's neighbours.
   // cells: another walk over the same faces and c whose cube map this one may share, or null.
-  bool init(const double* const* planes, int32_t nf, const FaceGraph& g, const double c[3], const double scale[3], double slack,
+  bool init(const double* const* planes, int32_t nf, const FaceGraph& g, const double c[3], const double scale[3],
             const DualWalk* cells = nullptr) {
     g_ = &g;
-    slack_ = slack;
     nf_ = nf;
     for (int k = 0; k < 3; ++k) {
       c_[k] = c[k];
@@ -186,8 +95,7 @@ class DualWalk {
         for (int j = 0; j < kCoarse; ++j) {
           double w[3];
           cube_direction(a, -1 + (2 * i + 1.0) / kCoarse, -1 + (2 * j + 1.0) / kCoarse, w);
-          bool approx;
-          k = ascend(k, w, v, true, approx);
+          k = ascend(k, w, v);
           coarse_[size_t((a * kCoarse + i) * kCoarse + j)] = k;
         }
     return true;
@@ -203,9 +111,7 @@ class DualWalk {
     if (std::sqrt(dx * dx + dy * dy + dz * dz) - hmin_ <= threshold) return true;
     double v;
     const double w[3] = {dx, dy, dz};
-    bool approx;
-    int32_t k = ascend(start(dx, dy, dz), w, v, true, approx);
-    if (approx && bound(v) > threshold - slack_) k = ascend(k, w, v, false, approx);
+    const int32_t k = ascend(start(dx, dy, dz), w, v);
     if (bound(v) <= threshold) return true;
     out.push_back(k);  // the largest ratio: the face q is most likely above
     bool whole = true;
@@ -236,10 +142,7 @@ class DualWalk {
     if (r - hmin_ <= cutoff) return r - hmin_;
     double v;
     const double w[3] = {dx, dy, dz};
-    bool approx;
-    int32_t k = ascend(hint >= 0 ? hint : start(dx, dy, dz), w, v, true, approx);
-    // a fan's verdict near the cut-off: the neighbours' planes decide
-    if (approx && bound(v) > cutoff - slack_) k = ascend(k, w, v, false, approx);
+    const int32_t k = ascend(hint >= 0 ? hint : start(dx, dy, dz), w, v);
     const double ub = bound(v);
     if (ub <= cutoff || !(v > 1)) { face = k; return ub; }
     return patch(k, dx, dy, dz, face);
@@ -255,7 +158,7 @@ class DualWalk {
     double x, y, z, h;
   };
   std::vector<Dual> u_;
-  double hmin_ = 0, hmax_ = 0, slack_ = 0;
+  double hmin_ = 0, hmax_ = 0;
   int side_ = 4;  // cube-map cells along each edge of a cube face
   static constexpr int kCoarse = 8;
   std::vector<int32_t> coarse_, cells_, seen_, stack_;
@@ -286,8 +189,7 @@ class DualWalk {
     if (k < 0) {
       double w[3], v;
       cube_direction(a, -1 + (2 * i + 1.0) / side_, -1 + (2 * j + 1.0) / side_, w);
-      bool approx;
-      k = ascend(coarse_[size_t((a * kCoarse + cell(tx, kCoarse)) * kCoarse + cell(ty, kCoarse))], w, v, true, approx);
+      k = ascend(coarse_[size_t((a * kCoarse + cell(tx, kCoarse)) * kCoarse + cell(ty, kCoarse))], w, v);
     }
     return k;
   }
@@ -300,21 +202,10 @@ class DualWalk {
   }
 
   // Steepest ascent of u_k . w from face k; strictly increasing, so it ends (bounded anyway).
-  // With `fans`, a face with a fan is left across the edge the ray passes outside of, or ends
-  // the walk (`approx`) when the ray leaves the hull through its polygon.
-  int32_t ascend(int32_t k, const double w[3], double& v, bool fans, bool& approx) const {
+  int32_t ascend(int32_t k, const double w[3], double& v) const {
     const double wx = w[0], wy = w[1], wz = w[2];
-    approx = false;
     v = ratio(k, w);
     for (int32_t steps = 0; steps < nf_; ++steps) {
-      const int32_t fi = fans ? g_->fan_of[size_t(k)] : -1;
-      if (fi >= 0 && v > 0) {
-        const double p[3] = {c_[0] + wx / v, c_[1] + wy / v, c_[2] + wz / v};
-        const int32_t m = g_->fan_exit(g_->fans[size_t(fi)], p);
-        if (m < 0) { approx = true; return k; }
-        const double x = ratio(m, w);
-        if (x > v) { k = m; v = x; continue; }
-      }
       int32_t best = -1;
       double bv = v;
       for (int32_t a = g_->off[size_t(k)]; a < g_->off[size_t(k) + 1]; ++a) {
