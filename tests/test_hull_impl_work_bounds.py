@@ -21,14 +21,21 @@ def _heights_eps(p, h):
     import numpy as np
 
     planes = np.asarray(h.planes)
-    return (p @ planes[:, :3].T - planes[:, 3]).max(axis=1) / h.epsilon
+    chunks = [(p[a:a + 4096] @ planes[:, :3].T - planes[:, 3]).max(axis=1) for a in range(0, len(p), 4096)]
+    return np.concatenate(chunks) / h.epsilon
 
 
-def _assert_contained_by_the_walk(p, h):
+def _assert_contained_by_the_walk(p, h, vertices=True):
     """ok, every point within the final bound (2 eps, with room for the rounding of p @ n), and
-    judged by the containment check's walk (walk.h) on every pass, not by a sample."""
+    judged by the containment check's walk (walk.h) on every pass, not by a sample. Without
+    `vertices`, hull vertices are left out: a vertex can be above the extended plane of a face
+    it is not near (the oracles measure its distance to the hull, not to planes)."""
+    import numpy as np
+
     assert h.status == "ok", h.message
     worst = _heights_eps(p, h)
+    if not vertices:
+        worst = np.delete(worst, np.asarray(h.vertex_ids))
     assert worst.max() <= 2 + 1e-6, (worst.max(), int((worst > 2).sum()))
     assert h.stats["contain_partial"] == 0, h.stats
     assert h.stats["contain_walked"] > 0, h.stats
@@ -72,6 +79,18 @@ def test_containment_walk_crosses_a_face_with_many_edges():
     h = quickhull(c.points)
     _assert_contained_by_the_walk(c.points, h)
     assert max(len(f) for f in h.faces) >= 100
+
+
+def test_thin_prism_walk_starts_near_the_point():
+    """A 97k-point float32 prism, a thin slab (the 2026-12-15 shortened nightly's large case
+    697): from the cube map's face, the walk for point 7739 ended on a cap face 85 eps above
+    it, a local maximum of the ratio, while the point was 2.35 eps above a side face 7 steps
+    away; the hull came out ok with it outside. Walks now start from a face whose centroid
+    shares the point's grid cell (walk.h FaceGraph::near_face)."""
+    c = draw_large_case(2026121503, 697)
+    assert c.generator == "prism" and len(c.points) > 90_000
+    h = quickhull(c.points)
+    _assert_contained_by_the_walk(c.points, h, vertices=False)
 
 
 def test_small_hulls_judge_every_point_against_every_plane():

@@ -893,6 +893,10 @@ class Quickhull {
       graph_.adj[size_t(fill[size_t(kof[size_t(S.e_face[e])])]++)] = m;
     }
     if (nv == 0) return false;
+    graph_.build_grid(nf, lo, hi, [&](int32_t k, double x[3]) {
+      const Vec3<double> v = convert<double>(S.f_c[faces[size_t(k)]]);
+      x[0] = v.x; x[1] = v.y; x[2] = v.z;
+    });
     for (int k = 0; k < 3; ++k) c[k] /= double(nv);
     double ext[3];
     for (int k = 0; k < 3; ++k) ext[k] = std::max(hi[k] - c[k], c[k] - lo[k]);

@@ -17,9 +17,10 @@
 // point outside sees form one connected patch) and the height is exact.
 //
 // A ball about c of radius h_min is inside every plane: a point within it is decided by one
-// distance. A cube map of directions from c (6 x side_^2 cells, each with the face of largest
-// ratio along its centre direction) starts each walk near its end, unless the caller knows a
-// face near the point (the face that keeps it as a coplanar record).
+// distance. A walk starts on a face near the point: the face that keeps it as a coplanar record
+// (the caller's hint), else a face whose centroid shares its grid cell (FaceGraph), else the
+// face a cube map of directions from c gives (6 x side_^2 cells, each with the face of largest
+// ratio along its centre direction).
 //
 // A hull within the fat-plane tolerance of convex, not exactly convex, may have a local maximum
 // of the ratio that is not the global one; such a walk stops early and can miss a plane a point
@@ -34,11 +35,51 @@ namespace qh {
 // Face adjacency of the live faces, compacted: faces k = 0..nf-1, neighbours adj[off[k]..off[k+1]).
 struct FaceGraph {
   std::vector<int32_t> off, adj;
+  // A uniform grid over the hull's bounding box, about one cell per face: per cell the last face
+  // whose centroid is in it, or -1. A walk from the face near the point stays where the point
+  // is; from the cube map's face, on a thin slab, it can end on a face of the far side of a cap
+  // whose planes tilt by their tolerance over that distance (a 97k-point prism: a local maximum
+  // 85 eps above a point that was 2.35 eps above a side face 7 steps away).
+  std::vector<int32_t> grid;
+  double glo[3] = {0, 0, 0}, ginv[3] = {0, 0, 0};
+  int gn = 0;
 
   void clear(int32_t nf) {
     off.assign(size_t(nf) + 1, 0);
     adj.clear();
+    grid.clear();
+    gn = 0;
   }
+
+  // centroid(k, xyz) writes face k's centroid; lo/hi: the box of the hull's vertices
+  template <class Centroid>
+  void build_grid(int32_t nf, const double lo[3], const double hi[3], Centroid centroid) {
+    gn = int(std::ceil(std::cbrt(double(nf))));
+    gn = gn < 1 ? 1 : (gn > 256 ? 256 : gn);
+    for (int i = 0; i < 3; ++i) {
+      glo[i] = lo[i];
+      ginv[i] = hi[i] > lo[i] ? gn / (hi[i] - lo[i]) : 0;
+    }
+    grid.assign(size_t(gn) * size_t(gn) * size_t(gn), -1);
+    for (int32_t k = 0; k < nf; ++k) {
+      double x[3];
+      centroid(k, x);
+      grid[cell(x)] = k;
+    }
+  }
+
+  size_t cell(const double x[3]) const {
+    size_t c = 0;
+    for (int i = 0; i < 3; ++i) {
+      int j = int((x[i] - glo[i]) * ginv[i]);
+      j = j < 0 ? 0 : (j >= gn ? gn - 1 : j);
+      c = c * size_t(gn) + size_t(j);
+    }
+    return c;
+  }
+
+  // a face whose centroid is in q's cell, or -1
+  int32_t near_face(const double q[3]) const { return gn > 0 ? grid[cell(q)] : -1; }
 };
 
 class DualWalk {
@@ -111,7 +152,8 @@ class DualWalk {
     if (std::sqrt(dx * dx + dy * dy + dz * dz) - hmin_ <= threshold) return true;
     double v;
     const double w[3] = {dx, dy, dz};
-    const int32_t k = ascend(start(dx, dy, dz), w, v);
+    const int32_t g = g_->near_face(q);
+    const int32_t k = ascend(g >= 0 ? g : start(dx, dy, dz), w, v);
     if (bound(v) <= threshold) return true;
     out.push_back(k);  // the largest ratio: the face q is most likely above
     bool whole = true;
@@ -142,6 +184,7 @@ class DualWalk {
     if (r - hmin_ <= cutoff) return r - hmin_;
     double v;
     const double w[3] = {dx, dy, dz};
+    if (hint < 0) hint = g_->near_face(q);
     const int32_t k = ascend(hint >= 0 ? hint : start(dx, dy, dz), w, v);
     const double ub = bound(v);
     if (ub <= cutoff || !(v > 1)) { face = k; return ub; }
