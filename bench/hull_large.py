@@ -12,22 +12,13 @@ from __future__ import annotations
 
 import argparse
 import math
-import statistics
-import time
 from collections import defaultdict
 
+from hull_speed import median_seconds
 
-def seconds(fn, repeats: int, once_over: float = 2.0) -> float:
-    """Median of `repeats` runs, or the first run alone when it takes over `once_over` s (Qhull
-    takes ~3 minutes on one 42k-point polygon ring here)."""
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-        if times[0] > once_over:
-            break
-    return statistics.median(times)
+# a run over this many seconds is not repeated (Qhull takes ~3 minutes on one 42k-point
+# polygon ring here)
+ONCE_OVER = 2.0
 
 
 def main() -> None:
@@ -56,12 +47,12 @@ def main() -> None:
         p = c.points
         timed += 1
         h = quickhull(p)
-        ours = seconds(lambda: quickhull(p), args.repeats)
+        ours = median_seconds(lambda: quickhull(p), args.repeats, ONCE_OVER)
         try:
-            qh = seconds(lambda: ConvexHull(p), args.repeats)
+            qh = median_seconds(lambda: ConvexHull(p), args.repeats, ONCE_OVER)
         except Exception:  # Qhull refuses flat input; its ratio is left out
             qh = math.nan
-        mf = seconds(lambda: manifold3d.Manifold.hull_points(p).to_mesh64(), args.repeats)
+        mf = median_seconds(lambda: manifold3d.Manifold.hull_points(p).to_mesh64(), args.repeats, ONCE_OVER)
         ratios[c.generator].append((qh / ours, mf / ours))
         print(f"{index - 1:>5} {c.generator:>18} {len(p):>7} | {ours:8.4f} {qh:8.4f} {mf:8.4f} | "
               f"{qh / ours:7.2f}x {mf / ours:7.2f}x | {h.status}, {h.stats['contain_walked']}")

@@ -28,12 +28,15 @@ def sphere(n: int, rng) -> np.ndarray:
     return p / np.linalg.norm(p, axis=1)[:, None]
 
 
-def median_seconds(fn, repeats: int) -> float:
+def median_seconds(fn, repeats: int, once_over: float = float("inf")) -> float:
+    """Median of `repeats` runs, or the first run alone when it takes over `once_over` s."""
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter()
         fn()
         times.append(time.perf_counter() - t0)
+        if times[0] > once_over:
+            break
     return statistics.median(times)
 
 

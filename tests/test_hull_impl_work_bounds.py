@@ -16,13 +16,18 @@ def test_needle_far_off_origin_does_not_repartition_its_coplanar_points_forever(
     assert h.stats["orphans"] < 100 * len(c.points), h.stats["orphans"]
 
 
-def _heights_eps(p, h):
-    """Every point's height above the hull's highest plane, in eps (numpy, every pair)."""
+def _heights(p, h):
+    """Every point's height above the hull's highest plane (numpy, every pair, in chunks)."""
     import numpy as np
 
     planes = np.asarray(h.planes)
     chunks = [(p[a:a + 4096] @ planes[:, :3].T - planes[:, 3]).max(axis=1) for a in range(0, len(p), 4096)]
-    return np.concatenate(chunks) / h.epsilon
+    return np.concatenate(chunks)
+
+
+def _heights_eps(p, h):
+    """_heights in eps."""
+    return _heights(p, h) / h.epsilon
 
 
 def _assert_contained_by_the_walk(p, h, vertices=True):
@@ -133,7 +138,4 @@ def test_exact_large_hull_judges_every_point():
     h = quickhull(p, epsilon="exact")
     assert h.status == "ok", h.message
     assert h.stats["contain_partial"] == 0 and h.stats["contain_walked"] > 0, h.stats
-    planes = np.asarray(h.planes)
-    scale = np.abs(p).max()
-    for a in range(0, len(p), 8192):
-        assert (p[a:a + 8192] @ planes[:, :3].T - planes[:, 3]).max() <= 1e-12 * scale
+    assert _heights(p, h).max() <= 1e-12 * np.abs(p).max()

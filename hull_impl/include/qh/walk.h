@@ -104,11 +104,11 @@ class DualWalk {
     }
     if (nf <= 0) return false;
     u_.resize(size_t(nf));
-    nx_ = planes[0]; ny_ = planes[1]; nz_ = planes[2]; nd_ = planes[3];
+    nx_ = planes[0]; ny_ = planes[1]; nz_ = planes[2];
     hmin_ = INFINITY;
     hmax_ = 0;
     for (int32_t k = 0; k < nf; ++k) {
-      const double h = nd_[k] - (nx_[k] * c[0] + ny_[k] * c[1] + nz_[k] * c[2]);
+      const double h = planes[3][k] - (nx_[k] * c[0] + ny_[k] * c[1] + nz_[k] * c[2]);
       if (!(h > 0) || !std::isfinite(h)) return false;
       hmin_ = std::min(hmin_, h);
       hmax_ = std::max(hmax_, h);
@@ -148,16 +148,14 @@ class DualWalk {
   // had more than `cap` faces (out holds the first cap).
   bool faces_above(const double q[3], double threshold, size_t cap, std::vector<int32_t>& out) {
     out.clear();
-    const double dx = q[0] - c_[0], dy = q[1] - c_[1], dz = q[2] - c_[2];
-    if (std::sqrt(dx * dx + dy * dy + dz * dz) - hmin_ <= threshold) return true;
+    const double d[3] = {q[0] - c_[0], q[1] - c_[1], q[2] - c_[2]};
+    if (ball(d) <= threshold) return true;
     double v;
-    const double w[3] = {dx, dy, dz};
-    const int32_t g = g_->near_face(q);
-    const int32_t k = ascend(g >= 0 ? g : start(dx, dy, dz), w, v);
+    const int32_t k = locate(q, d, -1, v);
     if (bound(v) <= threshold) return true;
     out.push_back(k);  // the largest ratio: the face q is most likely above
     bool whole = true;
-    search(k, dx, dy, dz, threshold, [&](int32_t m, double) {
+    search(k, d, threshold, [&](int32_t m, double) {
       if (m == k) return true;
       if (out.size() >= cap) { whole = false; return false; }
       out.push_back(m);
@@ -168,34 +166,31 @@ class DualWalk {
 
   // Whether q is inside the ball about c that is at least -cutoff below every plane.
   bool in_ball(const double q[3], double cutoff) const {
-    const double dx = q[0] - c_[0], dy = q[1] - c_[1], dz = q[2] - c_[2];
-    return std::sqrt(dx * dx + dy * dy + dz * dz) - hmin_ <= cutoff;
+    const double d[3] = {q[0] - c_[0], q[1] - c_[1], q[2] - c_[2]};
+    return ball(d) <= cutoff;
   }
 
   // An upper bound on the height of q above the hull's planes when that is <= cutoff; otherwise
   // the exact height, with `face` set to the face (compact index) it is above most (-INFINITY as
   // the cut-off asks for the exact height of any point that is outside some plane).
-  // hint: a face to start the walk from (compact index), or -1 for the cube map's.
+  // hint: a face to start the walk from (compact index), or -1 (locate's own starts).
   double height(const double q[3], double cutoff, int32_t& face, int32_t hint = -1) {
-    const double dx = q[0] - c_[0], dy = q[1] - c_[1], dz = q[2] - c_[2];
+    const double d[3] = {q[0] - c_[0], q[1] - c_[1], q[2] - c_[2]};
     face = -1;
-    // inside the ball: n_k . (q - c) - h_k <= |q - c| - h_min for every unit n_k
-    const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
-    if (r - hmin_ <= cutoff) return r - hmin_;
+    const double b = ball(d);
+    if (b <= cutoff) return b;
     double v;
-    const double w[3] = {dx, dy, dz};
-    if (hint < 0) hint = g_->near_face(q);
-    const int32_t k = ascend(hint >= 0 ? hint : start(dx, dy, dz), w, v);
+    const int32_t k = locate(q, d, hint, v);
     const double ub = bound(v);
     if (ub <= cutoff || !(v > 1)) { face = k; return ub; }
-    return patch(k, dx, dy, dz, face);
+    return patch(k, d, face);
   }
 
  private:
   const FaceGraph* g_ = nullptr;
   int32_t nf_ = 0;
   double c_[3] = {0, 0, 0}, s_[3] = {1, 1, 1};
-  const double *nx_ = nullptr, *ny_ = nullptr, *nz_ = nullptr, *nd_ = nullptr;
+  const double *nx_ = nullptr, *ny_ = nullptr, *nz_ = nullptr;
   // a dual vertex and h_k in one half cache line: the walks' loads are random over the faces
   struct Dual {
     double x, y, z, h;
@@ -237,6 +232,17 @@ class DualWalk {
     return k;
   }
 
+  // An upper bound on the height of q = c + d above every plane: n_k . d - h_k <= |d| - h_min
+  // for unit n_k (the ball about c).
+  double ball(const double d[3]) const { return std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - hmin_; }
+
+  // The face of largest ratio for q = c + d (v: that ratio), walked from the hint, else from a
+  // face whose centroid shares q's grid cell, else from the cube map's face.
+  int32_t locate(const double q[3], const double d[3], int32_t hint, double& v) {
+    if (hint < 0) hint = g_->near_face(q);
+    return ascend(hint >= 0 ? hint : start(d[0], d[1], d[2]), d, v);
+  }
+
   // the height bound of a point whose largest ratio is v (see the top)
   double bound(double v) const { return v > 1 ? hmax_ * (v - 1) : hmin_ * (v - 1); }
   double ratio(int32_t k, const double w[3]) const {
@@ -265,10 +271,10 @@ class DualWalk {
   }
 
   // The exact height over the patch of faces with positive height about face k (which has one).
-  double patch(int32_t k, double dx, double dy, double dz, int32_t& face) {
+  double patch(int32_t k, const double d[3], int32_t& face) {
     double best = -INFINITY;
     face = k;
-    search(k, dx, dy, dz, 0.0, [&](int32_t m, double x) {
+    search(k, d, 0.0, [&](int32_t m, double x) {
       if (x > best) { best = x; face = m; }
       return true;
     });
@@ -279,9 +285,9 @@ class DualWalk {
   // (d = q - c), calling visit(m, height) for each of those (kPatchCap faces at most) until
   // visit returns false.
   template <class Visit>
-  void search(int32_t k, double dx, double dy, double dz, double threshold, Visit visit) {
+  void search(int32_t k, const double d[3], double threshold, Visit visit) {
     if (++stamp_ == 0) { std::fill(seen_.begin(), seen_.end(), 0); stamp_ = 1; }
-    auto hgt = [&](int32_t m) { return nx_[m] * dx + ny_[m] * dy + nz_[m] * dz - u_[size_t(m)].h; };
+    auto hgt = [&](int32_t m) { return nx_[m] * d[0] + ny_[m] * d[1] + nz_[m] * d[2] - u_[size_t(m)].h; };
     stack_.clear();
     stack_.push_back(k);
     seen_[size_t(k)] = stamp_;
