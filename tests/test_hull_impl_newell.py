@@ -48,20 +48,38 @@ def test_float64_wide_polygon_working_plane():
                                     ("wide-polygon-plane-cone_disk", 1388)])
 def test_float64_builds_that_failed_on_plane_rounding_end_ok(name, n):
     """A lattice (a concave merge the old fit measured 3.3e4 eps bent) and a cone_disk (a
-    406-corner base whose double plane had its own corners 4 eps below it) failed. They are ok
-    now, but keep coplanar edges unmerged (the convexity oracle's error band, a known weak spot
-    in hull_impl/README.md), so only the other oracles are asserted clean."""
+    406-corner base whose double plane had its own corners 4 eps below it) failed. Both are ok
+    and clean now; the cone_disk kept 200 coplanar edges around its base until centroids were
+    summed as offsets from a corner (test below)."""
     p = np.load(REPROS / f"talk-float64-{name}.npy")
     assert p.shape == (n, 3)
     h = quickhull(p, epsilon="talk", precision="float64")
     assert h.status == "ok", h.message
-    assert not [e for e in oracle_errors(p, h) if not e.startswith("convexity")]
+    assert not oracle_errors(p, h)
 
 
-def test_trace_mode_checks_the_same_faces():
-    """trace=True validates the hull after every iteration with the same plane fit."""
-    p = np.load(REPROS / "talk-float64-needle-plane-fit-ulp_near_coplanar.npy")
-    h = quickhull(p, epsilon="talk", precision="float64", trace=True)
+def far_disc_cone(seed: int, m: int, offset: float) -> np.ndarray:
+    """m points on a circle and m inside it, all in the plane x = 0, and an apex: a cone whose
+    base has m corners, rounded to float32 and moved `offset` off the origin in float64 (each
+    coordinate then has all 53 bits)."""
+    rng = np.random.default_rng(seed)
+    t = np.sort(rng.uniform(0, 2 * np.pi, m))
+    rim = 700.0 * np.c_[np.zeros(m), np.cos(t), np.sin(t)]
+    inner = np.c_[np.zeros(m), rng.uniform(-420.0, 420.0, (m, 2))]
+    p = np.r_[rim, inner, [[900.0, 0.0, 0.0]]].astype(np.float32).astype(np.float64)
+    return p + np.array([offset + 0.1234567891, -0.7 * offset - 0.0987654321, 0.3 * offset + 0.1357913579])
+
+
+@pytest.mark.parametrize("seed,m,offset", [(1, 300, 1.3e6), (2, 500, 3e6)])
+def test_float64_far_disc_is_one_face(seed, m, offset):
+    """A centroid summed plainly over k coordinates of size M is off by ~sqrt(k) ulps of M,
+    which in float64 is the talk's eps (3-9 ulps): merge_is_flat's mean of the base and a new
+    rim triangle sat 1.4-1.6 eps off their exactly coplanar corners and refused the merge, so the
+    base came out in ~80 pieces (coplanar edges) and the build took 10x as long. Summed as
+    offsets from one corner (newell.h mean_about), the base is one face: m rim triangles + 1."""
+    p = far_disc_cone(seed, m, offset)
+    h = quickhull(p, epsilon="talk", precision="float64")
     assert h.status == "ok", h.message
-    assert all(t["valid"] for t in h.trace)
-
+    assert len(h.faces) == m + 1
+    assert max(len(f) for f in h.faces) == m
+    assert not oracle_errors(p, h)

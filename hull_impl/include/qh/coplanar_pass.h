@@ -125,11 +125,9 @@ struct InputPoints {
 template <class T, class At>
 bool fit_plane(const State<T>& S, int32_t f, double eps, const At& at, Vec3<double>& n, Vec3<double>& c) {
   const int32_t e0 = S.f_edge[f];
-  c = {0, 0, 0};
   int32_t k = 0, e = e0;
-  do { c = c + at(S.e_head[e]); ++k; e = S.e_next[e]; } while (e != e0 && k <= S.ecap);
+  c = mean_about<double>(S, f, k, at);  // newell.h: accurate far off the origin
   if (k < 3 || k > S.ecap) return false;
-  c = c * (1.0 / double(k));
   if (k == 3) {
     n = triangle_normal(at(S.e_head[e0]), at(S.e_head[S.e_next[e0]]), at(S.e_head[S.e_prev[e0]]));
   } else {

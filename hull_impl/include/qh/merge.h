@@ -431,6 +431,9 @@ bool merge_is_flat(State<T>& S, int32_t f, int32_t g) {
   Vec3<double> nn;
   if (!merged_normal(S, f, g, nn)) return true;  // zero-area sliver: nothing to tilt
   const int32_t st = ++S.stamp, st2 = ++S.stamp;  // st: seen in f; st2: seen in f and g
+  // mean of the distinct vertices, as offsets from one of them (newell.h loop_plane: a plain
+  // sum is off by eps far off the origin in double)
+  const Vec3<double> base = convert<double>(S.p[S.e_head[S.f_edge[f]]]);
   Vec3<double> c{0, 0, 0};
   int32_t k = 0;
   for (int32_t h : {f, g}) {
@@ -438,12 +441,12 @@ bool merge_is_flat(State<T>& S, int32_t f, int32_t g) {
     int32_t e = e0, guard = 0;
     do {
       const int32_t v = S.e_head[e];
-      if (S.v_mark[v] != st && S.v_mark[v] != st2) { S.v_mark[v] = st; c = c + convert<double>(S.p[v]); ++k; }
+      if (S.v_mark[v] != st && S.v_mark[v] != st2) { S.v_mark[v] = st; c = c + (convert<double>(S.p[v]) - base); ++k; }
       else if (h == g) S.v_mark[v] = st2;
       e = S.e_next[e];
     } while (e != e0 && ++guard <= S.ecap);
   }
-  c = c * (1.0 / double(k));
+  c = base + c * (1.0 / double(k));
   const double eps = double(S.eps);
   const double keep_tol = kMergeFlatKeep * eps;
   const int32_t e0 = S.f_edge[g];

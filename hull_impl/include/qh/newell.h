@@ -43,16 +43,45 @@ inline Vec3<U> triangle_normal(const Vec3<U>& v0, const Vec3<U>& v1, const Vec3<
   return cross(d0, d1);                            // d2 is the longest
 }
 
+// Mean of at(v) over the corners v of face f's loop, accumulated as offsets from the first
+// corner (see loop_plane for why); k gets the corner count (more than S.ecap: the loop does not
+// close, and the mean is then meaningless).
+template <class U, class T, class At>
+Vec3<U> mean_about(const State<T>& S, int32_t f, int32_t& k, const At& at) {
+  const int32_t e0 = S.f_edge[f];
+  const Vec3<U> base = at(S.e_head[e0]);
+  Vec3<U> sum{0, 0, 0};
+  int32_t e = e0;
+  k = 0;
+  do { sum = sum + (at(S.e_head[e]) - base); ++k; e = S.e_next[e]; } while (e != e0 && k <= S.ecap);
+  return base + sum * (U(1) / U(k));
+}
+
+// Mean of at(vs[i]) over a vertex list, as offsets from the first (see loop_plane).
+template <class U, class At>
+Vec3<U> mean_about_list(const int32_t* vs, int32_t k, const At& at) {
+  const Vec3<U> base = at(vs[0]);
+  Vec3<U> sum{0, 0, 0};
+  for (int32_t i = 1; i < k; ++i) sum = sum + (at(vs[i]) - base);
+  return base + sum * (U(1) / U(k));
+}
+
 // Plane of face f's vertex loop evaluated in arithmetic U: unnormalised normal nn and centroid c.
 // Returns the vertex count (0 if the loop does not close).
+// The centroid is the mean of the corners' offsets from the first corner, plus that corner
+// (mean_about). A plain sum of k coordinates of size M rounds each partial sum to an ulp of
+// k M, and the mean is then off by ~sqrt(k) ulps of M: with double working coordinates that is
+// the talk's eps (3-9 ulps) for a big face far off the origin (fuzz seed 7, talk/float64, case
+// 1587: a 287-corner cone_disk base 1.3e6 units out; merge.h merge_is_flat's plain mean of it and
+// a neighbour sat 1.6 eps off their exactly coplanar corners, so every merge into it was refused
+// and 200 coplanar edges were left). The offsets are at most the face's size, and their sum rounds to an ulp of
+// that: the one rounding left is the final addition.
 template <class U, class T>
 int32_t loop_plane(const State<T>& S, int32_t f, Vec3<U>& nn, Vec3<U>& c) {
   const int32_t e0 = S.f_edge[f];
-  c = {0, 0, 0};
   int32_t k = 0, e = e0;
-  do { c = c + convert<U>(S.p[S.e_head[e]]); ++k; e = S.e_next[e]; } while (e != e0 && k <= S.ecap);
+  c = mean_about<U>(S, f, k, [&](int32_t v) { return convert<U>(S.p[v]); });
   if (k > S.ecap) return 0;
-  c = c * (U(1) / U(k));
   if (k == 3) {
     nn = triangle_normal(convert<U>(S.p[S.e_head[e0]]), convert<U>(S.p[S.e_head[S.e_next[e0]]]),
                          convert<U>(S.p[S.e_head[S.e_prev[e0]]]));
@@ -200,11 +229,10 @@ template <class T>
 void compute_plane_exact(State<T>& S, int32_t f) {
   auto P = [&](int32_t v) { return Vec3<double>{S.pd[3 * size_t(v)], S.pd[3 * size_t(v) + 1], S.pd[3 * size_t(v) + 2]}; };
   const int32_t e0 = S.f_edge[f];
-  Vec3<double> c{0, 0, 0}, nn{0, 0, 0};
+  Vec3<double> nn{0, 0, 0};
   int32_t k = 0, e = e0;
-  do { c = c + P(S.e_head[e]); ++k; e = S.e_next[e]; } while (e != e0 && k <= S.ecap);
+  const Vec3<double> c = mean_about<double>(S, f, k, P);
   if (k > S.ecap) { S.set_error("a face loop does not close (plane)"); return; }
-  c = c * (1.0 / double(k));
   if (k == 3) {
     double x[3];
     exact::cross_rounded(S.pd + 3 * size_t(S.e_head[S.e_prev[e0]]), S.pd + 3 * size_t(S.e_head[e0]),

@@ -151,9 +151,7 @@ bool shared_run_ends(const State<T>& S, int32_t hadj, RunEnds& r) {
 // triangle_normal, as loop_plane) and centroid. False for a zero normal.
 template <class T>
 bool list_plane(const State<T>& S, const int32_t* vs, int32_t k, Vec3<double>& n, Vec3<double>& c) {
-  c = {0, 0, 0};
-  for (int32_t i = 0; i < k; ++i) c = c + convert<double>(S.p[vs[i]]);
-  c = c * (1.0 / double(k));
+  c = mean_about_list<double>(vs, k, [&](int32_t v) { return convert<double>(S.p[v]); });
   n = {0, 0, 0};
   if (k == 3) {
     n = triangle_normal(convert<double>(S.p[vs[0]]), convert<double>(S.p[vs[1]]), convert<double>(S.p[vs[2]]));
@@ -194,9 +192,7 @@ void list_shape(const State<T>& S, const int32_t* vs, int32_t k, Vec3<double> n,
 // of two faces merged along shared edges is the sum of theirs.
 template <class T>
 Vec3<double> list_area(const State<T>& S, const int32_t* vs, int32_t k) {
-  Vec3<double> c{0, 0, 0};
-  for (int32_t i = 0; i < k; ++i) c = c + convert<double>(S.p[vs[i]]);
-  c = c * (1.0 / double(k));
+  const Vec3<double> c = mean_about_list<double>(vs, k, [&](int32_t v) { return convert<double>(S.p[v]); });
   Vec3<double> n{0, 0, 0}, a = convert<double>(S.p[vs[k - 1]]) - c;
   for (int32_t i = 0; i < k; ++i) {
     const Vec3<double> b = convert<double>(S.p[vs[i]]) - c;
@@ -336,12 +332,14 @@ bool collapse_fold(State<T>& S, int32_t ein, bool shallow, int32_t mf = -1, int3
         else {
           nn = nn * (1.0 / len);
           const int32_t st2 = ++S.stamp;
+          // mean of the distinct vertices, as offsets from the first (newell.h loop_plane)
+          const Vec3<double> base = convert<double>(S.p[S.shared[off[jmf]]]);
           Vec3<double> c{0, 0, 0};
           int32_t m = 0;
           for (int32_t j : {jmf, jmg})
             for (int32_t i = off[j]; i < off[j + 1]; ++i)
-              if (S.v_mark[S.shared[i]] != st2) { S.v_mark[S.shared[i]] = st2; c = c + convert<double>(S.p[S.shared[i]]); ++m; }
-          c = c * (1.0 / double(m));
+              if (S.v_mark[S.shared[i]] != st2) { S.v_mark[S.shared[i]] = st2; c = c + (convert<double>(S.p[S.shared[i]]) - base); ++m; }
+          c = base + c * (1.0 / double(m));
           // the merged loop: mf's list from the shared run's end round to its start, then mg's
           // list strictly between the run's start and end (one run, or the candidate is dropped)
           const int32_t *La = S.shared + off[jmf], *Lb = S.shared + off[jmg];
