@@ -172,3 +172,33 @@ def test_cospherical_scale_invariance():
     assert small.status == big.status == "ok"
     assert small.vertex_ids.tolist() == big.vertex_ids.tolist()
     assert len(small.faces) == len(big.faces)
+
+
+# Two pairs of near-duplicates (fuzz seed 8, talk/float64, coincident_pairs cases 1641 and 6393):
+# the pairs are 6 eps and 75 eps apart, the pairs themselves 0.006 and 2 units apart. The initial
+# triangle (a, b, c) then has c a few eps from b, and its normal taken as (b - a) x (c - a) was
+# rounding noise, b measured 5e11 eps off the plane through it and was taken again as the fourth
+# corner: a "tetrahedron" with a repeated vertex, unmatched twins, and "failed" at the final check.
+TWO_PAIRS = [
+    np.array([[-0.003045980927927299, -0.0036845934674072114, -0.003667048433529809],
+              [-0.0019386158427757343, -0.0003067696527050106, 0.0056964141388709056],
+              [-0.0030459809279272483, -0.0036845934674072226, -0.003667048433529813],
+              [-0.0019386158427757104, -0.00030676965270497094, 0.00569641413887093]]),
+    np.array([[7105.10252878482, 3624.473898851923, 3244.0762097207207],
+              [7105.113907998599, 3626.3152524769466, 3244.490378667306],
+              [7105.102528784834, 3624.4738988501194, 3244.0762097210704],
+              [7105.113908000102, 3626.315252476215, 3244.4903786680675],
+              [7105.113907998599, 3626.3152524769466, 3244.490378667306]]),
+]
+
+
+@pytest.mark.parametrize("k", range(len(TWO_PAIRS)))
+def test_two_pairs_of_near_duplicates_make_a_sliver_tetrahedron(k):
+    p = TWO_PAIRS[k]
+    h = quickhull(p, epsilon="talk", precision="float64")
+    assert h.status == "ok", h.message
+    assert len(h.faces) == 4 and sorted(h.vertex_ids) == [0, 1, 2, 3]
+    check_ok_hull(p, h)
+    # in float32 the pairs are within eps: one segment
+    h32 = quickhull(p, epsilon="talk", precision="float32")
+    assert (h32.status, h32.dimension) == ("degenerate", 1)

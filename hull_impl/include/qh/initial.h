@@ -288,9 +288,15 @@ InitialResult initial_hull(State<T>& S, const Prefilter* pre = nullptr) {
     R.ids = {std::min(a, b), std::max(a, b)};
     return R;
   }
-  // farthest from the plane
+  // farthest from the plane. Its normal is the cross product of the triangle's two shortest
+  // sides (newell.h triangle_normal), not (b - a) x (c - a): with c within a few eps of b (two
+  // pairs of near-duplicates, fuzz seed 8 talk/float64, 4 points), that product is all
+  // cancellation, its direction rounding noise, and b itself then measured 5e11 eps off the
+  // plane through it; b was taken as the fourth corner and the "tetrahedron" had a repeated
+  // vertex and unmatched twins (final check: twin(twin(e)) != e). For the same reason a, b and
+  // c are not candidates for the fourth corner: they lie in the plane by definition.
   const Vec3<double> C = X(c);
-  Vec3<double> nn = cross(dir, C - A);
+  Vec3<double> nn = triangle_normal(A, X(b), C);
   if (S.exact) {
     // c is off the line exactly, but maybe by an ulp: the double cross product can be zero (fuzz:
     // two pairs of duplicates, one an ulp apart, exact: a zero normal, no farthest point d = -1,
@@ -305,8 +311,10 @@ InitialResult initial_hull(State<T>& S, const Prefilter* pre = nullptr) {
   int32_t d = -1;
   best = -1;
   for (int32_t k = 0; k < nc; ++k) {
-    double h = std::fabs(dot(nn, (use_pd ? X(S.o_i[k]) : convert<double>(S.orphan_q(k))) - A));
-    if (h > best) { best = h; d = S.o_i[k]; }
+    const int32_t i = S.o_i[k];
+    if (i == a || i == b || i == c) continue;
+    double h = std::fabs(dot(nn, (use_pd ? X(i) : convert<double>(S.orphan_q(k))) - A));
+    if (h > best) { best = h; d = i; }
   }
   bool flat = !(best > eps);
   if (S.exact) {
