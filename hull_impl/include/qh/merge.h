@@ -531,6 +531,15 @@ double seam_reflex(const State<T>& S, int32_t f, int32_t hadj) {
   return worst;
 }
 
+// Does face f have more than m edges? (Counts at most m + 1 of them.)
+template <class T>
+bool face_larger_than(const State<T>& S, int32_t f, int32_t m) {
+  const int32_t e0 = S.f_edge[f];
+  int32_t e = e0, k = 0;
+  do { if (++k > m) return true; e = S.e_next[e]; } while (e != e0);
+  return false;
+}
+
 // Checks the edges of f and merges across the first non-convex one; true if it merged.
 // (Lloyd's doAdjacentMerge.)
 template <class T>
@@ -573,15 +582,23 @@ bool merge_one(State<T>& S, int32_t f, MergeTest test) {
       // Like the other safety nets, off under a mutant and in its baseline build (the two must
       // differ by the planted bug alone)
       const bool undoable = optional && S.safety_nets;
+      // An undoable merge absorbs the smaller face when the other is big: merge_adjacent
+      // journals every edge of the face it absorbs, and a journal that overflows cannot undo.
+      // Merging a big cone_disk base into a triangle overflowed it (1024 edges), and the merge
+      // that had to be undone -- its repair deleted a re-inserted point -- ended the build
+      // "failed" (fuzz seed 8, talk/float32, a 1806-point cone_disk).
+      const int32_t big = State<T>::kJournalEdges / 4;
+      const bool swap = undoable && face_larger_than(S, g, big) && !face_larger_than(S, f, big);
+      const int32_t keep = swap ? g : f;
       if (undoable) journal_begin(S);
-      merge_adjacent(S, f, e);
+      merge_adjacent(S, keep, swap ? S.e_twin[e] : e);
       if (undoable) {
         // also undone: a coplanar merge that leaves the merged polygon with a reflex corner
         // (seam_reflex tested its two new corners in the predicted plane; the repairs and the
         // rebuilt plane can still tilt one of them, or another corner, past the bound).
-        // merge_adjacent ended with compute_plane(f) when f is alive (a repair that carries
-        // on with a neighbour deletes f): its double normal is the one max_reflex would sum
-        const bool bad = S.error || (!S.exact && S.f_alive[f] && max_reflex(S, f, true) > kReflexMerge * double(S.eps));
+        // merge_adjacent ended with compute_plane(keep) when it is alive (a repair that carries
+        // on with a neighbour deletes it): its double normal is the one max_reflex would sum
+        const bool bad = S.error || (!S.exact && S.f_alive[keep] && max_reflex(S, keep, true) > kReflexMerge * double(S.eps));
         if (bad && journal_undo(S)) {
           e = S.e_next[e];
           continue;
