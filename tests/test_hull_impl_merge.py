@@ -132,6 +132,18 @@ def test_undoable_merge_into_a_big_face_fits_the_journal():
     assert not [e for e in oracle_errors(p, h) if not e.startswith("convexity")]
 
 
+def test_coplanar_merge_that_would_pinch_the_face_is_refused():
+    """A coplanar merge of a triangle whose third corner is also a corner of the face across its
+    edge makes a loop that visits that corner twice. Kept, it went on to a pinched horizon at
+    iteration 285 and "failed" (fuzz seed 8, talk/float32, a 74-point capsule 2166 units out);
+    merge_pinches refuses it, and the hull is ok and clean."""
+    p = repro("talk-float32-pinched-merge-capsule")
+    assert p.shape == (74, 3)
+    h = quickhull(p, epsilon="talk", precision="float32")
+    check_ok_hull(p, h)
+    assert not oracle_errors(p, h)
+
+
 def test_undo_leaves_no_trace_in_a_hull_that_needed_none():
     """The undo log only acts on dead ends: a hull without refused merges is the same with or
     without it (safety_nets=False switches it off with the other nets)."""

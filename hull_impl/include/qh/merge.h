@@ -531,6 +531,29 @@ double seam_reflex(const State<T>& S, int32_t f, int32_t hadj) {
   return worst;
 }
 
+// Would merging g = opposite_face(hadj) into f pinch the merged face: does g have a vertex off
+// the shared run that f has too? The two faces then also touch at that vertex, with other faces
+// between them around it, and the merged loop visits it twice -- no simple polygon; later
+// repairs on such a loop split it or leave edges outside every loop (fuzz seed 9,
+// talk/float32, a 162-point float32 icosphere 1.3 eps across: "live edges outside every face
+// loop" at the final check, after a coplanar merge of a triangle whose third corner was a
+// corner of the other face). A second shared run is found the same way (its vertices are
+// off the first run).
+template <class T>
+bool merge_pinches(State<T>& S, int32_t f, int32_t hadj) {
+  RunEnds r;
+  if (!shared_run_ends(S, hadj, r)) return true;
+  const int32_t st = ++S.stamp;
+  const int32_t e0 = S.f_edge[f];
+  int32_t e = e0, guard = 0;
+  do { S.v_mark[S.e_head[e]] = st; e = S.e_next[e]; } while (e != e0 && ++guard <= S.ecap);
+  // g's loop off the run: opp_next .. opp_prev; their heads up to the run's other end
+  guard = 0;
+  for (e = r.opp_next; e != r.opp_prev && guard <= S.ecap; e = S.e_next[e], ++guard)
+    if (S.v_mark[S.e_head[e]] == st) return true;
+  return false;
+}
+
 // Does face f have more than m edges? (Counts at most m + 1 of them.)
 template <class T>
 bool face_larger_than(const State<T>& S, int32_t f, int32_t m) {
@@ -577,6 +600,12 @@ bool merge_one(State<T>& S, int32_t f, MergeTest test) {
       }
       // coplanar (not concave) edges merge only when the merged face stays within the fat plane
       if (optional && S.safety_nets && !merge_is_flat(S, f, g)) merge = optional = false;
+    }
+    // an optional merge must leave a simple polygon
+    if (optional && S.safety_nets && merge_pinches(S, f, e)) {
+      ++S.count.merges_refused;
+      e = S.e_next[e];
+      continue;
     }
     if (merge) {
       // Like the other safety nets, off under a mutant and in its baseline build (the two must
