@@ -345,3 +345,16 @@ def test_exact_cone_disk_is_clean(name):
     h = quickhull(p, epsilon="exact", precision="float32")
     assert h.status == "ok", h.message
     assert not error_findings(p, h)
+
+
+def test_eye_with_a_pinched_horizon_is_deferred():
+    """A 551-point sphere 2.9e6 units out (fuzz seed 8, talk/float32) had an eye 1.3 eps above
+    the two faces it sees, whose visible set touched itself at a vertex: the talk's pinched
+    horizon, and the build "failed". Within 1.75 eps of every face it sees, such an eye is left
+    out (stats["eyes_deferred"]) and judged by the final containment check like every point."""
+    p = np.load(REPROS / "talk-float32-pinched-horizon-sphere.npy")
+    assert p.shape == (551, 3)
+    h = quickhull(p, epsilon="talk", precision="float32")
+    check_ok_hull(p, h)
+    assert h.stats["eyes_deferred"] >= 1
+    assert not [f for f in check(p, epsilon=h.epsilon, hull=h) if f.severity == "error"]

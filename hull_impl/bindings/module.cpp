@@ -107,6 +107,7 @@ py::dict build(py::array_t<double, py::array::c_style | py::array::forcecast> pt
   st["coplanar_splits"] = R.count.coplanar_splits;
   st["coplanar_groups"] = R.count.coplanar_groups;
   st["horizons_widened"] = R.count.horizons_widened;
+  st["eyes_deferred"] = R.count.eyes_deferred;
   st["exact_planes"] = R.count.exact_planes;
   st["contain_tested"] = R.count.contain_tested;
   st["contain_walked"] = R.count.contain_walked;

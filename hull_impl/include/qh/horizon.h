@@ -8,7 +8,9 @@
 // (one frame per visible face, so the stack is bounded by the face pool): no stack overflow on a
 // large visible cap. The loop is then checked to be one simple cycle: consecutive edges share a
 // vertex and no vertex repeats. A pinched or split horizon (the talk's "A Pinched Horizon") means
-// the hull was not healthy; the build stops with status failed instead of gluing a bad cone.
+// the hull was not healthy: no cone is glued over it. An eye within the thick-face bound of every
+// face it sees is left out instead (quickhull.h defer_eye); otherwise the build stops with status
+// failed.
 #pragma once
 #include <cstdio>
 #include <string>
@@ -27,10 +29,12 @@ inline bool visible_from(State<T>& S, int32_t f, int32_t eye) {
 }
 
 // Fills S.vis (visible faces) and S.hz/hz_a/hz_b/hz_t (horizon edges in CCW order, their tails,
-// heads and outside twins). Returns false with a message when the horizon is not one simple loop.
+// heads and outside twins). Returns false with a message when the horizon is not one simple loop
+// (then `shape` is set: pinched, split or too short -- as opposed to a broken mesh).
 // A face in S.forced counts as visible whatever its plane test says.
 template <class T>
-bool horizon_search(State<T>& S, int32_t eye, int32_t f0, std::string& msg) {
+bool horizon_search(State<T>& S, int32_t eye, int32_t f0, std::string& msg, bool* shape = nullptr) {
+  if (shape) *shape = false;
   const int32_t st = ++S.stamp;
   S.nvis = 0;
   S.nhz = 0;
@@ -74,6 +78,7 @@ bool horizon_search(State<T>& S, int32_t eye, int32_t f0, std::string& msg) {
   }
   // one simple closed loop?
   const int32_t n = S.nhz;
+  if (shape) *shape = true;  // until the loop is found simple
   if (n < 3) {
     msg = "horizon has " + std::to_string(n) + " edges (needs >= 3)";
     return false;
@@ -95,6 +100,7 @@ bool horizon_search(State<T>& S, int32_t eye, int32_t f0, std::string& msg) {
     S.hz_b[k] = b;
     S.hz_t[k] = S.e_twin[e];
   }
+  if (shape) *shape = false;
   return true;
 }
 
@@ -158,9 +164,9 @@ int32_t folded_fan_edges(State<T>& S, int32_t eye) {
 }
 
 template <class T>
-bool build_horizon(State<T>& S, int32_t eye, int32_t f0, std::string& msg) {
+bool build_horizon(State<T>& S, int32_t eye, int32_t f0, std::string& msg, bool* shape = nullptr) {
   S.nforced = 0;
-  bool ok = horizon_search(S, eye, f0, msg);
+  bool ok = horizon_search(S, eye, f0, msg, shape);
   if (ok && S.safety_nets && !S.exact && S.mutant == 0) {
     int round = 0, folds = 0;
     while (round < kMaxForce && (folds = folded_fan_edges(S, eye)) > 0) {
@@ -172,7 +178,7 @@ bool build_horizon(State<T>& S, int32_t eye, int32_t f0, std::string& msg) {
       if (round > kMaxForce || folds != 0) {
         // no clean horizon: back to the talk's
         S.nforced = 0;
-        ok = horizon_search(S, eye, f0, msg);
+        ok = horizon_search(S, eye, f0, msg, shape);
       } else {
         ++S.count.horizons_widened;
       }

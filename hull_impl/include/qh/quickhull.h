@@ -270,6 +270,27 @@ class Quickhull {
     R.dimension = 3;
   }
 
+  // Beyond the talk: an eye whose horizon is no simple loop (the talk's "A Pinched Horizon": the
+  // visible faces touch at a vertex, or enclose a face that is not visible) is left out of the
+  // hull when it is within kThickOutside eps of every face it sees. That is the fat-plane gray
+  // zone: such an eye sees its faces by 1-2 eps and the faces around the pinch vertex within
+  // eps too, so no cone over a simple horizon exists without folding over them; before, the
+  // build ended "failed" (fuzz seeds 7 and 8, talk/float32: a 1223-point capsule, eye 1.5 eps
+  // above two faces; a 551-point sphere, 1.3 eps). It is kept as a point a thick face absorbed
+  // (coplanar_pass.h): the final containment pass leaves it within that bound and judges it
+  // against the final hull's planes like every point, failing the build past 2 eps. Counted in
+  // stats["eyes_deferred"].
+  bool defer_eye(int32_t eye) {
+    if (!S.safety_nets || S.exact) return false;
+    const T lim = T(kThickOutside) * S.eps;
+    for (int32_t k = 0; k < S.nvis; ++k)
+      if (!(S.dist(S.vis[k], eye) <= lim)) return false;
+    if (absorbed_.empty()) absorbed_.assign(size_t(S.n), 0);
+    if (!absorbed_[size_t(eye)]) { absorbed_[size_t(eye)] = 1; absorbed_ids_.push_back(eye); }
+    ++S.count.eyes_deferred;
+    return true;
+  }
+
   bool main_loop(const Options& opt, Result& R, int64_t& it, int64_t max_iter, std::string& msg) {
     for (;; ++it) {
       if (it >= max_iter) { R.message = "iteration limit reached (repairs keep re-adding points)"; return false; }
@@ -287,7 +308,12 @@ class Quickhull {
         S.drop_point(f0, eye, [this](int32_t f, int32_t i, T& d) { return outside(S, f, i, d); });
         continue;
       }
-      const bool horizon_ok = build_horizon(S, eye, f0, msg);
+      bool horizon_shape = false;
+      const bool horizon_ok = build_horizon(S, eye, f0, msg, &horizon_shape);
+      if (!horizon_ok && horizon_shape && defer_eye(eye)) {
+        S.drop_point(f0, eye, [this](int32_t f, int32_t i, T& d) { return outside(S, f, i, d); });
+        continue;
+      }
       if (horizon_ok && eye_on_horizon(eye)) {
         S.drop_point(f0, eye, [this](int32_t f, int32_t i, T& d) { return outside(S, f, i, d); });
         continue;
