@@ -144,6 +144,20 @@ def test_coplanar_merge_that_would_pinch_the_face_is_refused():
     assert not oracle_errors(p, h)
 
 
+def test_concave_merge_that_would_pinch_takes_its_pocket_along():
+    """A 1223-point needle capsule 4 eps across, 7e5 units out (fuzz seed 7, talk/float32): a
+    concave merge whose merged face would touch itself at a vertex cannot be refused; the faces
+    it encloses there are merged with it (stats["pockets_merged"]). Before, the pinched face led
+    to a pinched horizon and "failed"; twelve eyes whose horizon pinched within the thick bound
+    are deferred on the way (stats["eyes_deferred"])."""
+    p = repro("talk-float32-pinching-concave-merge-capsule")
+    assert p.shape == (1223, 3)
+    h = quickhull(p, epsilon="talk", precision="float32")
+    check_ok_hull(p, h)
+    assert h.stats["pockets_merged"] >= 1
+    assert not oracle_errors(p, h)
+
+
 def test_undo_leaves_no_trace_in_a_hull_that_needed_none():
     """The undo log only acts on dead ends: a hull without refused merges is the same with or
     without it (safety_nets=False switches it off with the other nets)."""

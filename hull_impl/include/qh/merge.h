@@ -272,6 +272,40 @@ void connect_edges(State<T>& S, int32_t hp, int32_t h) {
   S.free_edge(hp);
 }
 
+// A triangle repair can leave a neighbouring vertex of f with two faces in turn (it had f, the
+// deleted triangle and one more): repair until no vertex of f has two faces, as every repair
+// removes a vertex this ends. (Lloyd's QuickHull3D repeats connectHalfEdges the same way.)
+// Returns the face the repairs end on (f, or the neighbour a redundant triangle f was folded
+// into); S.error on a dead end.
+template <class T>
+int32_t repair_two_face_vertices(State<T>& S, int32_t f) {
+  if (S.mutant == kSkipRepair) return f;
+  for (int32_t guard = 0; guard <= S.ecap && !S.error; ++guard) {
+    const int32_t e0 = S.f_edge[f];
+    int32_t e = e0, found = -1, steps = 0;
+    do {
+      if (S.opposite_face(e) == S.opposite_face(S.e_next[e])) { found = e; break; }
+      e = S.e_next[e];
+    } while (e != e0 && ++steps <= S.ecap);
+    if (found < 0) break;
+    if (S.face_size(f) <= 3) {
+      // f is a triangle sharing two edges with X: f is the redundant one. Repair from X's side
+      // (case 1 deletes the triangle f) and carry on with X.
+      const int32_t X = S.opposite_face(found);
+      const int32_t hp = S.e_twin[S.e_next[found]], h = S.e_twin[found];
+      if (S.e_next[hp] != h) { S.set_error("repair: two-face vertex with unlinked edges"); return f; }
+      connect_edges(S, hp, h);
+      if (S.error) return f;
+      if (S.f_alive[f]) { S.set_error("repair of a redundant triangle left it alive"); return f; }
+      f = X;
+      if (S.face_size(f) < 3) { S.set_error("repair left a face with fewer than 3 edges"); return f; }
+      continue;
+    }
+    connect_edges(S, found, S.e_next[found]);
+  }
+  return f;
+}
+
 // Merges the face across edge hadj into face f (the talk's "Face Merging" slide).
 template <class T>
 void merge_adjacent(State<T>& S, int32_t f, int32_t hadj) {  // f may end as another face (see repairs)
@@ -321,35 +355,8 @@ void merge_adjacent(State<T>& S, int32_t f, int32_t hadj) {  // f may end as ano
   if (S.error) return;
   for (int32_t k = 0; k < ns; ++k) { journal_edge(S, S.shared[k]); S.free_edge(S.shared[k]); }
   ++S.count.merges;
-  // A triangle repair can leave a neighbouring vertex of f with two faces in turn (it had f, the
-  // deleted triangle and one more): repair until no vertex of f has two faces, as every repair
-  // removes a vertex this ends. (Lloyd's QuickHull3D repeats connectHalfEdges the same way.)
-  if (S.mutant != kSkipRepair) {
-    for (int32_t guard = 0; guard <= S.ecap && !S.error; ++guard) {
-      const int32_t e0 = S.f_edge[f];
-      int32_t e = e0, found = -1, steps = 0;
-      do {
-        if (S.opposite_face(e) == S.opposite_face(S.e_next[e])) { found = e; break; }
-        e = S.e_next[e];
-      } while (e != e0 && ++steps <= S.ecap);
-      if (found < 0) break;
-      if (S.face_size(f) <= 3) {
-        // f is a triangle sharing two edges with X: f is the redundant one. Repair from X's side
-        // (case 1 deletes the triangle f) and carry on with X.
-        const int32_t X = S.opposite_face(found);
-        const int32_t hp = S.e_twin[S.e_next[found]], h = S.e_twin[found];
-        if (S.e_next[hp] != h) { S.set_error("repair: two-face vertex with unlinked edges"); return; }
-        connect_edges(S, hp, h);
-        if (S.error) return;
-        if (S.f_alive[f]) { S.set_error("repair of a redundant triangle left it alive"); return; }
-        f = X;
-        if (S.face_size(f) < 3) { S.set_error("repair left a face with fewer than 3 edges"); return; }
-        continue;
-      }
-      connect_edges(S, found, S.e_next[found]);
-    }
-    if (S.error) return;
-  }
+  f = repair_two_face_vertices(S, f);
+  if (S.error) return;
   if (S.face_size(f) < 3) { S.set_error("merge left a face with fewer than 3 edges"); return; }
 
   journal_face(S, f);  // f may be another face now (a repair carried on with its neighbour)
@@ -554,6 +561,151 @@ bool merge_pinches(State<T>& S, int32_t f, int32_t hadj) {
   return false;
 }
 
+// Beyond the talk: a concave merge that would pinch (merge_pinches) cannot be refused. The faces
+// between f and g around the pinch -- a pocket the merged face would enclose -- are merged too:
+// the union of f, g and every pocket is a disc, and it becomes one face. The pockets are the
+// components of the rest of the hull next to f or g that close within kPocketFaces faces (the
+// rest of the hull stays outside: when every component closes, the largest one does). Its
+// boundary loop is walked around each vertex through the region; vertices strictly inside go
+// to the orphans as a repair's do, inner edges and the other faces are freed, and the usual
+// repairs follow. Before, such a merge left a loop that visited the pinch vertex twice, and the
+// build failed later at a horizon or a repair (fuzz seed 7, talk/float32: a 646-point prism, a
+// 1223-point capsule, a 1587-point cone_disk). Returns false, with nothing changed, when there
+// is no pocket or the region's boundary is no simple loop (the plain merge then runs).
+// Uses the horizon's scratch (stk_face, stk_cur, stk_end: free outside horizon_search) and
+// S.shared; journals every write, for a coplanar-pass trial's undo.
+constexpr int32_t kPocketFaces = 16;
+template <class T>
+bool merge_with_pockets(State<T>& S, int32_t f, int32_t hadj) {
+  const int32_t g = S.opposite_face(hadj);
+  const int32_t in = ++S.stamp;  // f_visit: in the region
+  int32_t* region = S.stk_face;  // region faces
+  int32_t nr = 0;
+  S.f_visit[f] = in; region[nr++] = f;
+  S.f_visit[g] = in; region[nr++] = g;
+  // components next to f or g, each flooded up to kPocketFaces + 1 faces (queue: stk_cur); the
+  // closed ones are kept one after another in stk_end, open ones (the outside) are dropped
+  int32_t* comp = S.stk_end;
+  int32_t ncomp_faces = 0, ncomp = 0, best = -1, best_size = -1, open = 0;
+  int32_t starts[2 * kPocketFaces + 2], sizes[2 * kPocketFaces + 2];
+  for (int32_t r = 0; r < 2; ++r) {
+    const int32_t h = region[r], e0 = S.f_edge[h];
+    int32_t e = e0, guard = 0;
+    do {
+      const int32_t seed = S.opposite_face(e);
+      e = S.e_next[e];
+      if (++guard > S.ecap) return false;
+      if (S.f_visit[seed] == in) continue;
+      bool seen = false;  // seed in a component found already
+      for (int32_t k = 0; k < ncomp_faces && !seen; ++k) seen = comp[k] == seed;
+      if (seen) continue;
+      if (ncomp >= 2 * kPocketFaces + 2) return false;
+      const int32_t flood = ++S.stamp;  // f_nvis: reached by this flood
+      const int32_t start = ncomp_faces;
+      int32_t* q = S.stk_cur;
+      int32_t head = 0, tail = 0;
+      q[tail++] = seed;
+      S.f_nvis[seed] = flood;
+      bool closed = true;
+      while (head < tail) {
+        const int32_t x = q[head++];
+        if (tail > kPocketFaces) { closed = false; break; }
+        const int32_t x0 = S.f_edge[x];
+        int32_t y = x0, g2 = 0;
+        do {
+          const int32_t n = S.opposite_face(y);
+          if (S.f_visit[n] != in && S.f_nvis[n] != flood) { S.f_nvis[n] = flood; q[tail++] = n; }
+          y = S.e_next[y];
+        } while (y != x0 && ++g2 <= S.ecap && tail <= kPocketFaces + 1);
+      }
+      if (!closed || tail > kPocketFaces) { ++open; continue; }
+      for (int32_t k = 0; k < tail; ++k) comp[ncomp_faces++] = q[k];
+      starts[ncomp] = start;
+      sizes[ncomp] = tail;
+      if (tail > best_size) { best_size = tail; best = ncomp; }
+      ++ncomp;
+    } while (e != e0);
+  }
+  // the outside: the open components, or else the largest closed one
+  const int32_t pockets = open > 0 ? ncomp : ncomp - 1;
+  if (pockets <= 0) return false;
+  for (int32_t c = 0; c < ncomp; ++c) {
+    if (open == 0 && c == best) continue;
+    for (int32_t k = 0; k < sizes[c]; ++k) { S.f_visit[comp[starts[c] + k]] = in; region[nr++] = comp[starts[c] + k]; }
+  }
+  // the region's boundary: half-edges of region faces whose twin is outside. Each one's successor
+  // in the merged loop is found round its head through the region (next_boundary); walked from
+  // the first, they must make one simple loop through all of them (stored in order in S.shared)
+  auto next_boundary = [&](int32_t x0) {
+    int32_t x = S.e_next[x0], guard = 0;
+    while (S.f_visit[S.opposite_face(x)] == in && ++guard <= 4 * kPocketFaces) x = S.e_next[S.e_twin[x]];
+    return guard > 4 * kPocketFaces ? -1 : x;
+  };
+  int32_t nb = 0, b0 = -1;
+  int32_t* inner = comp + ncomp_faces;  // inner edges (both sides in the region)
+  int32_t ni = 0;
+  for (int32_t r = 0; r < nr; ++r) {
+    const int32_t h = region[r], e0 = S.f_edge[h];
+    int32_t e = e0, guard = 0;
+    do {
+      if (S.f_visit[S.opposite_face(e)] != in) { ++nb; if (b0 < 0) b0 = e; }
+      else if (ncomp_faces + ni < S.fcap) inner[ni++] = e;
+      else return false;
+      e = S.e_next[e];
+    } while (e != e0 && ++guard <= S.ecap);
+  }
+  if (nb < 3 || nb > S.ecap) return false;
+  int32_t* loop = S.shared;
+  const int32_t vs = ++S.stamp;  // v_mark: on the boundary
+  {
+    int32_t x = b0, k = 0;
+    do {
+      if (x < 0 || k >= nb || S.v_mark[S.e_head[x]] == vs) return false;
+      S.v_mark[S.e_head[x]] = vs;
+      loop[k++] = x;
+      x = next_boundary(x);
+    } while (x != b0);
+    if (k != nb) return false;
+  }
+  // commit. Vertices strictly inside leave the hull: to the orphans, as a repair's do
+  for (int32_t r = 0; r < nr; ++r) journal_face(S, region[r]);
+  const int32_t gone = ++S.stamp;
+  for (int32_t r = 0; r < nr; ++r) {
+    const int32_t h = region[r], e0 = S.f_edge[h];
+    int32_t e = e0, guard = 0;
+    do {
+      const int32_t v = S.e_head[e];
+      if (S.v_mark[v] != vs && S.v_mark[v] != gone) {
+        S.v_mark[v] = gone;
+        const bool readd = !S.v_readded[v];
+        journal_vertex(S, v, readd);
+        if (readd) { S.v_readded[v] = 1; S.push_orphan(v); }
+      }
+      e = S.e_next[e];
+    } while (e != e0 && ++guard <= S.ecap);
+  }
+  for (int32_t k = 0; k < nb; ++k) journal_edge(S, loop[k]);
+  for (int32_t k = 0; k < ni; ++k) journal_edge(S, inner[k]);
+  for (int32_t k = 0; k < nb; ++k) {
+    const int32_t x = loop[k], y = loop[(k + 1) % nb];
+    S.e_next[x] = y;
+    S.e_prev[y] = x;
+    S.e_face[x] = f;
+  }
+  S.f_edge[f] = loop[0];
+  for (int32_t r = 0; r < nr; ++r) {
+    const int32_t h = region[r];
+    if (h == f) continue;
+    S.dump_conflicts(h);
+    S.f_alive[h] = 0;
+    S.ffree.release(h);
+  }
+  for (int32_t k = 0; k < ni; ++k) S.free_edge(inner[k]);
+  S.count.merges += nr - 1;
+  ++S.count.pockets_merged;
+  return true;
+}
+
 // Does face f have more than m edges? (Counts at most m + 1 of them.)
 template <class T>
 bool face_larger_than(const State<T>& S, int32_t f, int32_t m) {
@@ -606,6 +758,17 @@ bool merge_one(State<T>& S, int32_t f, MergeTest test) {
       ++S.count.merges_refused;
       e = S.e_next[e];
       continue;
+    }
+    // a concave merge that would pinch takes the pockets it encloses along (merge_with_pockets)
+    if (merge && !optional && S.safety_nets && !S.exact && merge_pinches(S, f, e) && merge_with_pockets(S, f, e)) {
+      const int32_t m = repair_two_face_vertices(S, f);
+      if (S.error) return true;
+      if (S.face_size(m) < 3) { S.set_error("merge left a face with fewer than 3 edges"); return true; }
+      journal_face(S, m);
+      compute_plane(S, m);
+      S.dump_conflicts(m);
+      S.add_work(m);
+      return true;
     }
     if (merge) {
       // Like the other safety nets, off under a mutant and in its baseline build (the two must

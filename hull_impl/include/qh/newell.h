@@ -230,7 +230,7 @@ void compute_plane_exact(State<T>& S, int32_t f) {
   auto P = [&](int32_t v) { return Vec3<double>{S.pd[3 * size_t(v)], S.pd[3 * size_t(v) + 1], S.pd[3 * size_t(v) + 2]}; };
   const int32_t e0 = S.f_edge[f];
   Vec3<double> nn{0, 0, 0};
-  int32_t k = 0, e = e0;
+  int32_t k = 0;
   const Vec3<double> c = mean_about<double>(S, f, k, P);
   if (k > S.ecap) { S.set_error("a face loop does not close (plane)"); return; }
   if (k == 3) {
