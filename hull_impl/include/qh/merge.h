@@ -569,9 +569,11 @@ bool merge_pinches(State<T>& S, int32_t f, int32_t hadj) {
 // boundary loop is walked around each vertex through the region; vertices strictly inside go
 // to the orphans as a repair's do, inner edges and the other faces are freed, and the usual
 // repairs follow. Before, such a merge left a loop that visited the pinch vertex twice, and the
-// build failed later at a horizon or a repair (fuzz seed 7, talk/float32: a 646-point prism, a
-// 1223-point capsule, a 1587-point cone_disk). Returns false, with nothing changed, when there
-// is no pocket or the region's boundary is no simple loop (the plain merge then runs).
+// build failed later at a horizon or a repair (fuzz seed 7, talk/float32: a 1223-point needle
+// capsule, now ok; a 646-point prism and a 1587-point cone_disk, which still fail later for
+// other reasons). Cost: merge_pinches walks f's loop, as compute_plane does after every merge.
+// Returns false, with nothing changed, when there is no pocket or the region's boundary is no
+// simple loop (the plain merge then runs).
 // Uses the horizon's scratch (stk_face, stk_cur, stk_end: free outside horizon_search) and
 // S.shared; journals every write, for a coplanar-pass trial's undo.
 constexpr int32_t kPocketFaces = 16;
