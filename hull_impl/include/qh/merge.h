@@ -586,8 +586,10 @@ bool merge_with_pockets(State<T>& S, int32_t f, int32_t hadj) {
   S.f_visit[f] = in; region[nr++] = f;
   S.f_visit[g] = in; region[nr++] = g;
   // components next to f or g, each flooded up to kPocketFaces + 1 faces (queue: stk_cur); the
-  // closed ones are kept one after another in stk_end, open ones (the outside) are dropped
+  // closed ones are kept one after another in stk_end and marked `kept` in f_nvis (no later flood
+  // reaches them: components are disjoint), open ones (the outside) are dropped
   int32_t* comp = S.stk_end;
+  const int32_t kept = ++S.stamp;
   int32_t ncomp_faces = 0, ncomp = 0, best = -1, best_size = -1, open = 0;
   int32_t starts[2 * kPocketFaces + 2], sizes[2 * kPocketFaces + 2];
   for (int32_t r = 0; r < 2; ++r) {
@@ -597,10 +599,7 @@ bool merge_with_pockets(State<T>& S, int32_t f, int32_t hadj) {
       const int32_t seed = S.opposite_face(e);
       e = S.e_next[e];
       if (++guard > S.ecap) return false;
-      if (S.f_visit[seed] == in) continue;
-      bool seen = false;  // seed in a component found already
-      for (int32_t k = 0; k < ncomp_faces && !seen; ++k) seen = comp[k] == seed;
-      if (seen) continue;
+      if (S.f_visit[seed] == in || S.f_nvis[seed] == kept) continue;
       if (ncomp >= 2 * kPocketFaces + 2) return false;
       const int32_t flood = ++S.stamp;  // f_nvis: reached by this flood
       const int32_t start = ncomp_faces;
@@ -608,10 +607,8 @@ bool merge_with_pockets(State<T>& S, int32_t f, int32_t hadj) {
       int32_t head = 0, tail = 0;
       q[tail++] = seed;
       S.f_nvis[seed] = flood;
-      bool closed = true;
-      while (head < tail) {
+      while (head < tail && tail <= kPocketFaces) {
         const int32_t x = q[head++];
-        if (tail > kPocketFaces) { closed = false; break; }
         const int32_t x0 = S.f_edge[x];
         int32_t y = x0, g2 = 0;
         do {
@@ -620,8 +617,8 @@ bool merge_with_pockets(State<T>& S, int32_t f, int32_t hadj) {
           y = S.e_next[y];
         } while (y != x0 && ++g2 <= S.ecap && tail <= kPocketFaces + 1);
       }
-      if (!closed || tail > kPocketFaces) { ++open; continue; }
-      for (int32_t k = 0; k < tail; ++k) comp[ncomp_faces++] = q[k];
+      if (tail > kPocketFaces) { ++open; continue; }
+      for (int32_t k = 0; k < tail; ++k) { comp[ncomp_faces++] = q[k]; S.f_nvis[q[k]] = kept; }
       starts[ncomp] = start;
       sizes[ncomp] = tail;
       if (tail > best_size) { best_size = tail; best = ncomp; }

@@ -74,8 +74,8 @@ Vec3<U> mean_about_list(const int32_t* vs, int32_t k, const At& at) {
 // the talk's eps (3-9 ulps) for a big face far off the origin (fuzz seed 7, talk/float64, case
 // 1587: a 287-corner cone_disk base 1.3e6 units out; merge.h merge_is_flat's plain mean of it and
 // a neighbour sat 1.6 eps off their exactly coplanar corners, so every merge into it was refused
-// and 200 coplanar edges were left). The offsets are at most the face's size, and their sum rounds to an ulp of
-// that: the one rounding left is the final addition.
+// and 200 coplanar edges were left). The offsets are at most the face's size, and their sum
+// rounds to an ulp of that: the one rounding left is the final addition.
 template <class U, class T>
 int32_t loop_plane(const State<T>& S, int32_t f, Vec3<U>& nn, Vec3<U>& c) {
   const int32_t e0 = S.f_edge[f];
