@@ -72,3 +72,24 @@ def test_folds_on_a_hull_a_few_eps_across_are_not_widened():
     h = quickhull(p)
     check_ok_hull(p, h)
     assert not [f for f in check(p, h.faces, hull=h, epsilon=h.epsilon) if f.severity == "error"]
+
+
+@pytest.mark.parametrize("seed, index, precision, needle", [
+    (1, 6897, "float32", "2.0"),   # a 1000-point rotated, jittered lattice
+    (8, 3097, "float64", "2.8"),   # 674 points on the edges of an icosahedron
+])
+def test_a_needle_fold_does_not_stop_the_widening_of_a_real_one(seed, index, precision, needle):
+    """In the same fan, a real fold (the eye 0.4-0.9 eps above the neighbour) and a needle
+    triangle whose smallest altitude is a few eps (``needle`` eps) and whose rounding-noise plane
+    tests folded over a face the eye is 1.5-3.8 eps below. The needle's fold used to end the
+    widening, the real fold stayed, and the merges grew the inverted triangle into a face bent
+    3e5 eps (lattice) or 9e13 eps (icosahedron): "failed". The needle is now passed over
+    (horizon.h kNeedleAltitude) and the widening fixes the real fold."""
+    from qhlab.generators.cases import draw_case
+
+    p = np.asarray(draw_case(seed, index).points)
+    h = quickhull(p, epsilon="talk", precision=precision)
+    assert h.status == "ok", h.message
+    assert h.stats["horizons_widened"] > 0
+    assert worst_outside_eps(p, h) <= 2.0
+    assert not [f for f in check(p, h.faces, hull=h, epsilon=h.epsilon) if f.severity == "error"]

@@ -125,6 +125,16 @@ bool horizon_search(State<T>& S, int32_t eye, int32_t f0, std::string& msg, bool
 // they were widened). A few rounds at most; if one of them pinches the horizon, or folds remain
 // after kMaxForce rounds, the talk's horizon is used.
 constexpr int kMaxForce = 8;
+// A needle fan triangle: its smallest altitude (|n| over its longest side) is within this many
+// eps, so its orientation is rounding, and so is its fold test (a needle standing across the
+// surface puts the centroid 1e5-1e14 eps to one side of its plane). A folded needle over a face
+// the eye is more than eps below used to end the widening as any such fold does, leaving a real
+// fold of the same fan in place; the merges then grew the inverted triangle into a face bent
+// 3e5 eps (fuzz seed 1, a 1000-point rotated lattice, talk/float32, case 6897: needle 2.0 eps,
+// real fold 0.43 eps below its neighbour) or 9e13 eps (seed 8, talk/float64, a 674-point
+// polytope_edges icosahedron, case 3097: needle 2.8 eps). 4 eps: both; 8 eps ended one more
+// seed-8 float64 build "failed" (case 1373, which 4 eps fixes).
+constexpr double kNeedleAltitude = 4.0;
 
 // Adds the faces across folded fan edges to S.forced and returns how many folds there are, or
 // -1 when the list is full or a fold lies over a face the eye is more than eps below (Qhull's
@@ -132,11 +142,18 @@ constexpr int kMaxForce = 8;
 // within the tolerance either, and widening over it puts the eye's cone below it and
 // folds the fan over its other edges in turn (seen: a float32 torus, an eye 393 eps above its
 // face and 0.16 eps above the neighbour that folded, cascading into faces 1e4 eps above it).
+// A needle's fold over such a face (kNeedleAltitude) is passed over instead once `solid` says a
+// fold of a triangle that is no needle was seen, in this round or an earlier one of the same
+// eye: the widening goes on for that fold, and the needle is left to the merges, as a sliver.
+// With needle folds alone the rule is as before: passing them over always (tried first) fixed 3
+// builds of the seed 7-9 talk sets and ended 4 others "failed", capsules and spheres a few eps
+// thick, where every fold test is noise.
 template <class T>
-int32_t folded_fan_edges(State<T>& S, int32_t eye) {
+int32_t folded_fan_edges(State<T>& S, int32_t eye, bool& solid) {
   const Vec3<double> q = convert<double>(S.p[eye]), c = convert<double>(S.interior);
   const double eps = double(S.eps);
   int32_t folded = 0;
+  bool needle_below = false;
   for (int32_t k = 0; k < S.nhz; ++k) {
     const Vec3<double> a = convert<double>(S.p[S.hz_a[k]]), b = convert<double>(S.p[S.hz_b[k]]);
     Vec3<double> n = cross(b - a, q - a);
@@ -152,7 +169,14 @@ int32_t folded_fan_edges(State<T>& S, int32_t eye) {
     }
     if (dot(n, c - a) > eps * length(n)) {
       const int32_t g = S.e_face[S.hz_t[k]];
-      if (!(S.dist(g, eye) > -S.eps)) return -1;
+      const double longest = std::max(length(b - a), std::max(length(q - a), length(q - b)));
+      const bool needle = !(length(n) > kNeedleAltitude * eps * longest);
+      if (!(S.dist(g, eye) > -S.eps)) {
+        if (!needle) return -1;
+        needle_below = true;
+        continue;
+      }
+      if (!needle) solid = true;
       if (!S.is_forced(g)) {
         if (S.nforced >= State<T>::kMaxForced) return -1;
         S.forced[S.nforced++] = g;
@@ -160,6 +184,7 @@ int32_t folded_fan_edges(State<T>& S, int32_t eye) {
       ++folded;
     }
   }
+  if (needle_below && !solid) return -1;
   return folded;
 }
 
@@ -169,7 +194,8 @@ bool build_horizon(State<T>& S, int32_t eye, int32_t f0, std::string& msg, bool*
   bool ok = horizon_search(S, eye, f0, msg, shape);
   if (ok && S.safety_nets && !S.exact && S.mutant == 0) {
     int round = 0, folds = 0;
-    while (round < kMaxForce && (folds = folded_fan_edges(S, eye)) > 0) {
+    bool solid = false;
+    while (round < kMaxForce && (folds = folded_fan_edges(S, eye, solid)) > 0) {
       ++round;
       std::string m2;
       if (!horizon_search(S, eye, f0, m2)) { round = kMaxForce + 1; break; }
