@@ -42,7 +42,7 @@ from qhlab.harness.cells import HARNESS_ORACLES, Cell, signature
 from qhlab.harness.executors import make_pool
 from qhlab.harness.shrink import ShrinkJob, defect_kind, recorded_kind, same_defect
 from qhlab.harness.store import Store
-from qhlab.harness.worker import DEFAULT_CHECKER, load_function
+from qhlab.harness.worker import DEFAULT_CHECKER, SELF_CHECK_CHECKER, load_function
 
 DEFAULT_CASE_SOURCE = "qhlab.generators.cases:draw_case"
 
@@ -113,6 +113,12 @@ class CampaignConfig:
     shrink_seconds: float = 20.0       # per new signature
     case_source: str = DEFAULT_CASE_SOURCE
     checker: str = DEFAULT_CHECKER
+    # With the default checker, a build whose status is "failed" (the hull's own self-check
+    # tripped: no hull) is a ``self_check`` finding, so it is stored, shrunk and replayed like
+    # any other break (a library that raises instead is an ``error`` finding). The checker is
+    # swapped for SELF_CHECK_CHECKER when the config is made; False keeps plain ``check``,
+    # under which such a build is only counted (``failed_status``).
+    self_check: bool = True
     kind: str = "fuzz"
     quality: bool = False              # ask the worker for quality measures (compare)
     known: list[Path] = field(default_factory=list)  # corpora whose signatures are not new
@@ -125,6 +131,10 @@ class CampaignConfig:
     # queued or running finish, shrinking goes on). ``qhlab mutants`` stops at the first case on
     # which the mutated cell fails. Not part of the identity: a resume may use another one.
     stop_when: Callable[[int, dict], bool] | None = None
+
+    def __post_init__(self) -> None:
+        if self.self_check and self.checker == DEFAULT_CHECKER:
+            self.checker = SELF_CHECK_CHECKER
 
     def validate(self) -> None:
         if not self.cells:

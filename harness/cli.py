@@ -24,6 +24,10 @@ SCHEDULER_OPTION = typer.Option(None, help="Dask scheduler address (tcp://host:8
                                 "--executor dask starts a LocalCluster of --jobs workers.")
 REPORT_OPTION = typer.Option(True, help="Write OUT/report.html at the end.")
 # --timeout bounds a task until its hull is built; this bounds the judging after it (pool.py)
+SELF_CHECK_OPTION = typer.Option(True, "--self-check/--no-self-check",
+                                 help="A build that ends with status 'failed' (the hull's own "
+                                 "self-check tripped, no hull) is a self_check finding: stored, "
+                                 "shrunk and replayed like any break. --no-self-check only counts it.")
 JUDGE_TIMEOUT_OPTION = typer.Option(None, "--judge-timeout", metavar="SECONDS",
                                     help="Seconds the oracles (and quality measures) may take to "
                                     "judge a hull once it is built; past it the worker is "
@@ -134,6 +138,7 @@ def fuzz(
     case_source: str = typer.Option("qhlab.generators.cases:draw_case",
                                     help="MODULE:FUNCTION(seed, index, families) -> case."),
     checker: str = typer.Option("qhlab.oracles:check", help="MODULE:FUNCTION judging a hull."),
+    self_check: bool = SELF_CHECK_OPTION,
     executor: str = EXECUTOR_OPTION,
     scheduler: Optional[str] = SCHEDULER_OPTION,
     report: bool = REPORT_OPTION,
@@ -148,7 +153,7 @@ def fuzz(
                              generators=list(generator) or None, timeout=timeout,
                              judge_timeout=judge_timeout, shrink=shrink,
                              shrink_seconds=shrink_seconds, case_source=case_source,
-                             checker=checker, known=list(known), report=report,
+                             checker=checker, self_check=self_check, known=list(known), report=report,
                              sys_path=[os.getcwd()], executor=executor, scheduler=scheduler)
         result = _run_with_progress(cfg, "fuzz")
     except ValueError as e:
@@ -264,6 +269,7 @@ def compare(
     judge_timeout: Optional[float] = JUDGE_TIMEOUT_OPTION,
     shrink: bool = typer.Option(True, help="Minimize every new signature."),
     shrink_seconds: float = typer.Option(10.0, help="Time bound for shrinking one signature."),
+    self_check: bool = SELF_CHECK_OPTION,
     executor: str = EXECUTOR_OPTION,
     scheduler: Optional[str] = SCHEDULER_OPTION,
     report: bool = REPORT_OPTION,
@@ -277,7 +283,8 @@ def compare(
         cells = compare_cells(list(strategy) or _strategies()[0], list(precision), tolerance)
         cfg = CampaignConfig(out=out, seed=seed, seconds=seconds, cases=cases, jobs=jobs,
                              cells=cells, generators=list(generator) or None, timeout=timeout,
-                             judge_timeout=judge_timeout, shrink=shrink, shrink_seconds=shrink_seconds, report=report,
+                             judge_timeout=judge_timeout, shrink=shrink, shrink_seconds=shrink_seconds,
+                             self_check=self_check, report=report,
                              sys_path=[os.getcwd()], executor=executor, scheduler=scheduler)
         result, data = _run_with_progress(cfg, "compare", run=lambda c, on_progress: run_compare(c, on_progress))
     except ValueError as e:
@@ -325,6 +332,7 @@ def leaderboard(
     shrink_seconds: float = typer.Option(10.0, help="Time bound for shrinking one signature."),
     quality: bool = typer.Option(False, help="Also record quality measures (exact-hull distances, "
                                  "volume error); slower."),
+    self_check: bool = SELF_CHECK_OPTION,
     executor: str = EXECUTOR_OPTION,
     scheduler: Optional[str] = SCHEDULER_OPTION,
     report: bool = REPORT_OPTION,
@@ -340,7 +348,8 @@ def leaderboard(
         cfg = CampaignConfig(out=out, seed=seed, seconds=seconds, cases=cases, jobs=jobs,
                              cells=list(names.values()), generators=list(generator) or None,
                              timeout=timeout, judge_timeout=judge_timeout, shrink=shrink,
-                             shrink_seconds=shrink_seconds, quality=quality, report=report, sys_path=[os.getcwd()],
+                             shrink_seconds=shrink_seconds, quality=quality, self_check=self_check,
+                             report=report, sys_path=[os.getcwd()],
                              executor=executor, scheduler=scheduler)
         result, data = _run_with_progress(
             cfg, "leaderboard", run=lambda c, on_progress: run_leaderboard(c, names, on_progress))

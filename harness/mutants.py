@@ -53,24 +53,29 @@ from qhlab.harness import atomic, corpus
 from qhlab.harness.campaign import (DEFAULT_CASE_SOURCE, CampaignConfig, check_run_settings,
                                     run_campaign)
 from qhlab.harness.cells import Cell, signature
-from qhlab.harness.worker import DEFAULT_CHECKER
+from qhlab.harness.worker import DEFAULT_CHECKER, SELF_CHECK_CHECKER
 
 #: Harness oracles first: a crash or hang is the most telling name for what a mutant did;
 #: ``self_check`` last (any oracle finding on the same case says more).
 _ORACLE_PRIORITY = ("crash", "hang", "error")
-SELF_CHECK_CHECKER = "qhlab.harness.mutants:check_self_check"
+__all__ = ["SELF_CHECK_CHECKER", "check_self_check"]
 
 
 def check_self_check(points, faces=None, *, status=None, hull=None, **kw) -> list:
     """``qhlab.oracles.check`` plus one ``self_check`` finding when the hull's status is
-    ``"failed"`` (``check`` judges nothing then). Same arguments and return as ``check``."""
+    ``"failed"`` (``check`` judges nothing then). Same arguments and return as ``check``.
+    Its kind is the class of failure the hull's message names (``failed_bent_face``,
+    ``failed_containment``, ... ``failed_status`` for any other; ``oracles.findings.KINDS``),
+    so a shrink keeps the same failure, not just any."""
     from qhlab.oracles import check
+    from qhlab.oracles.findings import derive_kind
 
     found = list(check(points, faces, status=status, hull=hull, **kw))
     if (status or getattr(hull, "status", None)) == "failed":
+        message = f"hull status failed: {getattr(hull, 'message', '') or '?'}"
         found.append({"oracle": "self_check", "severity": "error", "measure": None,
-                      "elements": [], "kind": "failed_status",
-                      "message": f"hull status failed: {getattr(hull, 'message', '') or '?'}"})
+                      "elements": [], "kind": derive_kind("self_check", message),
+                      "message": message})
     return found
 
 
@@ -365,7 +370,7 @@ def run_one(cfg: MutantsConfig, mutant: str, doc: str) -> tuple[MutantOutcome, d
         out=run_dir, seed=cfg.seed, seconds=cfg.seconds_per_mutant, jobs=cfg.jobs,
         cells=cells, generators=cfg.generators, timeout=cfg.timeout,
         judge_timeout=cfg.judge_timeout, shrink=False, case_source=cfg.case_source,
-        checker=cfg.judge, kind="mutants", report=False, sys_path=list(cfg.sys_path),
+        checker=cfg.judge, self_check=False, kind="mutants", report=False, sys_path=list(cfg.sys_path),
         executor=cfg.executor, scheduler=cfg.scheduler, stop_when=det))
     n_base, base_sigs = _unmutated(run_dir, shipped)
     hit = det.hit

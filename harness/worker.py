@@ -36,6 +36,10 @@ from qhlab.generators.units import talk_epsilon
 from qhlab.harness.cells import Cell
 
 DEFAULT_CHECKER = "qhlab.oracles:check"
+#: ``check`` plus a ``self_check`` finding for a build whose status is "failed"
+#: (``qhlab.harness.mutants.check_self_check``); campaigns judge with it by default
+#: (``CampaignConfig.self_check``).
+SELF_CHECK_CHECKER = "qhlab.harness.mutants:check_self_check"
 #: The result keys known once the build has returned (what a ``Progress("built")`` carries).
 BUILD_KEYS = ("status", "dimension", "seconds", "n_vertices", "n_faces", "epsilon")
 _adapters: dict = {}

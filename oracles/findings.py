@@ -38,8 +38,9 @@ JUDGING = "judging"
 #: ``exit_code_N``, or ``judge_crash`` when the worker died while the oracles judged a hull it had
 #: built; ``hang`` → ``timeout`` (the build overran), or ``judge_timeout`` (the hull was built but
 #: judging overran); ``error`` → the exception type when the message names one, else ``error``;
-#: ``self_check`` → ``failed_status``). The two ``judge_*`` kinds are ``warning`` findings: the
-#: hull was never judged, so nothing is known against it.
+#: ``self_check`` → the class of failure the hull's message names, ``failed_status`` for any
+#: other). The two ``judge_*`` kinds are ``warning`` findings: the hull was never judged, so
+#: nothing is known against it.
 KINDS: dict[str, tuple[str, ...]] = {
     "integrity": ("duplicate_edge", "open_edge", "mesh"),
     "polygon": ("no_faces", "short_face", "index_out_of_range", "repeated_index",
@@ -55,7 +56,8 @@ KINDS: dict[str, tuple[str, ...]] = {
     "degenerate_status": ("ok_on_flat", "degenerate_on_solid"),
     "epsilon": ("margin_below_talk", "exact_nonzero", "formula_mismatch"),
     "hang": ("timeout", "judge_timeout"),
-    "self_check": ("failed_status",),
+    "self_check": ("failed_bent_face", "failed_containment", "failed_inward_face",
+                   "failed_horizon", "failed_repair", "failed_iteration_limit", "failed_status"),
 }
 
 #: The harness kinds of a hull that was built but never judged (``warning`` findings).
@@ -76,6 +78,12 @@ _MESSAGE_KINDS: dict[str, tuple[tuple[str, str], ...]] = {
     "degenerate_status": (("status ok", "ok_on_flat"), ("status degenerate", "degenerate_on_solid")),
     "epsilon": (("margin", "margin_below_talk"), ("must report", "exact_nonzero"),
                 ("formula", "formula_mismatch")),
+    # our hull's failure messages (hull_impl, Result.message) by class; another hull's "failed"
+    # is failed_status
+    "self_check": (("off its face plane", "failed_bent_face"), ("containment", "failed_containment"),
+                   ("does not face outward", "failed_inward_face"), ("horizon", "failed_horizon"),
+                   ("iteration limit", "failed_iteration_limit"), ("repair", "failed_repair"),
+                   ("", "failed_status")),
     # the pool's wording (harness/pool.py): only a judging overrun says "judging"
     "hang": ((JUDGING, "judge_timeout"), ("", "timeout")),
 }

@@ -226,3 +226,49 @@ def test_shrinking_is_bounded_after_drawing_stops(tmp_path):
     took = time.monotonic() - t0
     assert r.summary["hangs"] > 0 and r.summary["crashes"] > 0
     assert took < 12 * 0.5 + 1.5 + 4  # cases (worst case all hang) + one shrink bound + slack
+
+
+def test_failed_build_is_a_self_check_finding_stored_shrunk_and_replayed(tmp_path):
+    """A build that ends "failed" (our hull's own self-check tripped, no hull) is a break like
+    any other: by default the campaign judges with the self-check checker, so it is a
+    ``self_check`` finding of the failure's class, written to findings/ and the corpus (with
+    that checker recorded), shrunk while the build still fails, and replay still fails on it.
+    --no-self-check only counts it. If a fix makes seed 7 case 1729 ok, pick another failing
+    build for ``standins.failing_build_case``."""
+    from qhlab.harness.replay import replay
+    from qhlab.harness.worker import SELF_CHECK_CHECKER
+    from qhlab.hull_impl import quickhull
+    from tests.fixtures.standins import failing_build_case
+
+    pts = failing_build_case(1, 0).points
+    assert quickhull(pts, epsilon="talk", precision="float32").status == "failed"
+    out = tmp_path / "run"
+    c = CampaignConfig(out=out, seed=1, cases=1, jobs=1, cells=[Cell("qhlab", "talk", "float32")],
+                       case_source="tests.fixtures.standins:failing_build_case",
+                       shrink_seconds=20, report=False)
+    assert c.checker == SELF_CHECK_CHECKER
+    run_campaign(c)
+    s = json.loads((out / "summary.json").read_text())
+    assert s["findings"] == 1 and s["signatures"] == 1, s
+    assert rows(out, "SELECT status FROM cases") == [("failed",)]
+    assert rows(out, "SELECT oracle, severity FROM findings") == [("self_check", "error")]
+    files = list((out / "findings").glob("*.json"))
+    assert len(files) == 1
+    found = json.loads(files[0].read_text())["result"]["findings"]
+    assert [(f["oracle"], f["kind"]) for f in found] == [("self_check", "failed_repair")]
+    metas = [json.loads(p.read_text()) for p in (out / "corpus").rglob("*.json")]
+    assert {m["role"] for m in metas} == {"original", "minimized"}
+    assert all(m["checker"] == SELF_CHECK_CHECKER and m["kind"] == "failed_repair" for m in metas)
+    small = next(m for m in metas if m["role"] == "minimized")
+    assert small["shrink"]["points"] < len(pts)
+    outcomes = replay([out / "corpus"], include_superseded=True)
+    assert len(outcomes) == 2 and all(o.still_failing for o in outcomes)
+
+    plain = tmp_path / "plain"
+    run_campaign(CampaignConfig(out=plain, seed=1, cases=1, jobs=1, self_check=False,
+                                cells=[Cell("qhlab", "talk", "float32")],
+                                case_source="tests.fixtures.standins:failing_build_case",
+                                report=False))
+    assert json.loads((plain / "summary.json").read_text())["findings"] == 0
+    assert rows(plain, "SELECT status FROM cases") == [("failed",)]
+    assert not list((plain / "findings").glob("*.json"))

@@ -251,7 +251,7 @@ def test_minimize_shrinks_a_failed_build_with_oracle_self_check(tmp_path):
     mins = [e for e in corpus.list_entries(tmp_path / "c") if corpus.load_entry(e)[1].get("minimized_from")]
     small, meta = corpus.load_entry(mins[0])
     assert len(small) < len(pts) // 10
-    assert meta["checker"] == SELF_CHECK_CHECKER and meta["kind"] == "failed_status"
+    assert meta["checker"] == SELF_CHECK_CHECKER and meta["kind"] == "failed_repair"
     assert quickhull(small, epsilon="talk", precision="float32").status == "failed"
     outcomes = replay([tmp_path / "c"], include_superseded=True)
     assert outcomes and all(o.still_failing for o in outcomes)

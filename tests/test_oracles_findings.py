@@ -76,6 +76,36 @@ def test_harness_kinds():
     assert Finding("convexity", "error", "anything", 1.0, kind="reflex_corner").kind == "reflex_corner"
 
 
+def test_self_check_kinds_name_the_class_of_failure():
+    """A "failed" build's self_check finding (harness.mutants.check_self_check) is of the class
+    our hull's message names, so a shrink keeps that failure and not just any; messages of the
+    hull's own wording (validate.h, horizon.h, quickhull.h)."""
+    msgs = {
+        "iteration 86: a face vertex lies 8.9 eps off its face plane": "failed_bent_face",
+        "final check: containment: point 30 lies 2.04 eps outside face 14": "failed_containment",
+        "final check: face 1 plane does not face outward": "failed_inward_face",
+        "iteration 996: horizon is not a closed loop: edge 7 ends at vertex 168": "failed_horizon",
+        "iteration 648: horizon is not simple: vertex 86 appears twice": "failed_horizon",
+        "iteration 1222: repair left a face with fewer than 3 edges": "failed_repair",
+        "iteration 510: repair: a slit spans its whole face": "failed_repair",
+        "iteration limit reached (repairs keep re-adding points)": "failed_iteration_limit",
+        "final check: face 40 still has conflict point 1736": "failed_status",
+        "?": "failed_status",
+    }
+    for m, kind in msgs.items():
+        assert derive_kind("self_check", f"hull status failed: {m}") == kind, m
+        assert kind in KINDS["self_check"]
+    import numpy as np
+    from types import SimpleNamespace
+
+    from qhlab.harness.mutants import check_self_check
+
+    hull = SimpleNamespace(status="failed", message="final check: face 1 plane does not face outward",
+                           faces=[], mesh=None, dimension=-1)
+    (f,) = check_self_check(np.zeros((4, 3)), [], epsilon=None, hull=hull, status="failed")
+    assert (f["oracle"], f["kind"]) == ("self_check", "failed_inward_face")
+
+
 def test_shipped_corpus_findings_without_kind_get_one():
     for js in sorted((ROOT / "corpus").rglob("*.json")):
         meta = json.loads(js.read_text())
