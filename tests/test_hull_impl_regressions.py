@@ -358,3 +358,17 @@ def test_eye_with_a_pinched_horizon_is_deferred():
     check_ok_hull(p, h)
     assert h.stats["eyes_deferred"] >= 1
     assert not [f for f in check(p, epsilon=h.epsilon, hull=h) if f.severity == "error"]
+
+
+def test_final_check_judges_leftover_records_by_the_reported_planes():
+    """Fuzz seed 1, case 6671 (talk/float32, an 1841-point lens 3e3 units across, 12% duplicated):
+    after the containment rounds 7 re-inserted points sat 1.76-2.02 eps above one face's float
+    working plane, within 2 eps of its reported plane (the containment pass's measure, which
+    had let them stay), and the final check failed the build with "still has conflict point".
+    It now asks what the containment pass asks: within 2 eps of the reported plane."""
+    from qhlab.generators.cases import draw_case
+
+    p = np.asarray(draw_case(1, 6671).points)
+    h = quickhull(p, epsilon="talk", precision="float32")
+    check_ok_hull(p, h)
+    assert not error_findings(p, h)

@@ -86,6 +86,15 @@ bool same_point(const State<T>& S, int32_t a, int32_t b) {
   return S.p[a].x == S.p[b].x && S.p[a].y == S.p[b].y && S.p[a].z == S.p[b].z;
 }
 
+// Height of point i above face f's reported plane (output_plane), in double.
+template <class T>
+double output_height(const State<T>& S, int32_t f, int32_t i) {
+  double o[4];
+  output_plane(S, f, o);
+  const Vec3<double> x = convert<double>(S.p[i]);
+  return o[0] * x.x + o[1] * x.y + o[2] * x.z - o[3];
+}
+
 template <class T>
 bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool final_check = false) {
   auto fail = [&](const std::string& m) { msg = m; return false; };
@@ -170,7 +179,15 @@ bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool
       const bool out = outside(S, f, i, d);
       if (out) {
         if (far < 0 || d > S.dist(f, far)) far = i;
-        if (final_check) return fail("face " + std::to_string(f) + " still has conflict point " + std::to_string(i));
+        // At the end a record more than eps above the working plane fails the build unless the
+        // reported plane (output_plane, in double, through the highest corner) keeps it within
+        // the final containment bound, 2 eps: the containment pass has judged every point by
+        // that measure and let such points stay (re-inserted ones within it, coplanar-pass
+        // records), and the float plane through the centroid can put one a little higher (fuzz
+        // seed 1, talk/float32, a 1841-point lens: 7 re-inserted points 1.76-2.02 eps above a
+        // face's float plane, within 2 eps of its reported one, ended "failed" here).
+        if (final_check && !(S.safety_nets && !S.exact && output_height(S, f, i) <= 2 * double(S.eps)))
+          return fail("face " + std::to_string(f) + " still has conflict point " + std::to_string(i));
       } else if (S.exact) {
         return fail("conflict point " + std::to_string(i) + " is not outside face " + std::to_string(f));
       } else {
