@@ -372,3 +372,21 @@ def test_final_check_judges_leftover_records_by_the_reported_planes():
     h = quickhull(p, epsilon="talk", precision="float32")
     check_ok_hull(p, h)
     assert not error_findings(p, h)
+
+
+@pytest.mark.parametrize("index", [256, 1292])
+def test_no_room_to_reinsert_names_the_point(index):
+    """Fuzz seed 10 (talk/float32): two cylinder slabs 4-6 eps thick and 1e6 eps wide, whose
+    containment rounds re-insert the same points until the record buffer is full, ended
+    "conflict buffer full", a message that says nothing about the hull. A point that finds no
+    room stays where it is and is judged as the final check judges: the build is ok when it is
+    within 2 eps, and otherwise fails naming the point and how far out it lies."""
+    from qhlab.generators.cases import draw_case
+
+    p = np.asarray(draw_case(10, index).points)
+    h = quickhull(p, epsilon="talk", precision="float32")
+    assert "buffer" not in h.message
+    if h.status == "failed":
+        assert "eps outside face" in h.message and "no room to re-insert it" in h.message, h.message
+    else:
+        check_ok_hull(p, h)

@@ -819,7 +819,14 @@ class Quickhull {
         }
         return 0;
       }
-      if (!S.force_conflict(faces[size_t(bf)], i, T(best))) { msg = "conflict buffer full"; return -1; }
+      if (!S.force_conflict(faces[size_t(bf)], i, T(best))) {
+        // no room for one more record: the point stays where it is, judged as the final check
+        // judges (a blob a few eps across re-inserted 70 of its 164 points round after round,
+        // fuzz seed 10, talk/float32, and ended "conflict buffer full")
+        if (best <= 2 * eps) return 0;
+        msg = "point " + std::to_string(i) + " lies " + std::to_string(best / eps) + " eps outside face " + std::to_string(faces[size_t(bf)]) + " (no room to re-insert it)";
+        return -1;
+      }
       S.v_mark[i] = st;  // once per pass
       if (reinserted_.empty()) reinserted_.assign(size_t(S.n), 0);
       // from the third time on, beyond the final check's 2 eps: the loop deleted it again, and
@@ -994,7 +1001,10 @@ class Quickhull {
       }
       T d = S.dist(bf, i);
       if (!(d > T(0))) d = T(0);
-      if (!S.force_conflict(bf, i, d)) { msg = "conflict buffer full"; return -1; }
+      if (!S.force_conflict(bf, i, d)) {
+        msg = "point " + std::to_string(i) + " lies outside face " + std::to_string(bf) + " (exact; no room to re-insert it)";
+        return -1;
+      }
       S.v_mark[i] = st;
       ++added;
     }
