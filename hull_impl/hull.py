@@ -96,7 +96,9 @@ def quickhull(points, *, epsilon: str = "talk", precision: str = "float32",
     tolerance: input units; for "absolute" (default 1e-4) and "margin" (default 1e-3); must be
         finite and > 0; ignored by the other strategies.
     trace: record every iteration (eye, horizon, new faces, merges, repairs) and validate the
-        whole hull after each one; the first invalid iteration ends the build as "failed".
+        whole hull after each one (``valid`` and ``message`` of the record: the first invalid
+        iteration is where an invariant first broke). The build runs on as in plain mode, so
+        status, faces and planes are the same as without trace.
     merge_larger: the talk's large-merge-cycle remedy: a first merge pass judges convexity
         against the larger face's plane (Lloyd's NONCONVEX_WRT_LARGER_FACE).
     keep_plane: the talk's other remedy: a merged face keeps whichever plane has the smaller

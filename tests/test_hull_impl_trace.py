@@ -2,6 +2,7 @@
 import os
 import sys
 import numpy as np
+import pytest
 
 from qhlab.hull_impl import quickhull
 sys.path.insert(0, os.path.dirname(__file__))  # helpers live beside the tests
@@ -56,3 +57,25 @@ def test_merge_options_give_valid_hulls():
             assert len(h.faces) == 42
         else:
             assert h.status == "failed" and h.message
+
+
+@pytest.mark.parametrize("index", [26, 444, 1232])
+def test_an_invalid_iteration_is_recorded_and_the_build_goes_on(index):
+    """Fuzz seed 7, talk/float32 (a 'duplicates' cloud, a box grid, a coplanar cloud): an
+    iteration leaves a face facing inward for a while, which a later merge or widened horizon
+    covers; plain mode returns a clean 'ok'. Trace mode used to end such a build at that
+    iteration ('failed', or 'degenerate' by the flat verdict of a failed build): 23 of 3000
+    builds of that set. The record now says where the invariant first broke, and the build runs
+    on to the same answer as plain mode."""
+    from qhlab.generators.cases import draw_case
+
+    p = np.asarray(draw_case(7, index).points)
+    plain, traced = quickhull(p), quickhull(p, trace=True)
+    assert traced.status == plain.status == "ok"
+    assert [f.tolist() for f in plain.faces] == [f.tolist() for f in traced.faces]
+    np.testing.assert_array_equal(plain.planes, traced.planes)
+    check_ok_hull(p, traced)
+    bad = [t for t in traced.trace if not t["valid"]]
+    assert bad and all(t["message"] for t in bad)
+    its = [t["iteration"] for t in traced.trace]
+    assert its == sorted(set(its)) and its[-1] > bad[0]["iteration"]  # it went on past it

@@ -324,9 +324,15 @@ class Quickhull {
         return false;
       }
       if (opt.trace) {
-        bool ok = validate(S, msg);
-        record(R, it, eye, m0, r0, ok, ok ? "" : msg);
-        if (!ok) { R.message = "iteration " + std::to_string(it) + ": " + msg; return false; }
+        // The record says whether the whole hull is valid after this iteration; an invalid one
+        // does not end the build. Plain mode runs on through such a state (most are transient:
+        // a face facing inward for an iteration until a merge or a widened horizon covers it),
+        // and trace mode must give the same answer: ending at the first invalid iteration made
+        // 23 of 3000 builds (fuzz seed 7, talk/float32) "failed" or "degenerate" where plain
+        // mode returned a clean "ok". The checks that end a plain build end a traced one too.
+        std::string why;
+        const bool ok = validate(S, why);
+        record(R, it, eye, m0, r0, ok, ok ? "" : why);
       }
     }
     // No conflict points left: merge the coplanar edges refused merges left, where the merged
