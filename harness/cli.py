@@ -23,11 +23,11 @@ EXECUTOR_OPTION = typer.Option("local", help="Where hulls run: local (worker pro
 SCHEDULER_OPTION = typer.Option(None, help="Dask scheduler address (tcp://host:8786); without one, "
                                 "--executor dask starts a LocalCluster of --jobs workers.")
 REPORT_OPTION = typer.Option(True, help="Write OUT/report.html at the end.")
-# --timeout bounds a task until its hull is built; this bounds the judging after it (pool.py)
 SELF_CHECK_OPTION = typer.Option(True, "--self-check/--no-self-check",
                                  help="A build that ends with status 'failed' (the hull's own "
                                  "self-check tripped, no hull) is a self_check finding: stored, "
                                  "shrunk and replayed like any break. --no-self-check only counts it.")
+# --timeout bounds a task until its hull is built; this bounds the judging after it (pool.py)
 JUDGE_TIMEOUT_OPTION = typer.Option(None, "--judge-timeout", metavar="SECONDS",
                                     help="Seconds the oracles (and quality measures) may take to "
                                     "judge a hull once it is built; past it the worker is "

@@ -58,7 +58,6 @@ from qhlab.harness.worker import DEFAULT_CHECKER, SELF_CHECK_CHECKER
 #: Harness oracles first: a crash or hang is the most telling name for what a mutant did;
 #: ``self_check`` last (any oracle finding on the same case says more).
 _ORACLE_PRIORITY = ("crash", "hang", "error")
-__all__ = ["SELF_CHECK_CHECKER", "check_self_check"]
 
 
 def check_self_check(points, faces=None, *, status=None, hull=None, **kw) -> list:

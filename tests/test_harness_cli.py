@@ -55,6 +55,26 @@ def test_every_command_with_timeout_has_judge_timeout():
         assert "--timeout" in h and "--judge-timeout" in h, cmd
 
 
+def test_every_campaign_command_has_self_check():
+    for cmd in ("fuzz", "mutants", "compare", "leaderboard"):
+        h = cli(cmd, "--help").stdout
+        assert "--self-check" in h and "--no-self-check" in h, cmd
+
+
+def test_fuzz_no_self_check_reaches_the_campaign(tmp_path):
+    """--no-self-check keeps plain ``check``: the run's identity names it (a rerun with the
+    other setting is not a resume of this one)."""
+    import json
+
+    common = ("--cases", "1", "--seconds", "30", "--jobs", "1", "--no-report", "--no-shrink",
+              "--generator", "cube_surface")
+    assert cli("fuzz", *common, "--out", str(tmp_path / "a")).returncode == 0
+    assert cli("fuzz", *common, "--no-self-check", "--out", str(tmp_path / "b")).returncode == 0
+    ident = {k: json.loads((tmp_path / k / "campaign.json").read_text()) for k in ("a", "b")}
+    assert ident["a"]["checker"] == "qhlab.harness.mutants:check_self_check"
+    assert ident["b"]["checker"] == "qhlab.oracles:check"
+
+
 def test_fuzz_judge_timeout_reaches_the_workers(tmp_path):
     out = tmp_path / "r"
     common = ("--cases", "2", "--seconds", "30", "--jobs", "1", "--no-report",
