@@ -538,7 +538,11 @@ def minimize(
 
 
 @app.command()
-def show(path: Path = typer.Argument(..., help="A run folder or a corpus entry .json.")) -> None:
+def show(path: Path = typer.Argument(..., help="A run folder or a corpus entry .json."),
+         trace: bool = typer.Option(False, help="For an entry of our hull: rebuild it with "
+                                    "trace=True in a child process and print where the hull "
+                                    "first broke (the first invalid iteration)."),
+         timeout: float = typer.Option(60.0, help="Seconds the --trace rebuild may take.")) -> None:
     """Print a run's summary table, or one corpus entry (findings, points, replay command)."""
     if path.is_dir() and (path / "summary.json").exists():
         console.print(_summary_table(json.loads((path / "summary.json").read_text()), str(path)))
@@ -560,9 +564,33 @@ def show(path: Path = typer.Argument(..., help="A run folder or a corpus entry .
         for f in meta.get("findings", []):
             t.add_row(f["oracle"], str(f.get("message", "")))
         console.print(t)
+        if trace:
+            _show_trace(points, meta, timeout)
         return
     console.print(f"[red]error:[/red] {path}: neither a run folder (with summary.json) nor an entry .json")
     raise typer.Exit(2)
+
+
+def _show_trace(points, meta: dict, timeout: float) -> None:
+    """The --trace part of ``show``: our hull's build of the entry, iteration by iteration."""
+    from qhlab.harness.replay import entry_cell
+    from qhlab.harness.tracing import trace_build
+
+    cell = entry_cell(meta)
+    if cell.impl != "qhlab" or cell.options:
+        console.print(f"[yellow]--trace: the entry's hull is {cell.label}; only our hull (qhlab, "
+                      "without mutants) keeps a trace[/yellow]")
+        raise typer.Exit(2)
+    r = trace_build(points, cell.strategy, cell.precision, cell.tolerance, timeout)
+    t = Table(title=f"trace: qhlab {cell.strategy}/{cell.precision}", show_header=False)
+    t.add_row("status", f"{r['status']} {r['message']}".strip())
+    t.add_row("iterations", f"{r['iterations']} recorded, {r['invalid']} left the hull invalid")
+    for name, rec in (("first invalid", r["first_invalid"]), ("last", r["last"])):
+        if rec:
+            t.add_row(name, f"iteration {rec['iteration']}: eye {rec['eye']}, horizon "
+                      f"{rec['horizon']}, {rec['merges']} merges, {rec['repairs']} repairs"
+                      + (f": {rec['message']}" if rec["message"] else ""))
+    console.print(t)
 
 
 @app.command()
