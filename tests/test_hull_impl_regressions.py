@@ -309,7 +309,7 @@ def test_point_forced_back_leaves_its_old_face(name):
     record outlived the point's becoming a vertex (a later eye that is already a vertex pinches
     the surface: case 4621 ended "failed" with Euler characteristic 0). The pass now removes the
     other records (mesh.h drop_other_records), and validate() checks that no hull vertex is a
-    recorded point, so trace mode fails where the record would stay."""
+    recorded point, so a traced build marks the iteration where the record would stay."""
     p = repro(name)
     plain = quickhull(p, epsilon="talk", precision="float32")
     traced = quickhull(p, epsilon="talk", precision="float32", trace=True)
