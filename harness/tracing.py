@@ -3,7 +3,8 @@
 ``trace_build(points, strategy, precision, tolerance, timeout) -> dict`` runs the build in a
 child process (``python -m qhlab.harness.tracing IN.npy OPTIONS.json``: a segfault or hang of
 the hull is reported, not suffered) and returns:
-- ``status``, ``message``: the build's (the same as without trace), or ``crash`` / ``hang``;
+- ``status``, ``message``: the build's (the same as without trace), or ``crash`` / ``hang``,
+  or ``error`` with the hull's ValueError for bad input;
 - ``iterations``: records kept; ``invalid``: how many iterations left the hull invalid;
 - ``first_invalid``: the first such record (``iteration``, ``eye``, ``horizon``, ``new_faces``,
   ``merges``, ``repairs``, ``message``) or None;
@@ -52,8 +53,12 @@ def _main(argv: list[str]) -> None:
 
     points = np.load(argv[0], allow_pickle=False)
     opts = json.loads(argv[1])
-    h = quickhull(points, epsilon=opts["epsilon"], precision=opts["precision"],
-                  tolerance=opts["tolerance"], trace=True)
+    try:
+        h = quickhull(points, epsilon=opts["epsilon"], precision=opts["precision"],
+                      tolerance=opts["tolerance"], trace=True)
+    except ValueError as e:  # bad input: the hull's clear error, not a crash
+        print(json.dumps(summarize(None, "error", f"ValueError: {e}")))
+        return
     print(json.dumps(summarize(h.trace, h.status, h.message)))
 
 

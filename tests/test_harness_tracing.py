@@ -42,6 +42,13 @@ def test_trace_build_matches_the_plain_build_and_says_where_it_broke():
     assert r["iterations"] > 0
 
 
+def test_trace_build_reports_bad_input_as_the_hulls_error():
+    p = np.zeros((5, 3))
+    p[2, 1] = np.nan
+    r = trace_build(p)
+    assert r["status"] == "error" and "ValueError" in r["message"] and "NaN" in r["message"]
+
+
 def test_trace_build_reports_a_hang_instead_of_waiting():
     r = trace_build(np.random.default_rng(0).normal(size=(200_000, 3)), timeout=0.01)
     assert r["status"] == "hang" and "within" in r["message"]
