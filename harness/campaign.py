@@ -42,7 +42,7 @@ from qhlab.harness.cells import HARNESS_ORACLES, Cell, signature
 from qhlab.harness.executors import make_pool
 from qhlab.harness.shrink import ShrinkJob, defect_kind, recorded_kind, same_defect
 from qhlab.harness.store import Store
-from qhlab.harness.worker import DEFAULT_CHECKER, SELF_CHECK_CHECKER, load_function
+from qhlab.harness.worker import DEFAULT_CHECKER, judging_checker, load_function
 
 DEFAULT_CASE_SOURCE = "qhlab.generators.cases:draw_case"
 
@@ -133,8 +133,7 @@ class CampaignConfig:
     stop_when: Callable[[int, dict], bool] | None = None
 
     def __post_init__(self) -> None:
-        if self.self_check and self.checker == DEFAULT_CHECKER:
-            self.checker = SELF_CHECK_CHECKER
+        self.checker = judging_checker(self.checker, self.self_check)
 
     def validate(self) -> None:
         if not self.cells:

@@ -53,7 +53,7 @@ from qhlab.harness import atomic, corpus
 from qhlab.harness.campaign import (DEFAULT_CASE_SOURCE, CampaignConfig, check_run_settings,
                                     run_campaign)
 from qhlab.harness.cells import Cell, signature
-from qhlab.harness.worker import DEFAULT_CHECKER, SELF_CHECK_CHECKER
+from qhlab.harness.worker import DEFAULT_CHECKER, SELF_CHECK_CHECKER, judging_checker  # noqa: F401 (SELF_CHECK_CHECKER: minimize and tests import it from here)
 
 #: Harness oracles first: a crash or hang is the most telling name for what a mutant did;
 #: ``self_check`` last (any oracle finding on the same case says more).
@@ -131,9 +131,7 @@ class MutantsConfig:
     @property
     def judge(self) -> str:
         """The checker the campaigns use."""
-        if self.self_check and self.checker == DEFAULT_CHECKER:
-            return SELF_CHECK_CHECKER
-        return self.checker
+        return judging_checker(self.checker, self.self_check)
 
     def baseline_options(self) -> dict:
         """Options of the unmutated build a mutant is told apart from. Our hull switches its final

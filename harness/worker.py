@@ -40,6 +40,12 @@ DEFAULT_CHECKER = "qhlab.oracles:check"
 #: (``qhlab.harness.mutants.check_self_check``); campaigns judge with it by default
 #: (``CampaignConfig.self_check``).
 SELF_CHECK_CHECKER = "qhlab.harness.mutants:check_self_check"
+
+
+def judging_checker(checker: str, self_check: bool) -> str:
+    """The checker a campaign judges with: the self-check checker in place of the default one
+    when ``self_check``, else ``checker`` as given."""
+    return SELF_CHECK_CHECKER if self_check and checker == DEFAULT_CHECKER else checker
 #: The result keys known once the build has returned (what a ``Progress("built")`` carries).
 BUILD_KEYS = ("status", "dimension", "seconds", "n_vertices", "n_faces", "epsilon")
 _adapters: dict = {}

@@ -818,21 +818,17 @@ class Quickhull {
       // the whole hull (a 99k-point torus cycled three points 1.91-1.96 eps above oracle planes
       // for all ten rounds, 3x its build).
       if (reinsert && !reinserted_.empty() && reinserted_[size_t(i)] && best <= (walk ? 2.0 : kThickOutside) * eps) return 0;
-      if (!reinsert) {
-        if (best > 2 * eps) {
-          msg = "point " + std::to_string(i) + " lies " + std::to_string(best / eps) + " eps outside face " + std::to_string(faces[size_t(bf)]);
-          return -1;
-        }
-        return 0;
-      }
-      if (!S.force_conflict(faces[size_t(bf)], i, T(best))) {
-        // no room for one more record: the point stays where it is, judged as the final check
-        // judges (a blob a few eps across re-inserted 70 of its 164 points round after round,
-        // fuzz seed 10, talk/float32, and ended "conflict buffer full")
+      // the final check's verdict on a point left where it is: inside within 2 eps, else failed
+      auto judge = [&](const char* note) -> int {
         if (best <= 2 * eps) return 0;
-        msg = "point " + std::to_string(i) + " lies " + std::to_string(best / eps) + " eps outside face " + std::to_string(faces[size_t(bf)]) + " (no room to re-insert it)";
+        msg = "point " + std::to_string(i) + " lies " + std::to_string(best / eps) + " eps outside face " + std::to_string(faces[size_t(bf)]) + note;
         return -1;
-      }
+      };
+      if (!reinsert) return judge("");
+      // no room for one more record: the point stays where it is, judged as the final check
+      // judges (a blob a few eps across re-inserted 70 of its 164 points round after round,
+      // fuzz seed 10, talk/float32, and ended "conflict buffer full")
+      if (!S.force_conflict(faces[size_t(bf)], i, T(best))) return judge(" (no room to re-insert it)");
       S.v_mark[i] = st;  // once per pass
       if (reinserted_.empty()) reinserted_.assign(size_t(S.n), 0);
       // from the third time on, beyond the final check's 2 eps: the loop deleted it again, and
