@@ -2,7 +2,8 @@
 beyond a horizon edge in projection and within eps of the plane across it, used to give a new
 triangle facing into the hull; its edges passed every local convexity test, and from then on the
 points it should have covered were judged against an inverted plane. The horizon is now widened
-over such a face. Inputs from the large-case source (``draw_large_case``)."""
+over such a face. An inverted triangle (facing against the visible face it replaces) widens a
+little further, else its eye is left out. Inputs from the large-case source (``draw_large_case``)."""
 import numpy as np
 import pytest
 
@@ -93,3 +94,60 @@ def test_a_needle_fold_does_not_stop_the_widening_of_a_real_one(seed, index, pre
     assert h.stats["horizons_widened"] > 0
     assert worst_outside_eps(p, h) <= 2.0
     assert not [f for f in check(p, h.faces, hull=h, epsilon=h.epsilon) if f.severity == "error"]
+
+
+# 17 points of a float32 polytope_edges octahedron (nightly large case 592 of seed 2026121505,
+# shrunk): an eye beyond its face's edge, a few eps above that face's plane extended and more
+# than 4 eps below the face it lies over. The talk's horizon glued an inverted triangle there,
+# and at iteration 12 the merges had bent a face 5e5 eps ("failed").
+INVERTED_EYE = np.array([
+    [1.7496226355433464e-02, 1.9653296847918930e-17, -2.6128794997930527e-03],
+    [6.7210337147116661e-03, 1.3235175050795078e-02, -1.5292436000891030e-04],
+    [-7.6697780750691891e-03, -4.0531679987907410e-03, -8.3861649036407471e-03],
+    [1.6328008845448494e-02, 1.6998955325936294e-17, -3.7811696529388428e-03],
+    [9.9291075021028519e-03, -2.0833210434721720e-17, -1.0180083103477955e-02],
+    [2.4227147377277818e-17, 1.8078485503792763e-02, -2.0306515507400036e-03],
+    [2.6085112040163949e-05, -2.0083084702491760e-02, -2.4723712170799526e-17],
+    [7.1942391514312476e-05, -2.2586428014833987e-17, -2.0037170499563217e-02],
+    [1.9065642729401588e-02, 1.0434974683448672e-03, -3.0107173996500816e-17],
+    [-1.6380604730828404e-17, -1.9426394253969193e-02, -6.8272708449512720e-04],
+    [1.7801182344555855e-02, -1.1350106215104461e-03, -1.1730071855708957e-03],
+    [-2.8084422922510595e-17, 2.0661983580794185e-04, -1.9902471452951431e-02],
+    [2.8384252800606191e-04, -2.1964968874984123e-17, -1.9825335592031479e-02],
+    [9.0431440621614456e-03, -1.1065966449677944e-02, 2.5432137771530766e-17],
+    [-1.2781029033630397e-17, -1.2178509496152401e-02, -7.9306075349450111e-03],
+    [-2.6553536601801555e-17, -1.8550075590610504e-02, -1.5591422561556101e-03],
+    [-2.1914367098361254e-03, -6.2444568611681461e-03, -1.1673277243971825e-02],
+])
+
+
+def test_an_eye_whose_cone_is_inverted_is_left_out():
+    """An inverted fan triangle (horizon.h kInvertedWiden: its normal more than 120 degrees from
+    the visible face's) over a face the eye is more than 4 eps below: the eye is left out
+    (quickhull.h leave_inverted_eye) and the final containment check judges it."""
+    h = quickhull(INVERTED_EYE)
+    assert h.status == "ok", h.message
+    assert h.stats["eyes_inverted"] >= 1
+    assert worst_outside_eps(INVERTED_EYE, h) <= 2.0
+    assert not [f for f in check(INVERTED_EYE, h.faces, hull=h, epsilon=h.epsilon) if f.severity == "error"]
+    traced = quickhull(INVERTED_EYE, trace=True)  # trace mode takes the same path
+    assert (traced.status, len(traced.faces)) == (h.status, len(h.faces))
+
+
+@pytest.mark.parametrize("index, generator, stat, bent", [
+    (823, "clustered", "eyes_inverted", "8e5"),          # 14024 points, clusters 4 eps across
+    (134, "coplanar_cloud", "eyes_inverted", "1e3"),     # 7736 points a few ulps off one plane
+    (592, "polytope_edges", "horizons_widened", "7e5"),  # 16711 points on an octahedron's edges
+])
+def test_inverted_cones_no_longer_bend_large_hulls(index, generator, stat, bent):
+    """Nightly large cases (seed 2026121505, talk/float32) that ended "failed" with a face bent
+    ``bent`` eps during the loop, grown by merges from an inverted fan triangle. Now each is a
+    clean hull: the fold widened over a neighbour the eye is within 4 eps below, or the eye
+    left out where it is farther below (``stat`` counts the one that happened)."""
+    c = draw_large_case(2026121505, index)
+    assert c.generator == generator
+    h = quickhull(c.points)
+    assert h.status == "ok", h.message
+    assert h.stats[stat] > 0
+    assert worst_outside_eps(c.points, h) <= 2.0
+    assert not [f for f in check(c.points, h.faces, hull=h, epsilon=h.epsilon) if f.severity == "error"]

@@ -108,6 +108,7 @@ py::dict build(py::array_t<double, py::array::c_style | py::array::forcecast> pt
   st["coplanar_groups"] = R.count.coplanar_groups;
   st["horizons_widened"] = R.count.horizons_widened;
   st["eyes_deferred"] = R.count.eyes_deferred;
+  st["eyes_inverted"] = R.count.eyes_inverted;
   st["pockets_merged"] = R.count.pockets_merged;
   st["exact_planes"] = R.count.exact_planes;
   st["contain_tested"] = R.count.contain_tested;

@@ -135,9 +135,27 @@ constexpr int kMaxForce = 8;
 // polytope_edges icosahedron, case 3097: needle 2.8 eps). 4 eps: both; 8 eps ended one more
 // seed-8 float64 build "failed" (case 1373, which 4 eps fixes).
 constexpr double kNeedleAltitude = 4.0;
+// An inverted fan triangle: one whose normal is more than 120 degrees from the normal of the
+// visible face it replaces across its horizon edge (the eye lies beyond that edge, nearly in the
+// face's plane, not above the face). A fold of that kind widens over a neighbour the eye is up to
+// this many eps below (others: eps, as above). The eye then sits in the band where two nearly
+// coplanar planes disagree, a few eps either way, and its cone over both faces is the convex
+// one. Farther below, the fold is left to quickhull.h leave_inverted_eye. Of 1000 nightly large
+// cases (seed 2026121505, talk/float32) 20 builds failed; leaving such eyes out past eps, 16;
+// widening up to 4 eps first, 12; with kInvertedDepth, 13 (2 eps: 14, and a seed-8 lens the
+// talk's horizon left clean failed).
+constexpr double kInvertedWiden = 4.0;
+// ... and the interior point lies more than this many eps above it: where the hull is only a
+// few dozen eps thick across the triangle (lenses, prisms, thin tori), orientations are within
+// rounding of the interior point, the inversion says little, and the talk's horizon was
+// measured better (campaign seeds 1 and 7-9: 6 builds ended "failed" with the eye left out or
+// the fold widened where the interior point was 5-97 eps above; the large cases' inversions
+// had it 700-9e5 eps above).
+constexpr double kInvertedDepth = 128.0;
 
 // Adds the faces across folded fan edges to S.forced and returns how many folds there are, or
-// -1 when the list is full or a fold lies over a face the eye is more than eps below (Qhull's
+// -1 when the list is full or a fold lies over a face the eye is more than eps (kInvertedWiden eps
+// for an inverted triangle, which then sets `inverted`) below (Qhull's
 // coplanar-horizon bound, MAXcoplanar, is the same kind of test): that face is not visible
 // within the tolerance either, and widening over it puts the eye's cone below it and
 // folds the fan over its other edges in turn (seen: a float32 torus, an eye 393 eps above its
@@ -149,7 +167,7 @@ constexpr double kNeedleAltitude = 4.0;
 // builds of the seed 7-9 talk sets and ended 4 others "failed", capsules and spheres a few eps
 // thick, where every fold test is noise.
 template <class T>
-int32_t folded_fan_edges(State<T>& S, int32_t eye, bool& solid) {
+int32_t folded_fan_edges(State<T>& S, int32_t eye, bool& solid, bool& inverted) {
   const Vec3<double> q = convert<double>(S.p[eye]), c = convert<double>(S.interior);
   const double eps = double(S.eps);
   int32_t folded = 0;
@@ -171,8 +189,11 @@ int32_t folded_fan_edges(State<T>& S, int32_t eye, bool& solid) {
       const int32_t g = S.e_face[S.hz_t[k]];
       const double longest = std::max(length(b - a), std::max(length(q - a), length(q - b)));
       const bool needle = !(length(n) > kNeedleAltitude * eps * longest);
-      if (!(S.dist(g, eye) > -S.eps)) {
-        if (!needle) return -1;
+      const Vec3<double> fv = convert<double>(S.f_n[S.e_face[S.hz[k]]]);  // the visible face's
+      const bool flip = !needle && dot(n, fv) < -0.5 * length(n) * length(fv) &&
+                        dot(n, c - a) > kInvertedDepth * eps * length(n);
+      if (!(S.dist(g, eye) > -S.eps * T(flip ? kInvertedWiden : 1.0))) {
+        if (!needle) { inverted = flip; return -1; }
         needle_below = true;
         continue;
       }
@@ -188,18 +209,23 @@ int32_t folded_fan_edges(State<T>& S, int32_t eye, bool& solid) {
   return folded;
 }
 
+// `inverted` (when given): the widening stopped at an inverted triangle over a face the eye is
+// below (folded_fan_edges); the caller leaves the eye out instead of using the talk's horizon.
 template <class T>
-bool build_horizon(State<T>& S, int32_t eye, int32_t f0, std::string& msg, bool* shape = nullptr) {
+bool build_horizon(State<T>& S, int32_t eye, int32_t f0, std::string& msg, bool* shape = nullptr,
+                   bool* inverted = nullptr) {
   S.nforced = 0;
+  if (inverted) *inverted = false;
   bool ok = horizon_search(S, eye, f0, msg, shape);
   if (ok && S.safety_nets && !S.exact && S.mutant == 0) {
     int round = 0, folds = 0;
-    bool solid = false;
-    while (round < kMaxForce && (folds = folded_fan_edges(S, eye, solid)) > 0) {
+    bool solid = false, flip = false;
+    while (round < kMaxForce && (folds = folded_fan_edges(S, eye, solid, flip)) > 0) {
       ++round;
       std::string m2;
       if (!horizon_search(S, eye, f0, m2)) { round = kMaxForce + 1; break; }
     }
+    if (inverted) *inverted = folds < 0 && flip;
     if (round > 0) {
       if (round > kMaxForce || folds != 0) {
         // no clean horizon: back to the talk's

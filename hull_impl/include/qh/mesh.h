@@ -33,6 +33,7 @@ struct Counters {
           coplanar_splits = 0,  // polygon splits the coplanar pass kept (coplanar_pass.h run_splits)
           horizons_widened = 0,  // horizons widened over faces a folded fan triangle covered (horizon.h)
           eyes_deferred = 0,     // eyes left out for a horizon that is no simple loop (quickhull.h defer_eye)
+          eyes_inverted = 0,     // eyes left out for an inverted cone (quickhull.h leave_inverted_eye)
           pockets_merged = 0,    // concave merges that took the pockets they enclose along (merge.h merge_with_pockets)
           exact_planes = 0,      // float64 sliver planes taken from exact cross products (newell.h)
           // the final containment check (quickhull.h containment_pass), summed over its passes:

@@ -285,9 +285,27 @@ class Quickhull {
     const T lim = T(kThickOutside) * S.eps;
     for (int32_t k = 0; k < S.nvis; ++k)
       if (!(S.dist(S.vis[k], eye) <= lim)) return false;
+    absorb(eye);
+    ++S.count.eyes_deferred;
+    return true;
+  }
+  void absorb(int32_t eye) {
     if (absorbed_.empty()) absorbed_.assign(size_t(S.n), 0);
     if (!absorbed_[size_t(eye)]) { absorbed_[size_t(eye)] = 1; absorbed_ids_.push_back(eye); }
-    ++S.count.eyes_deferred;
+  }
+  // Beyond the talk: an eye whose cone would be inverted (horizon.h folded_fan_edges: a fan
+  // triangle facing against the visible face it replaces, over a neighbour the eye is more than
+  // kInvertedWiden eps below) is left out like a deferred eye, and the final containment pass
+  // judges it. Such an eye lies far beyond its face's edge and a few eps above the face's plane
+  // extended there, but below the face it lies over: where the two planes disagree by more than
+  // the tolerance, no cone over their edge is convex. Glued on anyway, the inverted triangle
+  // seeded merges that bent faces 1e3-8e5 eps (nightly large cases, talk/float32, seed
+  // 2026121505: a 14024-point cluster, a 3041-point polygon ring, a 7736-point coplanar cloud).
+  // Counted in stats["eyes_inverted"].
+  bool leave_inverted_eye(int32_t eye) {
+    if (!S.safety_nets || S.exact) return false;
+    absorb(eye);
+    ++S.count.eyes_inverted;
     return true;
   }
 
@@ -308,8 +326,12 @@ class Quickhull {
         S.drop_point(f0, eye, [this](int32_t f, int32_t i, T& d) { return outside(S, f, i, d); });
         continue;
       }
-      bool horizon_shape = false;
-      const bool horizon_ok = build_horizon(S, eye, f0, msg, &horizon_shape);
+      bool horizon_shape = false, inverted = false;
+      const bool horizon_ok = build_horizon(S, eye, f0, msg, &horizon_shape, &inverted);
+      if (horizon_ok && inverted && leave_inverted_eye(eye)) {
+        S.drop_point(f0, eye, [this](int32_t f, int32_t i, T& d) { return outside(S, f, i, d); });
+        continue;
+      }
       if (!horizon_ok && horizon_shape && defer_eye(eye)) {
         S.drop_point(f0, eye, [this](int32_t f, int32_t i, T& d) { return outside(S, f, i, d); });
         continue;
