@@ -390,3 +390,34 @@ def test_no_room_to_reinsert_names_the_point(index):
         assert "eps outside face" in h.message and "no room to re-insert it" in h.message, h.message
     else:
         check_ok_hull(p, h)
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "known: long triangles ~20 eps wide on a capsule 40 eps across, 1.4e6 units out, have planes "
+    "that disagree across an edge (-175 eps one way, +3.4 the other); the mandatory concave "
+    "merges then bend an 8-gon 6.7 eps at iteration 9"))
+def test_concave_merges_on_a_needle_capsule_stay_flat():
+    """13 points shrunk from a 5378-point capsule (nightly large case 625 of seed 2026121505,
+    talk/float32), one of the five large builds that still end "failed" with a face bent during
+    the loop."""
+    p = repro("talk-float32-concave-merges-bend-capsule")
+    assert p.shape == (13, 3)
+    h = quickhull(p, epsilon="talk", precision="float32")
+    assert h.status == "ok", h.message
+    assert not error_findings(p, h)
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "known: an eye the containment pass re-inserts against a thin face's fitted plane (10.5 eps "
+    "above it) lies 129 eps below the face's working Newell plane; left out as an inverted eye, "
+    "the hull ends ok, but a concave edge of 10.6 eps remains that validate() measures within eps"))
+def test_a_thin_face_whose_planes_disagree_leaves_no_concave_edge():
+    """15 points shrunk from a 3041-point polygon ring (nightly large case 819 of seed 2026121505,
+    talk/float32). Before the inverted-fold rule the build failed bent 1734 eps; the full input is
+    ok now with one coplanar edge."""
+    p = repro("talk-float32-ok-with-concave-edge-polygon_ring")
+    assert p.shape == (15, 3)
+    h = quickhull(p, epsilon="talk", precision="float32")
+    assert h.status == "ok", h.message
+    assert h.stats["eyes_inverted"] >= 1
+    assert not error_findings(p, h)
