@@ -302,11 +302,14 @@ class Quickhull {
   // seeded merges that bent faces 1e3-8e5 eps (nightly large cases, talk/float32, seed
   // 2026121505: a 14024-point cluster, a 3041-point polygon ring, a 7736-point coplanar cloud).
   // Counted in stats["eyes_inverted"].
-  bool leave_inverted_eye(int32_t eye) {
-    if (!S.safety_nets || S.exact) return false;
+  void leave_inverted_eye(int32_t eye) {
     absorb(eye);
     ++S.count.eyes_inverted;
-    return true;
+  }
+  // An eye that does not become a vertex leaves its face's conflict list (the face re-elects its
+  // farthest point by the fat-plane test).
+  void drop_eye(int32_t f0, int32_t eye) {
+    S.drop_point(f0, eye, [this](int32_t f, int32_t i, T& d) { return outside(S, f, i, d); });
   }
 
   bool main_loop(const Options& opt, Result& R, int64_t& it, int64_t max_iter, std::string& msg) {
@@ -323,21 +326,22 @@ class Quickhull {
       if (coincides_with_vertex(eye, f0)) {
         // an eye within eps of a hull vertex adds only a zero-length edge: it is already on the
         // hull (within eps), so it leaves the conflict lists without becoming a vertex
-        S.drop_point(f0, eye, [this](int32_t f, int32_t i, T& d) { return outside(S, f, i, d); });
+        drop_eye(f0, eye);
         continue;
       }
       bool horizon_shape = false, inverted = false;
       const bool horizon_ok = build_horizon(S, eye, f0, msg, &horizon_shape, &inverted);
-      if (horizon_ok && inverted && leave_inverted_eye(eye)) {
-        S.drop_point(f0, eye, [this](int32_t f, int32_t i, T& d) { return outside(S, f, i, d); });
+      if (horizon_ok && inverted) {  // set only with safety_nets and not exact (build_horizon)
+        leave_inverted_eye(eye);
+        drop_eye(f0, eye);
         continue;
       }
       if (!horizon_ok && horizon_shape && defer_eye(eye)) {
-        S.drop_point(f0, eye, [this](int32_t f, int32_t i, T& d) { return outside(S, f, i, d); });
+        drop_eye(f0, eye);
         continue;
       }
       if (horizon_ok && eye_on_horizon(eye)) {
-        S.drop_point(f0, eye, [this](int32_t f, int32_t i, T& d) { return outside(S, f, i, d); });
+        drop_eye(f0, eye);
         continue;
       }
       if (!horizon_ok || !add_point(eye, msg)) {
