@@ -5,9 +5,12 @@ or exactly merged hull) gets its exact plane rounded once (``_cgal.exact_face_pl
 float fit of a sliver is ill-conditioned and exact hulls of rounded inputs are full of slivers.
 Other faces (bent polygons of fat hulls) use Newell's method about the face centroid (the talk's
 "Face Merging: Newell Plane"; moving the polygon to the origin first keeps the normal accurate):
-n = Σ (v_i − c) × (v_{i+1} − c), unit-normalised, d = n·c. |n_raw|/2 is the (vector) area. Distances n·p − d are
-evaluated in float64; their rounding error is a few ulps of max|coord| (plus the normal's own error
-times the distance along the face), which the ε floor of ``inputs.as_epsilon`` stays above.
+n = Σ (v_i − c) × (v_{i+1} − c), unit-normalised, d = n·c. |n_raw|/2 is the (vector) area.
+Distances n·p − d are evaluated in float64; their rounding error is a few ulps of max|coord| (plus
+the normal's own error times the distance along the face), which the ε floor of
+``inputs.as_epsilon`` stays above. A face's own
+corners are measured from its centroid instead (``face_bend``), where ε is only a few ulps of the
+coordinates: that rounding would be a sizeable part of ε.
 """
 from __future__ import annotations
 
@@ -84,28 +87,69 @@ def refit_bent_faces(points: np.ndarray, polys: Polygons, fp: FacePlanes, tol: f
     (two clusters of nearly coincident corners, as duplicates with ulp jitter produce) those
     cross products cancel and the float64 normal is tilted by ~DBL_EPSILON·L/w (L the length, w
     the width of the polygon), which shows as corners thousands of ε off a plane they are in fact
-    within ε of. The smallest right singular vector of the centred corner matrix is backward
-    stable: its residuals |(v − c)·n| are within a few DBL_EPSILON·L of the best possible, so it
-    is a sound witness of flatness. Invariant kept: a face's plane is never replaced by one its
-    corners are farther from; orientation follows the Newell normal (or the area vector).
+    within ε of. The smallest right singular vector of the centred corner matrix is the
+    least-squares normal, but LAPACK's is accurate only to ~DBL_EPSILON in each component, i.e.
+    up to DBL_EPSILON·L off in height across the polygon: where ε is a few ulps of the
+    coordinates (float64 working precision) that is several ε (a 7-corner cube face 4273 units
+    out: 5.5 ε off its SVD normal, 1.6 ε off the exact least-squares plane). So the normal is
+    refined (``_refine_normal``), from the SVD's and from Newell's, and the flattest of the
+    candidates is kept. Any plane is a sound witness of flatness. Invariant kept: a face's plane
+    is never replaced by one its corners are farther from; orientation follows the Newell normal
+    (or the area vector).
     """
     if polys.n_faces == 0:
         return fp
     sizes = polys.sizes
-    dev = np.maximum.reduceat(np.abs(corner_distances(points, polys, fp)), polys.offsets[:-1])
+    dev = face_bend(points, polys, fp)
     for f in np.flatnonzero((sizes > 3) & (dev > tol)):
         v = points[polys.flat[polys.offsets[f]:polys.offsets[f + 1]]]
         c = v.mean(axis=0)
-        rel = v - c
-        n = np.linalg.svd(rel)[2][-1]
-        ref = fp.normal[f] if fp.area[f] > 0 else n
-        if n @ ref < 0:
-            n = -n
-        d = float(n @ c)
-        if np.abs(v @ n - d).max() < dev[f]:
-            fp.normal[f] = n
-            fp.d[f] = d
+        rel = (v - v[0]) - (v - v[0]).mean(axis=0)  # as face_bend measures
+        ref = fp.normal[f] if fp.area[f] > 0 else None
+        svd = np.linalg.svd(rel)[2][-1]
+        cands = [svd, _refine_normal(rel, svd)]
+        if ref is not None:
+            cands.append(_refine_normal(rel, ref))
+        best, best_dev = None, dev[f]
+        for n in cands:
+            if n is None:
+                continue
+            if n @ (ref if ref is not None else svd) < 0:
+                n = -n
+            dn = np.abs(rel @ n).max()
+            if dn < best_dev:
+                best, best_dev = n, dn
+        if best is not None:
+            fp.normal[f] = best
+            fp.d[f] = float(best @ c)
     return fp
+
+
+def _refine_normal(rel: np.ndarray, n0: np.ndarray, steps: int = 2) -> np.ndarray | None:
+    """The least-squares normal of centred corners ``rel`` near the unit normal ``n0``: heights
+    h = rel·n0 fitted as a·u + b·w + e over the in-plane coordinates (u, w) of an orthonormal
+    basis (t1, t2, n0), then n = n0 − a·t1 − b·t2, normalised; repeated ``steps`` times. The
+    heights are tiny next to (u, w), so this well-conditioned 3-column fit is accurate where the
+    SVD's smallest vector is not (its error is relative to the polygon's extent)."""
+    n = np.asarray(n0, float)
+    ln = np.linalg.norm(n)
+    if not ln > 0:
+        return None
+    n = n / ln
+    for _ in range(steps):
+        t1 = np.cross(n, np.eye(3)[int(np.argmin(np.abs(n)))])
+        t1 /= np.linalg.norm(t1)
+        t2 = np.cross(n, t1)
+        A = np.column_stack([rel @ t1, rel @ t2, np.ones(len(rel))])
+        coef, *_ = np.linalg.lstsq(A, rel @ n, rcond=None)
+        if not np.all(np.isfinite(coef)):
+            return None
+        m = n - coef[0] * t1 - coef[1] * t2
+        lm = np.linalg.norm(m)
+        if not lm > 0:
+            return None
+        n = m / lm
+    return n
 
 
 def supporting_offsets(points: np.ndarray, polys: Polygons, fp: FacePlanes, cap: float) -> np.ndarray:
@@ -129,6 +173,34 @@ def corner_distances(points: np.ndarray, polys: Polygons, fp: FacePlanes) -> np.
     """Signed distance of every corner (slot of ``polys.flat``) to its own face plane."""
     fo = polys.face_of
     return np.einsum("ij,ij->i", points[polys.flat], fp.normal[fo]) - fp.d[fo]
+
+
+def face_bend(points: np.ndarray, polys: Polygons, fp: FacePlanes) -> np.ndarray:
+    """Per face, the largest distance of a corner from the face plane, measured from the face
+    centroid: max |n·(v − c)| over the corners (the plane through c, which a Newell or
+    least-squares plane is; an exact plane holds c within its rounding).
+
+    Not as n·v − d: that rounds by an ulp of the coordinates' magnitude per corner, a quarter ε
+    where ε is a few float64 ulps (a 16-corner fan face 3.6e-12 from the origin, ε 4 ulps,
+    measured 2.08 ε bent that way and 1.93 ε centred). The offsets v − c are taken as
+    (v − v₀) − mean(v − v₀) from the first corner v₀ (``centred_corners``): c itself, rounded to
+    the coordinates, is off the corners' mean by up to half an ulp of them (a 13-corner cap 4114
+    units out, ε 3 ulps: a sixth of ε)."""
+    if polys.n_faces == 0:
+        return np.zeros(0)
+    h = np.einsum("ij,ij->i", centred_corners(points, polys), fp.normal[polys.face_of])
+    return np.maximum.reduceat(np.abs(h), polys.offsets[:-1])
+
+
+def centred_corners(points: np.ndarray, polys: Polygons) -> np.ndarray:
+    """Every corner's offset from its face's mean corner, (v − v₀) − mean(v − v₀) with v₀ the
+    face's first corner: exact differences for a face much smaller than its distance from the
+    origin, so the offsets are accurate to the face's size, not the coordinates'."""
+    starts = polys.offsets[:-1]
+    fo = polys.face_of
+    v = points[polys.flat]
+    r = v - v[starts][fo]
+    return r - (np.add.reduceat(r, starts, axis=0) / polys.sizes[:, None])[fo]
 
 
 def _incidence(polys: Polygons) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

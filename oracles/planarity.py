@@ -1,10 +1,10 @@
 """Oracle ``planarity``: every polygon is flat within the plane thickness.
 
-dev_f = max over corners v of |n_f·v − d_f| with the face's plane (geometry.py): its Newell plane
-through the centroid, or its least-squares plane when that one is flatter (``refit_bent_faces``:
-Newell's normal is ill-conditioned on needle polygons, and any plane is a sound witness of
-flatness). dev > k·ε is an error (the polygon is not a face of any fat hull); ε < dev ≤ k·ε is a
-warning (bent more than the nominal thickness but within the slack that merging and re-fitting a
+dev_f = max over corners v of |n_f·(v − c_f)| (``geometry.face_bend``) with the face's plane
+(geometry.py): its Newell plane through the centroid c_f, or its least-squares plane when that one
+is flatter (``refit_bent_faces``: Newell's normal is ill-conditioned on needle polygons, and any
+plane is a sound witness of flatness). dev > k·ε is an error (the polygon is not a face of any
+fat hull); ε < dev ≤ k·ε is a warning (bent more than the nominal thickness but within the slack that merging and re-fitting a
 plane can accumulate). measure = dev/ε. Triangles are flat by construction.
 """
 from __future__ import annotations
@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from .findings import Finding, preview
-from .geometry import FacePlanes, corner_distances
+from .geometry import FacePlanes, face_bend
 from .inputs import Polygons
 
 
@@ -20,7 +20,7 @@ def check_planarity(points: np.ndarray, polys: Polygons, fp: FacePlanes, eps: fl
                     k: float) -> list[Finding]:
     if polys.n_faces == 0 or (polys.sizes <= 3).all():
         return []
-    dev = np.maximum.reduceat(np.abs(corner_distances(points, polys, fp)), polys.offsets[:-1])
+    dev = face_bend(points, polys, fp)
     dev[polys.sizes <= 3] = 0.0
     out = []
     bad = dev > k * eps

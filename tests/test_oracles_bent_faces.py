@@ -123,3 +123,37 @@ def test_refinement_budget_refines_the_worst_and_keeps_the_rest(monkeypatch):
     monkeypatch.setattr(surface, "BUDGET", 1)  # room for one query: the worst
     part = surface.refine_outside(QT_POINTS, polys, query, plane, 2 * QT_EPS)
     assert part[0] == 0.0 and part[1] == plane[1]
+
+
+# --- float64 resolution: ε a few ulps of the coordinates ---
+
+# One face of a float64 `talk` hull of a cube_surface case (size 4273, ε ≈ 9 ulps of its
+# coordinates): seven corners within 2.2e-15 relative of y = 4273.22. Its Newell plane has them
+# 2.29ε off, LAPACK's least-squares normal (accurate to ~DBL_EPSILON per component) 5.5ε; the
+# exact least-squares plane has them within 1.64ε, which the refinement finds.
+CAP = np.array([[-4273.2232707799685, 4273.223270779965, 4273.223270779918],
+                [-3034.9120814953185, 4273.223270779988, 4189.304568624733],
+                [4102.339566395803, 4273.223270779999, 3554.341993592564],
+                [3331.2943598377256, 4273.2232707799985, -3432.2992464011472],
+                [2498.0557013165994, 4273.223270779984, -4191.727275498681],
+                [-1435.9223043049983, 4273.223270779979, -4195.144614232701],
+                [-4267.890111420941, 4273.223270779997, -3951.7544026940745]])
+CAP_EPS = 8.53961555625116e-12
+
+
+def cap_planarity(p):
+    return [f for f in check(p, [list(range(7))], epsilon=CAP_EPS, reference=False,
+                             oracles=["planarity"]) if f.oracle == "planarity"]
+
+
+def test_cap_flat_within_2eps_by_its_exact_least_squares_plane():
+    got = cap_planarity(CAP)
+    assert [f.severity for f in got] == ["warning"]  # between ε and 2ε
+    assert 1.5 < got[0].measure < 1.8
+
+
+def test_cap_with_a_corner_raised_3eps_fires():
+    p = CAP.copy()
+    p[2, 1] += 3 * CAP_EPS
+    got = cap_planarity(p)
+    assert [f.severity for f in got] == ["error"] and got[0].elements == [0]

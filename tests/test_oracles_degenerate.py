@@ -107,3 +107,26 @@ def test_a_line_claim_is_judged_by_the_diameter_line_as_well():
     for dim in (0, 1):
         found = check_degenerate_status(box, "degenerate", dim, eps, 2.0, xb)
         assert [f.kind for f in found] == ["degenerate_on_solid"]
+
+
+@pytest.mark.parametrize("seed,index,dim,eps", [(1, 6826, 2, 0.010160754434764385),
+                                                (8, 6340, 1, 0.03150063008069992)])
+def test_flat_claims_are_judged_by_a_refined_witness(seed, index, dim, eps):
+    """A 123-point triangle fan and a 90-point coplanar cloud (campaign seeds 1 and 8,
+    talk/float32) that our hull calls coplanar and collinear: they lie within 1.32 eps of a plane
+    and 0.94 eps of a line, but the oracle's candidate directions (the axis of least spread, the
+    facet normals best aligned with it) and lines measured 4.7 eps and 2.09 eps. The witness is
+    now refined by a local search, so the claim stands; and an octahedron 10 eps in radius added
+    about the centroid still refutes it."""
+    from qhlab.generators.cases import draw_case
+    from qhlab.oracles.degenerate import thickness
+
+    p = draw_case(seed, index).points
+    x = exact_hull(p)
+    assert thickness(p, x, dim) < 1.5 * eps
+    assert not check_degenerate_status(p, "degenerate", dim, eps, 2.0, x)
+    c = p.mean(axis=0)
+    q = np.vstack([p, c + 10 * eps * np.vstack([np.eye(3), -np.eye(3)])])
+    found = check_degenerate_status(q, "degenerate", dim, eps, 2.0, exact_hull(q))
+    assert [f.kind for f in found] == ["degenerate_on_solid"]
+    assert found[0].measure > 4
