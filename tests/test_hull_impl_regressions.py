@@ -426,3 +426,35 @@ def test_a_thin_face_whose_planes_disagree_leaves_no_concave_edge():
     assert h.status == "ok", h.message
     assert h.stats["eyes_inverted"] >= 1
     assert not error_findings(p, h)
+
+
+@pytest.mark.parametrize("seed,index,precision", [(9, 6055, "float64"), (8, 4020, "float64")])
+def test_face_flat_by_its_chebyshev_plane_ends_ok(seed, index, precision):
+    """A 124-point prism and a 346-point polygon ring (campaign seeds 9 and 8) ended "failed": "a
+    face vertex lies 2.06 / 2.51 eps off its face plane", its least-squares plane through the
+    centroid, and no diagonal cut the face into flat pieces. By its Chebyshev plane the face is
+    within 2 eps (validate.h, newell.h chebyshev_bend), which the planarity oracle takes as its
+    witness too: the builds are ok, every point within 2 eps of every reported plane, and every
+    oracle but the coplanar-edge band (the bent face's neighbours) is clean."""
+    from qhlab.generators.cases import draw_case
+
+    p = draw_case(seed, index).points
+    h = quickhull(p, precision=precision)
+    assert h.status == "ok", h.message
+    check_ok_hull(p, h)
+    bad = [f for f in check(p, h.faces, hull=h, epsilon=h.epsilon)
+           if f.severity == "error" and f.kind != "coplanar_edge"]
+    assert not bad, [f.message for f in bad]
+
+
+def test_chebyshev_acceptance_keeps_a_build_failed_when_a_plane_cuts_off_a_point():
+    """An 880-point prism 18 eps thick (campaign seed 1, float32, case 4191): its bent face is
+    within 1.47 eps of its Chebyshev plane, but a sliver triangle's reported plane, extended,
+    has a point 5.6 eps above it (the containment pass accepts it within 2 eps of the surface,
+    by a corner). The final check does not turn such a build ok."""
+    from qhlab.generators.cases import draw_case
+
+    h = quickhull(draw_case(1, 4191).points)
+    assert h.status == "failed"
+    assert "only by its Chebyshev plane" in h.message and "above the reported plane" in h.message
+

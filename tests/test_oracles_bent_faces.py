@@ -147,13 +147,52 @@ def cap_planarity(p):
 
 
 def test_cap_flat_within_2eps_by_its_exact_least_squares_plane():
+    from qhlab.oracles.geometry import face_planes, refit_bent_faces
+    from qhlab.oracles.inputs import from_lists
+
+    polys = from_lists([list(range(7))])
+    fp = refit_bent_faces(CAP, polys, face_planes(CAP, polys), CAP_EPS)
+    c = CAP.mean(axis=0)
+    assert 1.6 * CAP_EPS < np.abs((CAP - c) @ fp.normal[0]).max() < 1.7 * CAP_EPS
     got = cap_planarity(CAP)
     assert [f.severity for f in got] == ["warning"]  # between ε and 2ε
-    assert 1.5 < got[0].measure < 1.8
+    assert 1.6 < got[0].measure < 1.7
 
 
-def test_cap_with_a_corner_raised_3eps_fires():
+def test_cap_with_a_corner_raised_6eps_fires():
     p = CAP.copy()
-    p[2, 1] += 3 * CAP_EPS
+    p[2, 1] += 6 * CAP_EPS  # 2.67 eps off the Chebyshev plane then
     got = cap_planarity(p)
     assert [f.severity for f in got] == ["error"] and got[0].elements == [0]
+
+
+# A regular 12-gon with one corner raised 3ε: 2.25ε off its least-squares plane (which the other
+# eleven hold near them), 1.40ε off its Chebyshev (minimax) plane, which tilts towards the raised
+# corner. Any plane is a witness of flatness; the minimax one is the flatness itself.
+def raised_12gon(up):
+    t = np.linspace(0, 2 * np.pi, 12, endpoint=False)
+    p = np.column_stack([np.cos(t), np.sin(t), np.zeros(12)])
+    p[11, 2] = up * EPS
+    return p
+
+
+def planarity_of(p):
+    return [f for f in check(p, [list(range(len(p)))], epsilon=EPS, reference=False,
+                             oracles=["planarity"])]
+
+
+def test_polygon_flat_by_its_chebyshev_plane_is_not_bent():
+    from qhlab.oracles.planarity import minimax_bend
+
+    p = raised_12gon(3.0)
+    c = p.mean(axis=0)
+    n = np.linalg.svd(p - c)[2][-1]
+    assert np.abs((p - c) @ n).max() > 2.2 * EPS  # the least-squares plane says bent
+    assert abs(minimax_bend(p, n) - 1.4 * EPS) < 0.01 * EPS
+    got = planarity_of(p)
+    assert [f.severity for f in got] == ["warning"] and abs(got[0].measure - 1.4) < 0.01
+
+
+def test_polygon_bent_past_2eps_by_every_plane_fires():
+    got = planarity_of(raised_12gon(6.0))  # 2.8 eps off the Chebyshev plane
+    assert [f.severity for f in got] == ["error"] and 2.7 < got[0].measure < 2.9

@@ -443,6 +443,64 @@ void refit_bent(Vec3<double>& n, Vec3<double> c, double tol, Corners corners) {
   if (dw < dev) n = w;
 }
 
+// Flatness of a polygon by its Chebyshev (minimax) plane: the least max |distance| of its corners
+// from any plane near the unit normal n, half the spread of the heights (the mid-plane's offset
+// is free). Any plane is a witness of flatness, and the planarity oracle takes this one too
+// (oracles/planarity.py minimax_bend) where the least-squares and Newell planes through the
+// centroid put a corner past the bound: those planes minimise the squares, not the farthest
+// corner, and a polygon whose corners span 3.3 eps across can have one 2.2 eps off its
+// least-squares plane (fuzz, talk/float32 and float64: 4 of the 6 builds that failed the final
+// check "a face vertex lies N eps off its face plane", N = 2.04-2.28, are within 1.47-1.72 eps
+// of their Chebyshev plane). Lawson's iteration (weighted least squares, each weight scaled by
+// its residual) in the tangent frame of n; whatever plane it reaches is a valid witness, so
+// stopping early only gives a larger value. corners(fn) calls fn(p) for each corner.
+template <class Corners>
+double chebyshev_bend(Vec3<double> n, Vec3<double> c, Corners corners) {
+  std::vector<double> u, w, h;
+  Vec3<double> t1 = std::fabs(n.x) < std::fabs(n.y) ? (std::fabs(n.x) < std::fabs(n.z) ? Vec3<double>{1, 0, 0} : Vec3<double>{0, 0, 1})
+                                                     : (std::fabs(n.y) < std::fabs(n.z) ? Vec3<double>{0, 1, 0} : Vec3<double>{0, 0, 1});
+  t1 = cross(n, t1);
+  t1 = t1 * (1.0 / length(t1));
+  const Vec3<double> t2 = cross(n, t1);
+  corners([&](Vec3<double> p) {
+    const Vec3<double> r = p - c;
+    u.push_back(dot(r, t1)); w.push_back(dot(r, t2)); h.push_back(dot(r, n));
+  });
+  const size_t k = h.size();
+  auto bend = [&](double a, double b) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (size_t i = 0; i < k; ++i) {
+      const double z = h[i] - a * u[i] - b * w[i];
+      lo = std::min(lo, z); hi = std::max(hi, z);
+    }
+    return 0.5 * (hi - lo) / std::sqrt(1 + a * a + b * b);  // heights along n, distances along the tilted normal
+  };
+  double best = bend(0, 0);
+  if (k < 4) return best;
+  std::vector<double> wt(k, 1.0 / double(k));
+  for (int it = 0; it < 64; ++it) {
+    // weighted least squares h ~ a u + b w + d: centred 2x2 normal equations
+    double sw = 0, su = 0, sv = 0, sh = 0;
+    for (size_t i = 0; i < k; ++i) { sw += wt[i]; su += wt[i] * u[i]; sv += wt[i] * w[i]; sh += wt[i] * h[i]; }
+    if (!(sw > 0)) break;
+    const double mu = su / sw, mv = sv / sw, mh = sh / sw;
+    double A = 0, B = 0, C = 0, P = 0, Q = 0;
+    for (size_t i = 0; i < k; ++i) {
+      const double x = u[i] - mu, y = w[i] - mv, z = h[i] - mh;
+      A += wt[i] * x * x; B += wt[i] * x * y; C += wt[i] * y * y; P += wt[i] * x * z; Q += wt[i] * y * z;
+    }
+    const double det = A * C - B * B;
+    if (!(det > 0)) break;
+    const double a = (P * C - Q * B) / det, b = (A * Q - B * P) / det, d = mh - a * mu - b * mv;
+    best = std::min(best, bend(a, b));
+    double s = 0;
+    for (size_t i = 0; i < k; ++i) { wt[i] *= std::fabs(h[i] - a * u[i] - b * w[i] - d); s += wt[i]; }
+    if (!(s > 0)) break;
+    for (double& x : wt) x /= s;
+  }
+  return best;
+}
+
 // Face f's plane in double as the oracles fit it (oracles/geometry.py): the Newell plane through
 // the centroid, or, for a polygon bent more than eps off it, its least-squares plane when that one
 // is flatter (Newell's normal is ill-conditioned on needles). Unit normal n, centroid c; false for

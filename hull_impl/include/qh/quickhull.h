@@ -257,6 +257,18 @@ class Quickhull {
           if (!again) msg = msg2;
         }
       }
+      // A face still bent past 2 eps from its least-squares plane through the centroid (none cut,
+      // or no flat diagonal) may be flat within 2 eps by its Chebyshev plane, which the planarity
+      // oracle accepts as well (newell.h chebyshev_bend): the cut is tried first, as its pieces
+      // measure flat by every plane (fuzz, talk, seeds 1 and 7-9: taking the Chebyshev plane
+      // before the cut left two more hulls with a coplanar edge).
+      // Then every input point is judged against the reported planes once more
+      // (bent_planes_contain).
+      if (!again && S.safety_nets && !S.exact && rep.bent_face >= 0) {
+        std::string msg3;
+        again = validate(S, msg3, &rep, true, true) && bent_planes_contain(msg3);
+        if (!again) msg = msg3;
+      }
       if (!again) { R.message = "final check: " + msg; return; }
     }
     if (S.safety_nets && !S.exact && !outward_in_input(msg)) { R.message = "final check: " + msg; return; }
@@ -268,6 +280,39 @@ class Quickhull {
     emit(R, ex);
     R.status = Status::Ok;
     R.dimension = 3;
+  }
+
+  // Every input point within 2 eps of the reported plane of every face, for a hull the final
+  // check accepts by a Chebyshev plane: that acceptance turns a build that failed into an ok one,
+  // and it is kept only for a hull without the containment pass's allowance near corners (a
+  // point within 2 eps of the surface, above a sliver's extended plane: an 880-point prism 18 eps
+  // thick, seed 1, float32, had one 5.6 eps above a sliver triangle's plane and stays failed).
+  // Beyond 2^26 point-plane tests, only the faces bent past the bound by their least-squares
+  // plane. The unrounded input point where it is within a quarter eps of the working one, as the
+  // containment pass measures.
+  bool bent_planes_contain(std::string& msg) {
+    std::string why;
+    int64_t live = 0;
+    for (int32_t f = 0; f < S.ffree.bump; ++f) live += S.f_alive[f] != 0;
+    const bool every = live * int64_t(S.n) <= (int64_t(1) << 26);
+    for (int32_t f = 0; f < S.ffree.bump; ++f) {
+      if (!S.f_alive[f] || (!every && face_shape_ok(S, f, why, kPlanarFinal))) continue;
+      double o[4];
+      output_plane(S, f, o);
+      for (int32_t i = 0; i < S.n; ++i) {
+        Vec3<double> q = convert<double>(S.p[i]);
+        if (in_) {
+          const Vec3<double> qi = input_point(i);
+          if (std::max(std::fabs(qi.x - q.x), std::max(std::fabs(qi.y - q.y), std::fabs(qi.z - q.z))) <= 0.25 * double(S.eps)) q = qi;
+        }
+        const double h = o[0] * q.x + o[1] * q.y + o[2] * q.z - o[3];
+        if (h > 2 * double(S.eps)) {
+          msg = "a face is flat within 2 eps only by its Chebyshev plane, and point " + std::to_string(i) + " lies " + std::to_string(h / double(S.eps)) + " eps above the reported plane of face " + std::to_string(f);
+          return false;
+        }
+      }
+    }
+    return true;
   }
 
   // Beyond the talk: an eye whose horizon is no simple loop (the talk's "A Pinched Horizon": the

@@ -40,7 +40,7 @@ struct ValidateReport {
 // more than kReflexTol eps. Checked by validate() and, for the faces an iteration touched, by
 // every iteration in plain mode too, so plain and trace builds enforce the same invariants.
 template <class T>
-bool face_shape_ok(State<T>& S, int32_t f, std::string& msg, double planar_k) {
+bool face_shape_ok(State<T>& S, int32_t f, std::string& msg, double planar_k, bool chebyshev = false) {
   if (S.exact || !S.f_alive[f]) return true;
   const double eps = double(S.eps), planar_tol = planar_k * eps;
   const int32_t e0 = S.f_edge[f];
@@ -69,6 +69,14 @@ bool face_shape_ok(State<T>& S, int32_t f, std::string& msg, double planar_k) {
     }
     e = S.e_next[e];
   } while (e != e0);
+  // `chebyshev` (the final check's last word, after the cut of bent faces): a face past the bound
+  // may still be flat within it by its Chebyshev plane, the planarity oracle's witness too
+  // (newell.h chebyshev_bend)
+  if (max_off > planar_tol && chebyshev)
+    max_off = std::min(max_off, chebyshev_bend(n, cen, [&](auto fn) {
+      int32_t q = e0;
+      do { fn(convert<double>(S.p[S.e_head[q]])); q = S.e_next[q]; } while (q != e0);
+    }));
   if (max_off > planar_tol) {
     msg = "a face vertex lies " + std::to_string(max_off / eps) + " eps off its face plane";
     return false;
@@ -96,7 +104,8 @@ double output_height(const State<T>& S, int32_t f, int32_t i) {
 }
 
 template <class T>
-bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool final_check = false) {
+bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool final_check = false,
+              bool chebyshev = false) {
   auto fail = [&](const std::string& m) { msg = m; return false; };
   const int32_t st = ++S.stamp;
   int64_t F = 0, E = 0, V = 0, live_edges = 0;
@@ -145,7 +154,7 @@ bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool
     } else if (!(S.dist_point(f, S.interior) < T(0))) {
       return fail("face " + std::to_string(f) + " plane does not face outward");
     }
-    if (!face_shape_ok(S, f, msg, final_check ? kPlanarFinal : kPlanarIteration)) {
+    if (!face_shape_ok(S, f, msg, final_check ? kPlanarFinal : kPlanarIteration, chebyshev)) {
       if (rep) rep->bent_face = f;
       return false;
     }
