@@ -37,6 +37,7 @@ from __future__ import annotations
 import numpy as np
 
 from .findings import Finding
+from .geometry import tangent_frame
 
 STATUSES = ("ok", "degenerate", "failed")
 MAX_DIRECTIONS = 64
@@ -80,7 +81,7 @@ def thickness(points: np.ndarray, exact, d: int) -> float:
         if span > 0:
             lines.append((v[i], (v[j] - v[i]) / span))
         a, u = min(lines, key=lambda au: _line_distance(v, *au))
-        t1, t2 = _tangents(u)
+        t1, t2 = tangent_frame(u)
         L = max(span, _extent(v))
 
         def radius(x):
@@ -104,7 +105,7 @@ def thickness(points: np.ndarray, exact, d: int) -> float:
         widths[k:k + 256] = proj.max(axis=0) - proj.min(axis=0)
     n = dirs[int(np.argmin(widths))]
     n = n / np.linalg.norm(n)
-    t1, t2 = _tangents(n)
+    t1, t2 = tangent_frame(n)
     L = _extent(v)
 
     def half_width(x):
@@ -116,12 +117,6 @@ def thickness(points: np.ndarray, exact, d: int) -> float:
 
 def _extent(v: np.ndarray) -> float:
     return float(np.linalg.norm(v.max(axis=0) - v.min(axis=0))) or 1.0
-
-
-def _tangents(n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    t1 = np.cross(n, np.eye(3)[int(np.argmin(np.abs(n)))])
-    t1 /= np.linalg.norm(t1)
-    return t1, np.cross(n, t1)
 
 
 def _refined(f, x0: np.ndarray, scale: float) -> float:

@@ -8,9 +8,9 @@ Other faces (bent polygons of fat hulls) use Newell's method about the face cent
 n = Σ (v_i − c) × (v_{i+1} − c), unit-normalised, d = n·c. |n_raw|/2 is the (vector) area.
 Distances n·p − d are evaluated in float64; their rounding error is a few ulps of max|coord| (plus
 the normal's own error times the distance along the face), which the ε floor of
-``inputs.as_epsilon`` stays above. A face's own
-corners are measured from its centroid instead (``face_bend``), where ε is only a few ulps of the
-coordinates: that rounding would be a sizeable part of ε.
+``inputs.as_epsilon`` stays above. A face's own corners are measured from its centroid instead
+(``face_bend``), where ε is only a few ulps of the coordinates: that rounding would be a sizeable
+part of ε.
 """
 from __future__ import annotations
 
@@ -104,7 +104,7 @@ def refit_bent_faces(points: np.ndarray, polys: Polygons, fp: FacePlanes, tol: f
     for f in np.flatnonzero((sizes > 3) & (dev > tol)):
         v = points[polys.flat[polys.offsets[f]:polys.offsets[f + 1]]]
         c = v.mean(axis=0)
-        rel = (v - v[0]) - (v - v[0]).mean(axis=0)  # as face_bend measures
+        rel = centred(v)  # as face_bend measures
         ref = fp.normal[f] if fp.area[f] > 0 else None
         svd = np.linalg.svd(rel)[2][-1]
         cands = [svd, _refine_normal(rel, svd)]
@@ -137,9 +137,7 @@ def _refine_normal(rel: np.ndarray, n0: np.ndarray, steps: int = 2) -> np.ndarra
         return None
     n = n / ln
     for _ in range(steps):
-        t1 = np.cross(n, np.eye(3)[int(np.argmin(np.abs(n)))])
-        t1 /= np.linalg.norm(t1)
-        t2 = np.cross(n, t1)
+        t1, t2 = tangent_frame(n)
         A = np.column_stack([rel @ t1, rel @ t2, np.ones(len(rel))])
         coef, *_ = np.linalg.lstsq(A, rel @ n, rcond=None)
         if not np.all(np.isfinite(coef)):
@@ -190,6 +188,20 @@ def face_bend(points: np.ndarray, polys: Polygons, fp: FacePlanes) -> np.ndarray
         return np.zeros(0)
     h = np.einsum("ij,ij->i", centred_corners(points, polys), fp.normal[polys.face_of])
     return np.maximum.reduceat(np.abs(h), polys.offsets[:-1])
+
+
+def tangent_frame(n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Two unit vectors t1, t2 with (t1, t2, n) orthonormal, for a unit vector n."""
+    t1 = np.cross(n, np.eye(3)[int(np.argmin(np.abs(n)))])
+    t1 /= np.linalg.norm(t1)
+    return t1, np.cross(n, t1)
+
+
+def centred(v: np.ndarray) -> np.ndarray:
+    """One face's corners ``v`` as offsets from their mean, the way ``centred_corners`` takes
+    them for every face."""
+    r = v - v[0]
+    return r - r.mean(axis=0)
 
 
 def centred_corners(points: np.ndarray, polys: Polygons) -> np.ndarray:

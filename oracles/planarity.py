@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from .findings import Finding, preview
-from .geometry import FacePlanes, face_bend
+from .geometry import FacePlanes, centred, face_bend, tangent_frame
 from .inputs import Polygons
 
 
@@ -50,10 +50,8 @@ def minimax_bend(v: np.ndarray, n: np.ndarray) -> float:
     plane); the minimax plane is the flatness itself."""
     from scipy.optimize import linprog
 
-    rel = (v - v[0]) - (v - v[0]).mean(axis=0)
-    t1 = np.cross(n, np.eye(3)[int(np.argmin(np.abs(n)))])
-    t1 /= np.linalg.norm(t1)
-    t2 = np.cross(n, t1)
+    rel = centred(v)
+    t1, t2 = tangent_frame(n)
     u, w, h = rel @ t1, rel @ t2, rel @ n
     # scaled to the corners' extent so the program is well conditioned
     L = float(max(np.abs(u).max(), np.abs(w).max(), 1e-300))

@@ -288,8 +288,7 @@ class Quickhull {
   // point within 2 eps of the surface, above a sliver's extended plane: an 880-point prism 18 eps
   // thick, seed 1, float32, had one 5.6 eps above a sliver triangle's plane and stays failed).
   // Beyond 2^26 point-plane tests, only the faces bent past the bound by their least-squares
-  // plane. The unrounded input point where it is within a quarter eps of the working one, as the
-  // containment pass measures.
+  // plane. Points as the containment pass measures them (measured_point).
   bool bent_planes_contain(std::string& msg) {
     std::string why;
     int64_t live = 0;
@@ -300,11 +299,7 @@ class Quickhull {
       double o[4];
       output_plane(S, f, o);
       for (int32_t i = 0; i < S.n; ++i) {
-        Vec3<double> q = convert<double>(S.p[i]);
-        if (in_) {
-          const Vec3<double> qi = input_point(i);
-          if (std::max(std::fabs(qi.x - q.x), std::max(std::fabs(qi.y - q.y), std::fabs(qi.z - q.z))) <= 0.25 * double(S.eps)) q = qi;
-        }
+        const Vec3<double> q = measured_point(i);
         const double h = o[0] * q.x + o[1] * q.y + o[2] * q.z - o[3];
         if (h > 2 * double(S.eps)) {
           msg = "a face is flat within 2 eps only by its Chebyshev plane, and point " + std::to_string(i) + " lies " + std::to_string(h / double(S.eps)) + " eps above the reported plane of face " + std::to_string(f);
@@ -454,6 +449,21 @@ class Quickhull {
     const double* x = in_ + 3 * size_t(i);
     if (in_k_ > 0) return {x[0] * in_k_, x[1] * in_k_, x[2] * in_k_};
     return {std::ldexp(x[0], -in_ex_), std::ldexp(x[1], -in_ex_), std::ldexp(x[2], -in_ex_)};
+  }
+
+  // Point i as the containment pass measures it: the unrounded input point, as the containment
+  // oracle measures it (float32 rounding moves a point by up to ~0.2 eps: an 11-point cone came
+  // out ok with a point 1.97 eps outside in the rounded coordinates and 2.007 in the input's) --
+  // unless rounding moved it by more than a quarter eps: re-inserting the rounded point cannot
+  // bring the input's inside, and with `absolute` far off the origin (eps below float32
+  // rounding) every point re-inserted, round after round, until "conflict buffer full" (fuzz: 23
+  // of 1500 such builds). Then the working point.
+  Vec3<double> measured_point(int32_t i) const {
+    const Vec3<double> qr = convert<double>(S.p[i]);
+    if (!in_) return qr;
+    const Vec3<double> qi = input_point(i);
+    const double moved = std::max(std::fabs(qi.x - qr.x), std::max(std::fabs(qi.y - qr.y), std::fabs(qi.z - qr.z)));
+    return moved <= 0.25 * double(S.eps) ? qi : qr;
   }
 
   // Smallest-eigenvector normal of the working points ids[0..m).
@@ -830,18 +840,7 @@ class Quickhull {
     int32_t added = 0;
     // One point: 0 inside (or left as it is), 1 re-inserted, -1 failed (msg).
     auto check = [&](int32_t i, int32_t hint) -> int {
-      // the unrounded input point, as the containment oracle measures it (float32 rounding moves
-      // a point by up to ~0.2 eps: an 11-point cone came out ok with a point 1.97 eps outside
-      // in the rounded coordinates and 2.007 in the input's) -- unless rounding moved it by more
-      // than a quarter eps: re-inserting the rounded point cannot bring the input's inside, and
-      // with `absolute` far off the origin (eps below float32 rounding) every point re-inserted,
-      // round after round, until "conflict buffer full" (fuzz: 23 of 1500 such builds)
-      const Vec3<double> qr = convert<double>(S.p[i]);
-      Vec3<double> q = qr;
-      if (in_) {
-        const Vec3<double> qi = input_point(i);
-        if (std::max(std::fabs(qi.x - qr.x), std::max(std::fabs(qi.y - qr.y), std::fabs(qi.z - qr.z))) <= 0.25 * eps) q = qi;
-      }
+      const Vec3<double> q = measured_point(i);
       // Outside: more than eps above an output plane (the fat-plane rule), or more than
       // kOracleReinsert eps above a plane the oracle measures by. Re-inserting on the second
       // measure alone from eps up re-inserted points the output planes keep inside, and those
