@@ -32,6 +32,7 @@ import numpy as np
 
 from .findings import Finding, preview
 from .geometry import FacePlanes, max_plane_distance, supporting_offsets
+from .heights import settle_near
 from .inputs import Polygons
 from .surface import refine_outside, surface_distance
 
@@ -48,10 +49,15 @@ def output_planes(points: np.ndarray, polys: Polygons, fp: FacePlanes,
 
 
 def outside_output(points: np.ndarray, planes: tuple[np.ndarray, Polygons],
-                   query_ids: np.ndarray) -> np.ndarray:
-    """max over faces of n_f·p − d'_f for the query points (``planes`` from output_planes)."""
+                   query_ids: np.ndarray, threshold: float | None = None) -> np.ndarray:
+    """max over faces of n_f·p − d'_f for the query points (``planes`` from output_planes); values
+    within float64 rounding of ``threshold`` settled exactly (heights.settle_near)."""
     pl, sub = planes
-    return max_plane_distance(points[query_ids], pl, points=points, polys=sub, query_ids=query_ids)
+    q = points[query_ids]
+    out = max_plane_distance(q, pl, points=points, polys=sub, query_ids=query_ids)
+    if threshold is not None:
+        out = settle_near(points, sub, pl, q, out, threshold)
+    return out
 
 
 def containment_distances(points, polys, fp, eps, k, exact=None, planes=None
@@ -74,11 +80,11 @@ def containment_distances(points, polys, fp, eps, k, exact=None, planes=None
     planes = planes if planes is not None else output_planes(points, polys, fp, tol)
     if exact is not None and len(exact.vertex_ids):
         ev = np.asarray(exact.vertex_ids, np.int64)
-        dist = outside_output(points, planes, ev)
+        dist = outside_output(points, planes, ev, tol)
         if dist.max() <= tol:
             return ev, dist
     ids = np.arange(len(points))
-    return ids, refine_outside(points, polys, points, outside_output(points, planes, ids), tol)
+    return ids, refine_outside(points, polys, points, outside_output(points, planes, ids, tol), tol)
 
 
 def is_flat(exact) -> bool:
@@ -115,8 +121,8 @@ def check_lost_vertex(points, polys, fp, eps, k, exact, planes=None) -> list[Fin
         dist = surface_distance(points, polys, points[cand])[0]
     else:
         planes = planes if planes is not None else output_planes(points, polys, fp, k * eps)
-        dist = refine_outside(points, polys, points[cand], outside_output(points, planes, cand),
-                              k * eps)
+        dist = refine_outside(points, polys, points[cand],
+                              outside_output(points, planes, cand, k * eps), k * eps)
     bad = dist > k * eps
     if not bad.any():
         return []
