@@ -458,3 +458,45 @@ def test_chebyshev_acceptance_keeps_a_build_failed_when_a_plane_cuts_off_a_point
     assert h.status == "failed"
     assert "only by its Chebyshev plane" in h.message and "above the reported plane" in h.message
 
+
+
+def test_float64_verdict_at_2eps_is_settled_exactly():
+    """An 8-point sphere of coincident pairs (campaign seed 7, case 5467, talk/float64): its
+    builds cycled five containment rounds and ended ok with point 2 measured 1.985 eps out in
+    double, 2.056 eps out of its triangle's exact plane (eps is 12 ulps of the coordinates there,
+    a double evaluation rounds by about one). Settled exactly (quickhull.h accurate_height), the
+    point is beyond 2 eps, the re-insertion protects it, and the hull ends with it inside."""
+    from qhlab.generators.cases import draw_case
+
+    p = draw_case(7, 5467).points
+    h = quickhull(p, precision="float64")
+    assert h.status == "ok", h.message
+    check_ok_hull(p, h)
+    assert not error_findings(p, h)
+
+
+@pytest.mark.parametrize("seed,index", [(7, 5362), (7, 3188), (1, 6691)])
+def test_reflex_polygon_is_cut_into_convex_pieces(seed, index):
+    """Three float32 builds (campaign seeds 7 and 1) ended ok with a polygon corner 2.00-4.02 eps
+    reflex in the polygon's fitted plane: a twisted quad 2.6 eps bent on a cylinder 4 eps across,
+    a capsule and an icosphere. The final check measures corners as the convexity oracle does
+    (coplanar_pass.h fitted_reflex) and cuts such a face along a diagonal into convex pieces."""
+    from qhlab.generators.cases import draw_case
+
+    p = draw_case(seed, index).points
+    h = quickhull(p)
+    assert h.status == "ok", h.message
+    assert h.stats["reflex_cuts"] >= 1
+    check_ok_hull(p, h)
+    assert not error_findings(p, h)
+
+
+def test_reflex_polygon_no_diagonal_cuts_convex_fails():
+    """A 304-point twisted prism slab (campaign seed 9, case 6666, float32) ended ok with a face
+    67 eps reflex and 39 coplanar edges around it; no diagonal cuts it into flat convex pieces,
+    so the build fails, naming the face and the corner."""
+    from qhlab.generators.cases import draw_case
+
+    h = quickhull(draw_case(9, 6666).points)
+    assert h.status == "failed"
+    assert "is not convex at vertex" in h.message and "eps reflex in its fitted plane" in h.message

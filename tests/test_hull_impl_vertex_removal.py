@@ -151,19 +151,17 @@ def test_deep_fold_is_collapsed_with_its_vertex_up_to_kfoldtop_above():
     assert quickhull(p, epsilon="talk", precision="float32", safety_nets=False).stats["folds_removed"] == 0
 
 
-@pytest.mark.xfail(reason="known: a merged polygon along a sharp polytope edge (its corners within "
-                          "~ε of one line) has a plane undefined at ε; the concave merge it forces "
-                          "leaves a corner 2e4 ε reflex, and every collapse of that corner leaves "
-                          "its vertex 1.9-2.1 ε above a face", strict=True)
 def test_sliver_along_a_sharp_edge_leaves_no_reflex_corner():
     """10 points (the lab's minimizer on seed 7 case 4713, polytope_edges on an icosahedron, while
     the deep-fold collapse was not yet made; it shrank to another cause of the same finding):
     points jittered 3.5ε about two faces of the icosahedron and their shared edge. A polygon of
     points on the edge gets a plane 1905ε off its neighbour's centroid, the concave merge with
     it keeps point 0 (just inside the edge) as a corner 2e4 ε deep, and the collapse finds no
-    neighbour that keeps point 0 within 1.5ε of the changed faces."""
+    neighbour that keeps point 0 within 1.5ε of the changed faces. The final check's convexity
+    test cuts that polygon along a diagonal into convex pieces (quickhull.h reflex_free)."""
     p = repro("talk-float32-sliver-edge-reflex-polytope_edges")
     assert len(p) == 10
     h = quickhull(p, epsilon="talk", precision="float32")
     assert h.status == "ok", h.message
+    assert h.stats["reflex_cuts"] >= 1
     assert not errors(p, h)

@@ -111,6 +111,7 @@ py::dict build(py::array_t<double, py::array::c_style | py::array::forcecast> pt
   st["eyes_inverted"] = R.count.eyes_inverted;
   st["pockets_merged"] = R.count.pockets_merged;
   st["exact_planes"] = R.count.exact_planes;
+  st["reflex_cuts"] = R.count.reflex_cuts;
   st["contain_tested"] = R.count.contain_tested;
   st["contain_walked"] = R.count.contain_walked;
   st["contain_reinserted"] = R.count.contain_reinserted;

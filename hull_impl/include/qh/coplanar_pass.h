@@ -156,6 +156,35 @@ double planar_deviation(const State<T>& S, int32_t f, double eps, const At& at) 
   do { dev = std::max(dev, std::fabs(dot(n, at(S.e_head[x]) - c))); x = S.e_next[x]; } while (x != e0);
   return dev;
 }
+// Deepest reflex corner of face f as the convexity oracle measures it (oracles/convexity.py
+// corner_reflex_depth, vertex_removal.h corner_reflex) in the plane fit_plane gives on the points
+// at(v) (the oracle's plane: Newell, least squares when flatter); in *corner the vertex (-1 when
+// none turns inward); 0 for triangles and zero-area faces. Merges refuse reflex corners in their
+// working Newell plane (merge.h kReflexMerge), but a mandatory merge, the input's rounding, or the
+// least-squares plane of a face bent 1-2 eps can still leave one past the oracle's 2 eps: a
+// twisted quad 2.6 eps bent on a float32 cylinder 4 eps across (fuzz seed 7, case 5362) is 4.0
+// eps reflex in its least-squares plane.
+template <class T, class At>
+double fitted_reflex(const State<T>& S, int32_t f, double eps, const At& at, int32_t* corner) {
+  if (corner) *corner = -1;
+  const int32_t e0 = S.f_edge[f];
+  int32_t k = 0, x = e0;
+  do { ++k; x = S.e_next[x]; } while (x != e0 && k <= S.ecap);
+  Vec3<double> n, c;
+  if (k <= 3 || k > S.ecap || !fit_plane(S, f, eps, at, n, c)) return 0;
+  double worst = 0;
+  Vec3<double> A = at(S.e_head[S.e_prev[e0]]), V = at(S.e_head[e0]);
+  x = e0;
+  do {
+    const int32_t nx = S.e_next[x];
+    const Vec3<double> B = at(S.e_head[nx]);
+    const double d = corner_reflex(A, V, B, n);
+    if (d > worst) { worst = d; if (corner) *corner = S.e_head[x]; }
+    A = V; V = B; x = nx;
+  } while (x != e0);
+  return worst;
+}
+
 // An edge is a candidate when its worse centroid lies above -kCoplanarBand eps of the other
 // face's double Newell plane (the strict oracle's error band is -eps/2; wider for the oracle's
 // own rounding). An accepted trial must leave no touched edge above +kConcaveGuard eps.
@@ -172,6 +201,8 @@ constexpr double kReflexGuard = 1.0;
 // stays within this: min_turn divides by the two sides' sum and calls a corner of a long thin
 // merged cap reflex by 1.7 eps whose depth is a fraction of an eps (fuzz: lens, triangle_fan).
 constexpr double kReflexAccept = 1.5;
+// The final check's reflex bound (eps, fitted_reflex on the input): the convexity oracle errs past 2.
+constexpr double kReflexFinal = 2.0;
 constexpr int kMaxTrials = 256;
 // Neighbours tried for an edge no merge across it resolves (run_neighbours).
 constexpr double kNeighbourBand = 3.0;
@@ -548,13 +579,17 @@ class CoplanarPass {
   // flatten most; fuzz seed 7, talk/float32: 3 of 6950 builds ended "failed" 2.4-2.7 eps bent (a
   // prism, a torus, a cone_disk). Only called when the final check finds such a face, so a
   // proper hull pays nothing. Returns the number of faces cut.
-  int run_bent() {
+  // With `reflex`, the faces cut are those with a corner reflex past the final bound
+  // (fitted_reflex on the input: the final check's convexity test) instead; a piece is kept only
+  // convex (settle's shape test refuses reflex corners), and the cut may be a coplanar edge
+  // (try_split's allowance).
+  int run_bent(bool reflex = false) {
     if (S.exact || !S.safety_nets || S.error) return 0;
     ran_ = true;
     std::vector<int32_t> bent;
     std::string msg;
     for (int32_t f = 0; f < S.ffree.bump; ++f)
-      if (S.f_alive[f] && !face_shape_ok(S, f, msg, kPlanarFinal)) bent.push_back(f);
+      if (S.f_alive[f] && (reflex ? reflex_past_bound(f) : !face_shape_ok(S, f, msg, kPlanarFinal))) bent.push_back(f);
     int cut = 0;
     for (int32_t x : bent) {
       if (S.error || !S.f_alive[x]) continue;
@@ -563,16 +598,34 @@ class CoplanarPass {
       int32_t y = e0, steps = 0;
       do { loop.push_back(y); y = S.e_next[y]; } while (y != e0 && ++steps <= S.ecap);
       const int32_t m = int32_t(loop.size());
+      if (reflex) {
+        // the diagonals from the reflex corner first (the first corner's come first): on a big
+        // face the trial budget ends long before the loop reaches them (a 55748-point capsule,
+        // nightly large case 177, had a 2.003 eps corner on a face of many corners)
+        int32_t v = -1;
+        auto work = [&](int32_t q) { return convert<double>(S.p[q]); };
+        if (in_) fitted_reflex(S, x, double(S.eps), in_, &v);
+        else fitted_reflex(S, x, double(S.eps), work, &v);
+        for (int32_t r = 0; r < m; ++r)
+          if (S.e_head[loop[size_t(r)]] == v) { std::rotate(loop.begin(), loop.begin() + r, loop.end()); break; }
+      }
       bool done = false;
       for (int32_t i = 0; i < m && !done && !S.error; ++i)
         for (int32_t j = i + 2; j < m && !done && !S.error; ++j) {
           if (i == 0 && j == m - 1) continue;  // adjacent corners
           if (trials_ >= kBentTrials) return cut;
-          done = try_split(x, loop[size_t(i)], loop[size_t(j)], x, true);
+          done = try_split(x, loop[size_t(i)], loop[size_t(j)], x, reflex ? 2 : 1);
         }
       cut += done ? 1 : 0;
     }
     return cut;
+  }
+  // fitted_reflex past kReflexFinal eps, on the input when it is at hand
+  bool reflex_past_bound(int32_t f) const {
+    const double eps = double(S.eps);
+    auto work = [&](int32_t v) { return convert<double>(S.p[v]); };
+    const double r = in_ ? fitted_reflex(S, f, eps, in_, nullptr) : fitted_reflex(S, f, eps, work, nullptr);
+    return r > kReflexFinal * eps;
   }
 
  private:
@@ -782,16 +835,19 @@ class CoplanarPass {
   }
 
   // One split trial: face x cut from head(ea) to head(eb) (split_face); g: the face across the
-  // coplanar edge, whose neighbourhood is counted too. no_worse (run_bent, g = x): accepted when
-  // both pieces are flat (settle's shape test) and the touched edges are no nearer coplanar or
-  // concave than before, where other trials must leave fewer coplanar edges.
-  bool try_split(int32_t x, int32_t ea, int32_t eb, int32_t g, bool no_worse = false) {
+  // coplanar edge, whose neighbourhood is counted too. Accepted when both pieces are flat and
+  // convex (settle's shape test), no touched edge is near concave, and the touched edges count
+  // fewer than `allowance` more coplanar ones than before: 0 (the coplanar pass's splits must
+  // remove one), 1 for run_bent's cut of a bent face (no more than before), 2 for its cut of a
+  // reflex one (the cut itself may be a coplanar edge: two convex pieces across a coplanar edge
+  // are a convex hull's surface, a reflex polygon is not).
+  bool try_split(int32_t x, int32_t ea, int32_t eb, int32_t g, int32_t allowance = 0) {
     ++trials_;
     if (!can_split(ea, eb)) return false;
     const int32_t before = begin_trial(x, g);
     bool ok = split_face(x, ea, eb);
     if (ok) ok = repartition();
-    return settle(ok, before + (no_worse ? 1 : 0), true);
+    return settle(ok, before + allowance, true);
   }
 
   // Fifth phase: split, then merge. Merging f and g across e leaves a vertex v at an end of the
@@ -1041,9 +1097,9 @@ class CoplanarPass {
   }
 
   // Most reflex corner of face f, as tests/test_hull_impl_checks.py measures polygon convexity:
-  // min over corners of (e_i x e_i+1) . n / (|e_i| + |e_i+1|) (negative when reflex). The
-  // oracles do not judge it (validate.h kReflexTol), but merging two of four nearly coplanar
-  // faces around a vertex makes a reflex polygon whose dihedral test alone looks fine.
+  // min over corners of (e_i x e_i+1) . n / (|e_i| + |e_i+1|) (negative when reflex). validate()
+  // does not judge it (validate.h kReflexTol), but merging two of four nearly coplanar faces
+  // around a vertex makes a reflex polygon whose dihedral test alone looks fine.
   double min_turn(int32_t f) {
     Vec3<double> n, c;
     if (!double_plane(S, f, n, c)) return 0;

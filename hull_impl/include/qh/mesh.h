@@ -36,6 +36,7 @@ struct Counters {
           eyes_inverted = 0,     // eyes left out for an inverted cone (quickhull.h leave_inverted_eye)
           pockets_merged = 0,    // concave merges that took the pockets they enclose along (merge.h merge_with_pockets)
           exact_planes = 0,      // float64 sliver planes taken from exact cross products (newell.h)
+          reflex_cuts = 0,       // faces the final check cut for a reflex corner (quickhull.h reflex_free)
           // the final containment check (quickhull.h containment_pass), summed over its passes:
           contain_tested = 0,      // points judged against the planes (every plane, or a walk's)
           contain_walked = 0,      // of those, points beyond the walk's inner ball (walk.h)

@@ -107,8 +107,9 @@ inline int negate(int n, double* e) {
 
 inline double sign_of(int n, const double* e) { return e[n - 1]; }
 
-// Exact sign of (d - a) . ((b - a) x (c - a)), each argument a pointer to 3 doubles.
-inline int orient3d_exact(const double* a, const double* b, const double* c, const double* d) {
+// (d - a) . ((b - a) x (c - a)) as an exact expansion in `total` (room for 512 components),
+// returning its length; each argument a pointer to 3 doubles.
+inline int orient3d_expansion(const double* a, const double* b, const double* c, const double* d, double* total) {
   double u[3][2], v[3][2], w[3][2];  // exact differences as 2-component expansions
   for (int k = 0; k < 3; ++k) {
     two_diff(b[k], a[k], u[k][1], u[k][0]);
@@ -129,7 +130,6 @@ inline int orient3d_exact(const double* a, const double* b, const double* c, con
     nw[k] = len2(w[k], W[k]);
   }
   // cross component i = u_j v_k - u_k v_j with (i, j, k) cyclic
-  double total[512];
   int nt = 1;
   total[0] = 0.0;
   for (int i = 0; i < 3; ++i) {
@@ -143,8 +143,41 @@ inline int orient3d_exact(const double* a, const double* b, const double* c, con
     nt = expansion_sum(nt, total, nterm, term, tmp);
     for (int q = 0; q < nt; ++q) total[q] = tmp[q];
   }
+  return nt;
+}
+
+// Exact sign of (d - a) . ((b - a) x (c - a)).
+inline int orient3d_exact(const double* a, const double* b, const double* c, const double* d) {
+  double total[512];
+  const int nt = orient3d_expansion(a, b, c, d, total);
   double s = sign_of(nt, total);
   return (s > 0) - (s < 0);
+}
+
+// The sum of an expansion, its components added from the smallest: within a few ulps of the
+// exact value (the components do not overlap, so each addition rounds once at most).
+inline double estimate(int n, const double* e) {
+  double s = 0;
+  for (int q = 0; q < n; ++q) s += e[q];
+  return s;
+}
+
+// n . q - w for doubles n, q, w, with every product exact (Two-Product) and the four terms summed
+// as an expansion: the height of q over the plane (n, w) taken as exact, within a few ulps of
+// the height rather than a few ulps of |q| (used where a height is compared with a bound a few
+// ulps of the coordinates wide: float64 builds' 2 eps).
+inline double plane_height(const double n[3], double w, const double q[3]) {
+  double h[8], acc[8], tmp[8];
+  int m = 1;
+  acc[0] = -w;
+  for (int k = 0; k < 3; ++k) {
+    two_product(n[k], q[k], h[1], h[0]);
+    const int nh = (h[0] != 0.0) ? 2 : 1;
+    const double* hp = (h[0] != 0.0) ? h : h + 1;
+    m = expansion_sum(m, acc, nh, hp, tmp);
+    for (int i = 0; i < m; ++i) acc[i] = tmp[i];
+  }
+  return estimate(m, acc);
 }
 
 // Normal (b - a) x (c - a) evaluated exactly and rounded once per component: accurate even for

@@ -10,6 +10,7 @@
 // Epsilon and planes are reported back in input units (times 2^k). For float the rescaled input
 // is then rounded to float.
 #pragma once
+#include <cfloat>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -271,6 +272,30 @@ class Quickhull {
       }
       if (!again) { R.message = "final check: " + msg; return; }
     }
+    // Convex polygons, as the convexity oracle measures them (coplanar_pass.h fitted_reflex, on
+    // the input, in the oracle's plane): a face with a corner reflex past 2 eps is cut along a
+    // diagonal into convex pieces (run_bent), then containment and the final check once more;
+    // with no such cut, the build fails (validate() keeps no reflex bound: it measures on the
+    // working Newell planes, where long thin faces of box grids read reflex that their fitted
+    // planes do not show).
+    if (S.safety_nets && !S.exact && S.mutant != kSkipValidate) {
+      std::string why;
+      if (!reflex_free(why)) {
+        CoplanarPass<T> pass(S, absorbed_, absorbed_ids_);
+        pass.set_input(InputPoints{in_, in_k_, in_ex_});
+        bool fixed = false;
+        const int cuts = pass.run_bent(true);
+        if (cuts > 0 && !S.error) {
+          std::string msg2;
+          const int32_t bad = containment_pass(false, msg2);
+          if (bad < 0) { R.message = "final check: containment: " + msg2; return; }
+          fixed = validate(S, msg2, &rep, true) && reflex_free(why);
+          if (!fixed && why.empty()) why = msg2;
+        }
+        if (!fixed) { R.message = "final check: " + why; return; }
+        S.count.reflex_cuts += cuts;
+      }
+    }
     if (S.safety_nets && !S.exact && !outward_in_input(msg)) { R.message = "final check: " + msg; return; }
     if (S.eps > 0) {
       R.max_vertex_offset_eps = rep.max_vertex_offset / double(S.eps);
@@ -280,6 +305,25 @@ class Quickhull {
     emit(R, ex);
     R.status = Status::Ok;
     R.dimension = 3;
+  }
+
+  // No face with a corner reflex past kReflexFinal eps (coplanar_pass.h fitted_reflex, on the
+  // input when it is at hand); else false with `msg` naming the face and vertex.
+  bool reflex_free(std::string& msg) {
+    const double eps = double(S.eps);
+    const InputPoints ip{in_, in_k_, in_ex_};
+    auto work = [&](int32_t v) { return convert<double>(S.p[v]); };
+    for (int32_t f = 0; f < S.ffree.bump; ++f) {
+      if (!S.f_alive[f]) continue;
+      int32_t v = -1;
+      const double r = in_ ? fitted_reflex(S, f, eps, ip, &v) : fitted_reflex(S, f, eps, work, &v);
+      if (r > kReflexFinal * eps) {
+        msg = "face " + std::to_string(f) + " is not convex at vertex " + std::to_string(v) + " (" + std::to_string(r / eps) + " eps reflex in its fitted plane)";
+        return false;
+      }
+    }
+    msg.clear();
+    return true;
   }
 
   // Every input point within 2 eps of the reported plane of every face, for a hull the final
@@ -464,6 +508,40 @@ class Quickhull {
     const Vec3<double> qi = input_point(i);
     const double moved = std::max(std::fabs(qi.x - qr.x), std::max(std::fabs(qi.y - qr.y), std::fabs(qi.z - qr.z)));
     return moved <= 0.25 * double(S.eps) ? qi : qr;
+  }
+
+  // Height of q over face f's plane o (n, d), for a float64 build's verdicts at 2 eps: there
+  // eps is 3-12 ulps of the coordinates and a double evaluation of n . q - d rounds by about an
+  // ulp of them (a tenth of eps), so a point measured 1.985 eps out can be 2.056 eps out
+  // (fuzz seed 7, talk/float64, an 8-point sphere of coincident pairs, cycled through five
+  // containment rounds and returned ok with it; the containment oracle measures triangles by
+  // their exact planes). A triangle: its exact plane, orient3d(a, b, c, q) as an exact
+  // expansion over the exactly rounded |(b - a) x (c - a)|; a polygon: the plane o taken as
+  // exact, its products by Two-Product (predicates.h plane_height). Either is within a few
+  // ulps of the height itself. An expansion product that underflows (subnormal jitter in the
+  // input: differences whose rounding errors are ~2^-1074) loses bits below 2^-1022 only, which
+  // orient3d's sign would need (predicates.h may_underflow) but a height compared with 2 eps does
+  // not: the working coordinates are scaled to [0.5, 1) and eps is at least an ulp of them. NaN
+  // for a triangle without area (the caller keeps its double value).
+  double accurate_height(int32_t f, const double o[4], const Vec3<double>& q) const {
+    const double x[3] = {q.x, q.y, q.z};
+    const int32_t e0 = S.f_edge[f];
+    if (S.e_next[S.e_next[S.e_next[e0]]] != e0) return exact::plane_height(o, o[3], x);
+    const Vec3<double> A = measured_point(S.e_head[e0]), B = measured_point(S.e_head[S.e_next[e0]]),
+                       C = measured_point(S.e_head[S.e_prev[e0]]);
+    const double a[3] = {A.x, A.y, A.z}, b[3] = {B.x, B.y, B.z}, c[3] = {C.x, C.y, C.z};
+    double t[512], nn[3];
+    const int nt = exact::orient3d_expansion(a, b, c, x, t);
+    exact::cross_rounded(a, b, c, nn);
+    const double len = std::sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
+    if (!(len > 0) || !std::isfinite(len)) return NAN;
+    const double h = exact::estimate(nt, t) / len;
+    return nn[0] * o[0] + nn[1] * o[1] + nn[2] * o[2] < 0 ? -h : h;
+  }
+  // How far a double height of q can be from accurate_height's: 16 ulps of the terms summed
+  // (the evaluation rounds each of them, and the plane itself is rounded per coefficient).
+  static double height_rounding(const Vec3<double>& q, double d) {
+    return 16 * DBL_EPSILON * (std::fabs(q.x) + std::fabs(q.y) + std::fabs(q.z) + std::fabs(d));
   }
 
   // Smallest-eigenvector normal of the working points ids[0..m).
@@ -850,6 +928,7 @@ class Quickhull {
       // its plane against the polygon itself, which this pass does only at corners (near_vertex),
       // so a plane value alone can overstate (measured: no change in the campaigns' counts).
       int32_t bf = 0;
+      int set = 0;
       double best = -INFINITY;
       if (walk) {
         const double x[3] = {q.x, q.y, q.z};
@@ -860,16 +939,40 @@ class Quickhull {
         // outside: the exact heights (a bound decided only the cut-off)
         out_plane = walk_[0].height(x, -INFINITY, k0, k0);
         if (by_oracle) out_oracle = walk_[1].height(x, -INFINITY, k1, k1);
-        const int set = out_oracle > out_plane ? 1 : 0;
+        set = out_oracle > out_plane ? 1 : 0;
         best = set ? out_oracle : out_plane;
         bf = set ? k1 : k0;
       } else {
         const double out_plane = highest(P[0], q), out_oracle = by_oracle ? highest(P[1], q) : -INFINITY;
         if (!(out_plane > eps) && !(out_oracle > kOracleReinsert * eps)) return 0;
-        const int set = out_oracle > out_plane ? 1 : 0;
+        set = out_oracle > out_plane ? 1 : 0;
         for (size_t k = 0; k < nfaces; ++k) {
           const double d = P[set][0][k] * q.x + P[set][1][k] * q.y + P[set][2][k] * q.z - P[set][3][k];
           if (d > best) { best = d; bf = int32_t(k); }
+        }
+      }
+      // float64: a height within rounding of 2 eps (the bound every verdict below compares
+      // with) is settled by accurate_height, over every plane that could reach it (the walk: the
+      // plane it ended on). float32's eps is ~2^29 double ulps: never near enough.
+      if (sizeof(T) == 8 && bf >= 0) {
+        const double band = height_rounding(q, P[set][3][size_t(bf)]);
+        if (std::fabs(best - 2 * eps) <= band) {
+          auto settle = [&](size_t k, double d) {
+            const double o[4] = {P[set][0][k], P[set][1][k], P[set][2][k], P[set][3][k]};
+            const double h = accurate_height(faces[k], o, q);
+            return std::isnan(h) ? d : h;
+          };
+          if (walk) {
+            best = settle(size_t(bf), best);
+          } else {
+            double top = -INFINITY;
+            for (size_t k = 0; k < nfaces; ++k) {
+              double d = P[set][0][k] * q.x + P[set][1][k] * q.y + P[set][2][k] * q.z - P[set][3][k];
+              if (d >= 2 * eps - band) d = settle(k, d);
+              if (d > top) { top = d; bf = int32_t(k); }
+            }
+            best = top;
+          }
         }
       }
       // absorbed by a thick face (coplanar_pass.h): re-inserting it would recreate the gray zone

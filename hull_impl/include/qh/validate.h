@@ -21,9 +21,11 @@
 
 namespace qh {
 
-// Reflex corners of merged polygons tolerated (in eps). Off: the oracles do not judge polygon
-// convexity, and long thin faces (box grids of aspect 1e5) measure large reflex values from
-// nearly collinear corners on hulls every oracle accepts; a finite value makes those "failed".
+// Reflex corners of merged polygons tolerated (in eps) by this validator. Off: measured here on
+// the working Newell planes, long thin faces (box grids of aspect 1e5) read large reflex values
+// from nearly collinear corners on hulls every oracle accepts, and a finite value made those
+// "failed". The final check measures corners as the convexity oracle does instead, in the fitted
+// plane on the unrounded input (quickhull.h reflex_free, coplanar_pass.h fitted_reflex).
 constexpr double kReflexTol = 1e300;
 // Planarity of merged faces (eps from their plane): at most 2 at the end (the oracles' k = 2),
 // at most 4 in between (a later merge or repair may still flatten a face), in both modes.
