@@ -1,6 +1,7 @@
 """Oracle ``orientation``: faces are CCW seen from outside, so normals point outward.
 
-With c the mean of all hull vertices (strictly inside any non-flat convex polytope), a face whose
+With c the mean of all hull vertices (strictly inside any non-flat convex polytope; summed as
+offsets from one vertex, which keeps it accurate far off the origin), a face whose
 plane has c more than ε in front of it (n_f·c − d_f > ε) points inward: error, measure = s/ε.
 The signed volume V (divergence theorem) must not be negative beyond what a hull ε thick can
 account for: V < −ε·A (A the total face area) is an error, measure = −V/(ε·A). A hull thinner than
@@ -18,7 +19,11 @@ from .inputs import Polygons
 def check_orientation(points: np.ndarray, polys: Polygons, fp: FacePlanes, eps: float) -> list[Finding]:
     if polys.n_faces == 0:
         return []
-    c = points[polys.vertices()].mean(axis=0)
+    # the mean as v0 + mean(v - v0): far off the origin the plain mean rounds by ~ulp(sum)/n per
+    # addition (a cone_disk slab 3.4e-9 thick, 4.8e5 out: its float mean lay 5.8e-10 above the
+    # top face, the exact centre 1.7e-9 below)
+    v = points[polys.vertices()]
+    c = v[0] + (v - v[0]).mean(axis=0)
     out = []
     with np.errstate(invalid="ignore"):  # zero-area faces have NaN normals; they never count
         s = fp.normal @ c - fp.d

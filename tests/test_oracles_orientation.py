@@ -1,4 +1,6 @@
 """orientation's volume test: quiet on exact hulls thinner than rounding, firing on flipped hulls."""
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -32,3 +34,30 @@ def test_quiet_on_the_exact_hull_of_a_slab_thinner_than_rounding():
     faces = reference_faces(SUBNORMAL_SLAB)
     assert len(faces) == 4
     assert orientation(SUBNORMAL_SLAB, faces) == []
+
+
+REPROS = Path(__file__).resolve().parent / "fixtures" / "hull_repros"
+
+
+@pytest.mark.skipif(not available(), reason="CGAL reference not built")
+def test_centre_of_a_thin_hull_far_out_is_inside_it():
+    """A cone_disk slab 3.4e-9 thick, 128 across and 4.8e5 out (277 points, the 2026-12-15
+    nightly's exact/float32 repro): the plain float mean of its hull's vertices lies 5.8e-10 in
+    front of the top cap, about the float64 judging ε there (our exact hull's top triangle was
+    reported "1ε in front"); summed as offsets from one vertex the centre is 1.7e-9 inside, and
+    the exact hull is judged outward."""
+    p = np.load(REPROS / "exact-float32-inward-face-cone_disk.npy")
+    faces = reference_faces(p)
+    assert orientation(p, faces) == []
+
+
+@pytest.mark.skipif(not available(), reason="CGAL reference not built")
+def test_exact_hull_of_a_thin_hull_far_out_with_a_facet_flipped_fires():
+    """The same hull with its top facet turned over: with the plain mean in front of that facet
+    the flipped one measured the centre behind it, and went unseen."""
+    p = np.load(REPROS / "exact-float32-inward-face-cone_disk.npy")
+    faces = [list(f) for f in reference_faces(p)]
+    top = int(np.argmax([p[f, 2].mean() for f in faces]))
+    faces[top] = faces[top][::-1]
+    found = orientation(p, faces)
+    assert any(f.kind == "inward_face" and top in f.elements for f in found)
