@@ -336,16 +336,18 @@ def test_campaign_case_with_a_recorded_vertex_is_ok():
 
 
 @pytest.mark.parametrize("name", [
-    pytest.param("exact-float32-inward-face-cone_disk", marks=pytest.mark.xfail(
-        reason="known: `exact` on a float32 cone_disk keeps a face facing inward (the 2026-12-15 "
-               "nightly: 35 inward faces on 1131 points)", strict=True)),
+    "exact-float32-inward-face-cone_disk",
     pytest.param("exact-float32-reflex-corner-cone_disk", marks=pytest.mark.xfail(
-        reason="known: `exact` on a float32 cone_disk keeps a reflex polygon corner (the "
-               "2026-12-15 nightly)", strict=True)),
+        reason="known: `exact` on a float32 cone_disk with subnormal z jitter merges faces that "
+               "are not exactly coplanar into a 5-gon with a reflex corner (the 2026-12-15 "
+               "nightly); the final check now fails it rather than return it ok", strict=True)),
 ])
 def test_exact_cone_disk_is_clean(name):
     """277 and 11 points, shrunk by the lab from the 2026-12-15 nightly (exact/float32, cone_disk).
-    The seed-7 exact case sets show no such hull; kept visible here until `exact` is fixed."""
+    The 277-point slab (3.4e-9 thick, 4.8e5 out) was reported with a face "1 eps" inward: the
+    orientation oracle's plain float mean of the vertices, not the hull (its centre is exactly
+    1.7e-9 behind that face; tests/test_oracles_orientation.py). The 11-point one stays visible
+    until `exact` is fixed."""
     p = repro(name)
     h = quickhull(p, epsilon="exact", precision="float32")
     assert h.status == "ok", h.message
@@ -415,11 +417,13 @@ def test_concave_merges_on_a_needle_capsule_stay_flat():
 @pytest.mark.xfail(strict=True, reason=(
     "known: an eye the containment pass re-inserts against a thin face's fitted plane (10.5 eps "
     "above it) lies 129 eps below the face's working Newell plane; left out as an inverted eye, "
-    "the hull ends ok, but a concave edge of 10.6 eps remains that validate() measures within eps"))
+    "the hull keeps an edge 11.6 eps concave in the fitted planes, which validate() measures "
+    "within eps on the working ones; the final check's convexity test now fails the build"))
 def test_a_thin_face_whose_planes_disagree_leaves_no_concave_edge():
     """15 points shrunk from a 3041-point polygon ring (nightly large case 819 of seed 2026121505,
     talk/float32). Before the inverted-fold rule the build failed bent 1734 eps; the full input is
-    ok now with one coplanar edge."""
+    ok now with one coplanar edge. The shrunk one ended ok with the concave edge until the final
+    check judged edges in the fitted planes (quickhull.h convex_in_input)."""
     p = repro("talk-float32-ok-with-concave-edge-polygon_ring")
     assert p.shape == (15, 3)
     h = quickhull(p, epsilon="talk", precision="float32")
@@ -500,3 +504,25 @@ def test_reflex_polygon_no_diagonal_cuts_convex_fails():
     h = quickhull(draw_case(9, 6666).points)
     assert h.status == "failed"
     assert "is not convex at vertex" in h.message and "eps reflex in its fitted plane" in h.message
+
+
+def test_edge_concave_in_the_fitted_planes_fails_the_build():
+    """The same 15 points: validate() measures the edge on the working planes, within eps; judged
+    as the convexity oracle judges it (fitted planes on the unrounded input), it is 11.6 eps
+    concave, and the build fails rather than return it ok."""
+    p = repro("talk-float32-ok-with-concave-edge-polygon_ring")
+    h = quickhull(p, epsilon="talk", precision="float32")
+    assert h.status == "failed"
+    assert "is concave in their fitted planes on the unrounded input" in h.message
+
+
+@pytest.mark.parametrize("precision", ["float32", "float64"])
+def test_exact_polygon_off_its_plane_fails_the_build(precision):
+    """The 11-point `exact` cone_disk above (subnormal z jitter, |z| <= 1e-323): its build merges
+    faces that are not exactly coplanar (a 5-gon in float32, a quad in float64) and returned it
+    ok, the 5-gon reflex in its plane. The final check tests every polygon that lost the exact
+    planarity flag, corner by corner, and fails the build."""
+    p = repro("exact-float32-reflex-corner-cone_disk")
+    h = quickhull(p, epsilon="exact", precision=precision)
+    assert h.status == "failed"
+    assert "is not planar (exact)" in h.message

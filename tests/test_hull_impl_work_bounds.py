@@ -91,10 +91,16 @@ def test_thin_prism_walk_starts_near_the_point():
     697): from the cube map's face, the walk for point 7739 ended on a cap face 85 eps above
     it, a local maximum of the ratio, while the point was 2.35 eps above a side face 7 steps
     away; the hull came out ok with it outside. Walks now start from a face whose centroid
-    shares the point's grid cell (walk.h FaceGraph::near_face)."""
+    shares the point's grid cell (walk.h FaceGraph::near_face). With the walk fixed the hull
+    came out ok with every point inside but two edges 3.28 eps concave (the convexity oracle
+    reports them); the final check judges edges in the fitted planes now and fails it, after the
+    containment pass accepted every point (a containment failure comes first)."""
     c = draw_large_case(2026121503, 697)
     assert c.generator == "prism" and len(c.points) > 90_000
     h = quickhull(c.points)
+    if h.status == "failed":
+        assert "is concave in their fitted planes" in h.message, h.message
+        return
     _assert_contained_by_the_walk(c.points, h, vertices=False)
 
 

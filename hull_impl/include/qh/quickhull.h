@@ -297,6 +297,7 @@ class Quickhull {
       }
     }
     if (S.safety_nets && !S.exact && !outward_in_input(msg)) { R.message = "final check: " + msg; return; }
+    if (S.safety_nets && !S.exact && S.mutant != kSkipValidate && !convex_in_input(msg)) { R.message = "final check: " + msg; return; }
     if (S.eps > 0) {
       R.max_vertex_offset_eps = rep.max_vertex_offset / double(S.eps);
       R.max_concavity_eps = rep.max_concavity / double(S.eps);
@@ -640,6 +641,47 @@ class Quickhull {
     std::sort(R.vertex_ids.begin(), R.vertex_ids.end());
   }
 
+  // Edge convexity judged as the convexity oracle judges it: each face's plane fitted on the
+  // unrounded input as the oracles fit it (oracle_plane: Newell, least squares when flatter, a
+  // float64 sliver's exactly rounded normal) and its corners' mean; an edge is concave when either face's centroid lies more than eps above the
+  // other's plane. validate() measures the working planes, and a thin face's plane is ill
+  // conditioned there: a 15-point float32 polygon ring (shrunk from nightly large case 819)
+  // came out ok with an edge 10.6 eps concave by the fitted planes, a thin face whose working
+  // Newell plane is 129 eps off its fitted one. Such a build fails. Cost O(F + E).
+  bool convex_in_input(std::string& msg) {
+    if (!in_) return true;
+    const InputPoints ip{in_, in_k_, in_ex_};
+    const double eps = double(S.eps);
+    const size_t nf = size_t(S.ffree.bump);
+    std::vector<Vec3<double>> nrm(nf), cen(nf);
+    std::vector<uint8_t> have(nf, 0);
+    for (int32_t f = 0; f < S.ffree.bump; ++f) {
+      if (!S.f_alive[f]) continue;
+      double o[4];
+      // a float64 sliver's normal from its exactly rounded cross product; a face without area
+      // has none (the oracle skips it too)
+      if (!oracle_plane(f, o)) continue;
+      int32_t k = 0;
+      cen[size_t(f)] = mean_about<double>(S, f, k, ip);
+      nrm[size_t(f)] = {o[0], o[1], o[2]};
+      have[size_t(f)] = k >= 3;
+    }
+    for (int32_t e = 0; e < S.efree.bump; ++e) {
+      const int32_t t = S.e_twin[e];
+      if (!S.e_alive[e] || t < e) continue;
+      const size_t f = size_t(S.e_face[e]), g = size_t(S.e_face[t]);
+      if (!have[f] || !have[g]) continue;
+      const double s = std::max(dot(nrm[f], cen[g] - cen[f]), dot(nrm[g], cen[f] - cen[g]));
+      if (s > kConcaveFinal * eps) {
+        msg = "edge " + std::to_string(e) + " between faces " + std::to_string(f) + " and " + std::to_string(g) + " is concave in their fitted planes on the unrounded input (centroid " + std::to_string(s / eps) + " eps above)";
+        return false;
+      }
+    }
+    return true;
+  }
+  // The convexity oracle's concave-edge bound (eps).
+  static constexpr double kConcaveFinal = 1.0;
+
   // Orientation judged on the unrounded input, as the orientation oracle does: the Newell plane
   // of each face's corners (input coordinates, about their centroid) must not have the mean of
   // all hull vertices more than 0.9 eps in front. validate() tests the rounded working
@@ -794,7 +836,8 @@ class Quickhull {
   static constexpr double kOracleReinsert = 1.9, kOracleMinExtent = 32;
   // exact containment beyond the all-pairs bound: faces near one point tested exactly, at most
   static constexpr size_t kExactNear = 64;
-  void oracle_plane(int32_t f, double o[4]) {
+  // Returns false when the face has no area to fit (o is then its output_plane).
+  bool oracle_plane(int32_t f, double o[4]) {
     const double eps = double(S.eps);
     const InputPoints ip{in_, in_k_, in_ex_};
     auto work = [&](int32_t v) { return convert<double>(S.p[v]); };
@@ -805,16 +848,16 @@ class Quickhull {
       const Vec3<double> a = ip(S.e_head[e0]), b = ip(S.e_head[S.e_next[e0]]), q = ip(S.e_head[S.e_prev[e0]]);
       Vec3<double> n = triangle_normal(a, b, q);
       const double l = length(n);
-      if (!(l > 0)) { output_plane(S, f, o); return; }
+      if (!(l > 0)) { output_plane(S, f, o); return false; }
       n = n * (1.0 / l);
       const double d0 = dot(n, (a + b + q) * (1.0 / 3.0));
       const double d = std::max(dot(n, a), std::max(dot(n, b), dot(n, q)));
       o[0] = n.x; o[1] = n.y; o[2] = n.z; o[3] = std::min(std::max(d, d0), d0 + 2 * eps);
-      return;
+      return true;
     }
     Vec3<double> n, c;
     const bool ok = in_ ? fit_plane(S, f, eps, ip, n, c) : fit_plane(S, f, eps, work, n, c);
-    if (!ok) { output_plane(S, f, o); return; }
+    if (!ok) { output_plane(S, f, o); return false; }
     // A float64 sliver whose double Newell sum or cross product is mostly cancellation (newell.h
     // plane_ill_conditioned; the oracles take exact planes for triangles): the exactly rounded
     // normal of the working (= rescaled input) coordinates. A float32 build's eps is ~2^29
@@ -824,6 +867,7 @@ class Quickhull {
     const double d0 = dot(n, c);
     const double d = in_ ? highest_corner(S, f, n, d0, ip) : highest_corner(S, f, n, d0, work);
     o[0] = n.x; o[1] = n.y; o[2] = n.z; o[3] = std::min(d, d0 + 2 * eps);
+    return true;
   }
 
   // Checks input points against the output planes (double, n . x <= d + eps; for re-insertion

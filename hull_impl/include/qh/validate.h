@@ -153,6 +153,19 @@ bool validate(State<T>& S, std::string& msg, ValidateReport* rep = nullptr, bool
       const int32_t* t = S.f_tri + 3 * size_t(f);
       if (interior_side_exact(S, t[0], t[1], t[2]) >= 0)
         return fail("face " + std::to_string(f) + " does not face outward (exact)");
+      // `exact` claims eps = 0: a polygon must lie in its reference triple's plane. A concave
+      // merge of faces that are not coplanar leaves one that does not (flag kExactPlanar off);
+      // the final check tests its corners exactly (an 11-point float32 cone_disk with subnormal z
+      // jitter, the 2026-12-15 nightly, came out ok with such a 5-gon, reflex in its plane)
+      if (final_check && k > 3 && !(S.f_alive[f] & kExactPlanar)) {
+        int32_t x = e0;
+        do {
+          const int32_t v = S.e_head[x];
+          if (exact_side(S, f, v) != 0)
+            return fail("face " + std::to_string(f) + " is not planar (exact): vertex " + std::to_string(v) + " is off the plane of its reference triple");
+          x = S.e_next[x];
+        } while (x != e0);
+      }
     } else if (!(S.dist_point(f, S.interior) < T(0))) {
       return fail("face " + std::to_string(f) + " plane does not face outward");
     }
