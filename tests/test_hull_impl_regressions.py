@@ -526,3 +526,33 @@ def test_exact_polygon_off_its_plane_fails_the_build(precision):
     h = quickhull(p, epsilon="exact", precision=precision)
     assert h.status == "failed"
     assert "is not planar (exact)" in h.message
+
+
+@pytest.mark.parametrize("strategy,index,what", [
+    ("extent", 713, "by its unrounded coordinates"),       # 11-point troublesome_hull, ok 2.3 eps out
+    ("extent", 60, "after float32 rounding only"),         # 60-point capsule called collinear
+    ("extent", 1215, "after float32 rounding only"),       # 7 duplicates, eps 0, called coincident
+    ("absolute", 227, "on the unrounded input"),           # 14-point ball, a face bent 2.04 eps
+])
+def test_eps_below_float32_resolution_fails_rather_than_mislead(strategy, index, what):
+    """Where a strategy's eps is below the float32 rounding of the input (`extent` and `absolute`
+    far off the origin; campaign seed 7), the working points cannot show what the input does:
+    these builds ended ok with a point or a bent face past 2 eps, or degenerate on a solid, all
+    refuted by the oracles on the unrounded input. The final check (and the flat verdict) judge
+    the unrounded input there and fail, saying why."""
+    from qhlab.generators.cases import draw_case
+
+    h = quickhull(draw_case(7, index).points, epsilon=strategy, precision="float32")
+    assert h.status == "failed"
+    assert what in h.message and "float32" in h.message, h.message
+
+
+def test_eps_above_float32_resolution_judges_only_the_working_points():
+    """The same 11-point input with `talk`, whose eps is six times float32's rounding: no point
+    moves a quarter eps, nothing is judged again, and the build is ok and clean."""
+    from qhlab.generators.cases import draw_case
+
+    p = draw_case(7, 713).points
+    h = quickhull(p, epsilon="talk", precision="float32")
+    assert h.status == "ok", h.message
+    assert not error_findings(p, h)

@@ -113,6 +113,11 @@ class Quickhull {
   bool built_3d_ = false;  // the initial tetrahedron was built (S holds the input and eps)
   bool flat_verdict_ = true;
   int64_t containment_passes_ = 0;  // containment_pass: moves the sample's offset
+  // The oracles' floor under eps, the talk's at float64 (oracles/inputs.py as_epsilon): the eps
+  // the checks of the unrounded input judge by (judge_eps), as eps = 0 (`extent` on input that
+  // rounds to one float32 point) would call any width a failure the oracles accept.
+  double judge_floor_ = 0, max_coord_ = 0;
+  double judge_eps() const { return std::max(double(S.eps), judge_floor_); }
   // The Akl-Toussaint throw-away of the current build (initial.h): the final containment check
   // scans again for the points it kept, the others being inside by construction.
   Prefilter pre_;
@@ -202,6 +207,8 @@ class Quickhull {
     S.pd = pd;
     X.M = std::max(mx[0], std::max(mx[1], mx[2]));
     X.S = mx[0] + mx[1] + mx[2];
+    judge_floor_ = 3 * X.S * DBL_EPSILON;
+    max_coord_ = X.M;
     X.diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) + (hi[2] - lo[2]) * (hi[2] - lo[2]));
     const double eps_w = strategy_epsilon(opt.strategy, X, sizeof(T) == 4, opt.tolerance * scale_in);
     S.eps = T(eps_w);
@@ -217,6 +224,7 @@ class Quickhull {
     InitialResult I = initial_hull(S, &pre_);
     if (I.dimension < 0) { R.message = "pool exhausted building the initial hull"; return; }
     if (I.dimension < 3) {
+      if (!unrounded_flat(I.dimension, R.message)) return;  // status failed, with the message
       R.status = Status::Degenerate;
       R.dimension = I.dimension;
       const char* what[3] = {"coincident", "collinear", "coplanar"};
@@ -298,6 +306,7 @@ class Quickhull {
     }
     if (S.safety_nets && !S.exact && !outward_in_input(msg)) { R.message = "final check: " + msg; return; }
     if (S.safety_nets && !S.exact && S.mutant != kSkipValidate && !convex_in_input(msg)) { R.message = "final check: " + msg; return; }
+    if (S.safety_nets && !S.exact && S.mutant != kSkipValidate && !flat_in_input(msg)) { R.message = "final check: " + msg; return; }
     if (S.eps > 0) {
       R.max_vertex_offset_eps = rep.max_vertex_offset / double(S.eps);
       R.max_concavity_eps = rep.max_concavity / double(S.eps);
@@ -496,6 +505,60 @@ class Quickhull {
     return {std::ldexp(x[0], -in_ex_), std::ldexp(x[1], -in_ex_), std::ldexp(x[2], -in_ex_)};
   }
 
+  // A flat verdict of the initial hull (dimension < 3) is made on the working points. Where
+  // float32 rounding moved an input point by more than a quarter eps (eps below the input's
+  // float32 resolution: `extent` or `absolute` far off the origin), the unrounded input is
+  // measured too: its half-width about its least-squares point, line or plane (mid-range along
+  // the normal for a plane), and beyond 2 eps -- where the degenerate_status oracle refutes a
+  // flat verdict -- the build fails rather than call a solid flat (fuzz seed 7, float32, 1500
+  // each: 31 `extent` and 26 `absolute` verdicts refuted). The least-squares witness is not the
+  // thinnest, so this can fail an input the oracle would call flat, never the reverse.
+  // Did float32 rounding move some input point by more than a quarter eps (per coordinate)?
+  bool rounding_moved() const {
+    if (sizeof(T) != 4 || !in_) return false;
+    const double q = 0.25 * judge_eps();
+    // float32 rounds a coordinate by at most half an ulp, 2^-24 of the largest magnitude (with
+    // the rescaled extremes' own rounding, ~1e-7 of it): `talk`'s eps is 6 of those, so the scan
+    // below never runs for it
+    if (std::ldexp(max_coord_, -24) * (1 + 1e-6) <= q) return false;
+    for (int32_t i = 0; i < S.n; ++i) {
+      const Vec3<double> d = input_point(i) - convert<double>(S.p[i]);
+      if (std::fabs(d.x) > q || std::fabs(d.y) > q || std::fabs(d.z) > q) return true;
+    }
+    return false;
+  }
+  bool unrounded_flat(int dim, std::string& msg) {
+    if (!S.safety_nets || S.n < 2 || !rounding_moved()) return true;
+    const double eps = judge_eps();
+    Scatter sc = scatter_of(S.n, [&](int64_t i) { return input_point(int32_t(i)); });
+    double half = 0;
+    if (dim == 2) {
+      Vec3<double> n = smallest_eigenvector(sc.a);
+      n = n * (1.0 / length(n));
+      double l = INFINITY, h = -INFINITY;
+      for (int32_t i = 0; i < S.n; ++i) { const double t = dot(n, input_point(i)); l = std::min(l, t); h = std::max(h, t); }
+      half = 0.5 * (h - l);
+    } else if (dim == 1) {
+      // the largest eigenvector: the smallest of trace * I - A
+      double b[3][3];
+      const double tr = sc.a[0][0] + sc.a[1][1] + sc.a[2][2];
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) b[r][c] = (r == c ? tr : 0.0) - sc.a[r][c];
+      Vec3<double> d = smallest_eigenvector(b);
+      d = d * (1.0 / length(d));
+      for (int32_t i = 0; i < S.n; ++i) {
+        const Vec3<double> x = input_point(i) - sc.c;
+        half = std::max(half, length(x - d * dot(x, d)));
+      }
+    } else {
+      for (int32_t i = 0; i < S.n; ++i) half = std::max(half, length(input_point(i) - sc.c));
+    }
+    if (!(half > 2 * eps)) return true;
+    const char* what[3] = {"coincident", "collinear", "coplanar"};
+    msg = std::string("all points are ") + what[dim] + " within epsilon after float32 rounding only: the unrounded input is " + std::to_string(half / eps) + " eps off its least-squares " + (dim == 2 ? "plane" : dim == 1 ? "line" : "centre") + " (eps is below the input's float32 resolution)";
+    return false;
+  }
+
   // Point i as the containment pass measures it: the unrounded input point, as the containment
   // oracle measures it (float32 rounding moves a point by up to ~0.2 eps: an 11-point cone came
   // out ok with a point 1.97 eps outside in the rounded coordinates and 2.007 in the input's) --
@@ -674,6 +737,26 @@ class Quickhull {
       const double s = std::max(dot(nrm[f], cen[g] - cen[f]), dot(nrm[g], cen[f] - cen[g]));
       if (s > kConcaveFinal * eps) {
         msg = "edge " + std::to_string(e) + " between faces " + std::to_string(f) + " and " + std::to_string(g) + " is concave in their fitted planes on the unrounded input (centroid " + std::to_string(s / eps) + " eps above)";
+        return false;
+      }
+    }
+    return true;
+  }
+  // Flatness judged on the unrounded input, where float32 rounding moved a point by more than a
+  // quarter eps (rounding_moved: eps below the input's float32 resolution): validate() bounds a
+  // face's bend on the working points, and the planarity oracle measures the input's (fuzz seed
+  // 7, float32, 1500 each: 1 `extent` and 3 `absolute` builds ended ok with a face bent past
+  // 2 eps there). More than 2 eps off its fitted plane (coplanar_pass.h planar_deviation, the
+  // oracle's measure short of its Chebyshev plane) fails the build.
+  bool flat_in_input(std::string& msg) {
+    if (!rounding_moved()) return true;
+    const double eps = judge_eps();
+    const InputPoints ip{in_, in_k_, in_ex_};
+    for (int32_t f = 0; f < S.ffree.bump; ++f) {
+      if (!S.f_alive[f]) continue;
+      const double dev = planar_deviation(S, f, eps, ip);
+      if (dev > kPlanarFinal * eps) {
+        msg = "face " + std::to_string(f) + " is bent " + std::to_string(dev / eps) + " eps off its plane on the unrounded input (eps is below the input's float32 resolution)";
         return false;
       }
     }
@@ -870,6 +953,32 @@ class Quickhull {
     return true;
   }
 
+  // The planes a point moved by rounding is judged against (containment_pass): P1 (oracle_plane),
+  // with a triangle's normal from the exactly rounded cross product of its unrounded corners,
+  // as the oracles' exact planes: where eps is far below float32 rounding, a sliver's double
+  // cross product is mostly cancellation (a 1767-point float32 sphere with `absolute`: a point
+  // 1.7e12 eps "above" one) -- oracle_plane keeps the double one for float32, whose own eps is
+  // ~2^29 double ulps. d is the highest corner's offset.
+  void unrounded_planes(const std::vector<int32_t>& faces, const std::vector<double>* P1,
+                        std::vector<uint8_t>& fitted, std::vector<double>* X) {
+    for (int j = 0; j < 4; ++j) X[j] = P1[j];
+    for (size_t k = 0; k < faces.size(); ++k) {
+      const int32_t e0 = S.f_edge[faces[k]];
+      if (S.e_next[S.e_next[S.e_next[e0]]] != e0) continue;
+      const Vec3<double> A = input_point(S.e_head[e0]), B = input_point(S.e_head[S.e_next[e0]]),
+                         C = input_point(S.e_head[S.e_prev[e0]]);
+      const double a[3] = {A.x, A.y, A.z}, b[3] = {B.x, B.y, B.z}, c[3] = {C.x, C.y, C.z};
+      double nn[3];
+      exact::cross_rounded(a, b, c, nn);
+      Vec3<double> n{nn[0], nn[1], nn[2]};
+      const double l = length(n);
+      if (!(l > 0) || !std::isfinite(l)) { fitted[k] = 0; continue; }
+      n = n * (1.0 / l);
+      X[0][k] = n.x; X[1][k] = n.y; X[2][k] = n.z;
+      X[3][k] = std::max(dot(n, A), std::max(dot(n, B), dot(n, C)));
+    }
+  }
+
   // Checks input points against the output planes (double, n . x <= d + eps; for re-insertion
   // also against the oracle's, oracle_plane, see below). Small inputs (n x faces <= 2^24 plane
   // tests): every point against every plane. Large ones: every point the prefilter kept (the
@@ -887,16 +996,19 @@ class Quickhull {
     // two plane sets, one array per coefficient: the output planes (P[0]) and the planes the
     // containment oracle measures (P[1], oracle_plane)
     std::vector<double> P[2][4];
+    std::vector<uint8_t> fitted;  // oracle_plane fitted the face (it has area on the input)
+    std::vector<double> X[4];     // unrounded_planes, built when a point moved by rounding is met
     int32_t live = 0;
     for (int32_t f = 0; f < S.ffree.bump; ++f) live += S.f_alive[f] != 0;
     faces.reserve(size_t(live));
+    fitted.reserve(size_t(live));
     for (auto& set : P)
       for (auto& a : set) a.reserve(size_t(live));
     for (int32_t f = 0; f < S.ffree.bump; ++f) {
       if (!S.f_alive[f]) continue;
       double o[4], w[4];
       output_plane(S, f, o);
-      oracle_plane(f, w);
+      fitted.push_back(oracle_plane(f, w) ? 1 : 0);
       faces.push_back(f);
       for (int j = 0; j < 4; ++j) { P[0][j].push_back(o[j]); P[1][j].push_back(w[j]); }
     }
@@ -961,7 +1073,7 @@ class Quickhull {
     const double lift = walk ? 2 * eps : eps;
     int32_t added = 0;
     // One point: 0 inside (or left as it is), 1 re-inserted, -1 failed (msg).
-    auto check = [&](int32_t i, int32_t hint) -> int {
+    auto check_one = [&](int32_t i, int32_t hint) -> int {
       const Vec3<double> q = measured_point(i);
       // Outside: more than eps above an output plane (the fat-plane rule), or more than
       // kOracleReinsert eps above a plane the oracle measures by. Re-inserting on the second
@@ -1057,6 +1169,35 @@ class Quickhull {
       if (reinserted_[size_t(i)] < 255) ++reinserted_[size_t(i)];
       return 1;
     };
+    // A point float32 rounding moved more than a quarter eps (measured_point took the working
+    // point: re-inserting it cannot bring the input's inside) and that stays where it is, is
+    // judged by its unrounded position too, as the containment oracle judges it: against the
+    // planes fitted on the unrounded corners (unrounded_planes; a face with no area there has
+    // none), away from a corner. When the pass re-inserts nothing (the build would end ok) and
+    // such a point is more than 2 eps outside, the build fails: eps is then below the input's
+    // float32 resolution (`extent` or `absolute` far off the origin), and an ok hull would keep
+    // a point outside (fuzz seed 7, float32, 1500 each: 4 `extent` and 2 `absolute` builds
+    // ended ok with points 2-46 eps out). Not on a walk (large hulls), whose inner-ball test
+    // allows a quarter eps.
+    std::string unrounded_msg;
+    auto check = [&](int32_t i, int32_t hint) -> int {
+      const int r = check_one(i, hint);
+      if (r != 0 || !in_ || walk || !unrounded_msg.empty()) return r;
+      const Vec3<double> q = measured_point(i), qi = input_point(i);
+      if (qi.x == q.x && qi.y == q.y && qi.z == q.z) return r;
+      if (X[0].empty()) unrounded_planes(faces, P[1], fitted, X);
+      double hi = -INFINITY;
+      int32_t ki = -1;
+      for (size_t k = 0; k < nfaces; ++k) {
+        if (!fitted[k]) continue;
+        const double d = X[0][k] * qi.x + X[1][k] * qi.y + X[2][k] * qi.z - X[3][k];
+        if (d > hi) { hi = d; ki = int32_t(k); }
+      }
+      const double je = judge_eps();
+      if (ki >= 0 && hi > 2 * je && !near_vertex(qi, faces[size_t(ki)], 2 * je))
+        unrounded_msg = "point " + std::to_string(i) + " lies " + std::to_string(hi / je) + " eps outside face " + std::to_string(faces[size_t(ki)]) + " by its unrounded coordinates (float32 rounding moved it " + std::to_string(length(qi - q) / je) + " eps: eps is below the input's float32 resolution)";
+      return r;
+    };
     bool failed = false;
     if (walk) {
       // the rounded point first, its ball test allowing for the input point's distance (<= 0.25
@@ -1105,6 +1246,7 @@ class Quickhull {
       }
     }
     if (failed) return -1;
+    if (added == 0 && !unrounded_msg.empty()) { msg = unrounded_msg; return -1; }
     S.count.contain_reinserted += added;
     S.drop_other_records([this](int32_t f, int32_t i, T& d) { return outside(S, f, i, d); });
     return added;
