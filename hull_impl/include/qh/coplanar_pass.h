@@ -184,6 +184,13 @@ double fitted_reflex(const State<T>& S, int32_t f, double eps, const At& at, int
   } while (x != e0);
   return worst;
 }
+// fitted_reflex on the unrounded input when ip holds it, else on the working points.
+template <class T>
+double input_reflex(const State<T>& S, int32_t f, const InputPoints& ip, int32_t* corner) {
+  const double eps = double(S.eps);
+  if (ip) return fitted_reflex(S, f, eps, ip, corner);
+  return fitted_reflex(S, f, eps, [&](int32_t v) { return convert<double>(S.p[v]); }, corner);
+}
 
 // An edge is a candidate when its worse centroid lies above -kCoplanarBand eps of the other
 // face's double Newell plane (the strict oracle's error band is -eps/2; wider for the oracle's
@@ -366,19 +373,13 @@ int thin_point_or_line(State<T>& S, std::vector<int32_t>& ids) {
   }
   if (far <= bound) { ids = {best}; return 0; }
   // principal line through the centroid of the hull vertices (as the degenerate_status oracle
-  // fits it to the exact hull's; interior points would pull it off a fan's axis): the largest
-  // eigenvector of the scatter matrix a is the smallest one of tr(a) I - a (same eigenvectors,
-  // eigenvalues reversed)
+  // fits it to the exact hull's; interior points would pull it off a fan's axis)
   std::vector<int32_t> verts;
   hull_vertices(S, verts);
   if (verts.empty()) return -1;
   Scatter sc = scatter_of(int64_t(verts.size()), [&](int64_t k) { return convert<double>(S.p[verts[size_t(k)]]); });
   const Vec3<double> c0 = sc.c;
-  double (&a)[3][3] = sc.a;
-  const double tr = a[0][0] + a[1][1] + a[2][2];
-  for (int p = 0; p < 3; ++p)
-    for (int q = 0; q < 3; ++q) a[p][q] = (p == q ? tr : 0.0) - a[p][q];
-  Vec3<double> u = smallest_eigenvector(a);
+  Vec3<double> u = largest_eigenvector(sc.a);
   const double l = length(u);
   if (!(l > 0)) return -1;
   u = u * (1.0 / l);
@@ -603,9 +604,7 @@ class CoplanarPass {
         // face the trial budget ends long before the loop reaches them (a 55748-point capsule,
         // nightly large case 177, had a 2.003 eps corner on a face of many corners)
         int32_t v = -1;
-        auto work = [&](int32_t q) { return convert<double>(S.p[q]); };
-        if (in_) fitted_reflex(S, x, double(S.eps), in_, &v);
-        else fitted_reflex(S, x, double(S.eps), work, &v);
+        input_reflex(S, x, in_, &v);
         for (int32_t r = 0; r < m; ++r)
           if (S.e_head[loop[size_t(r)]] == v) { std::rotate(loop.begin(), loop.begin() + r, loop.end()); break; }
       }
@@ -620,13 +619,7 @@ class CoplanarPass {
     }
     return cut;
   }
-  // fitted_reflex past kReflexFinal eps, on the input when it is at hand
-  bool reflex_past_bound(int32_t f) const {
-    const double eps = double(S.eps);
-    auto work = [&](int32_t v) { return convert<double>(S.p[v]); };
-    const double r = in_ ? fitted_reflex(S, f, eps, in_, nullptr) : fitted_reflex(S, f, eps, work, nullptr);
-    return r > kReflexFinal * eps;
-  }
+  bool reflex_past_bound(int32_t f) const { return input_reflex(S, f, in_, nullptr) > kReflexFinal * double(S.eps); }
 
  private:
   State<T>& S;

@@ -342,6 +342,16 @@ inline Vec3<double> smallest_eigenvector(double a[3][3]) {
   return {v[0][m], v[1][m], v[2][m]};
 }
 
+// Unit eigenvector of the largest eigenvalue of the symmetric 3x3 matrix a (a scatter matrix's
+// principal line): the smallest one of tr(a) I - a, which has the same eigenvectors with the
+// eigenvalues reversed. a is overwritten.
+inline Vec3<double> largest_eigenvector(double a[3][3]) {
+  const double tr = a[0][0] + a[1][1] + a[2][2];
+  for (int p = 0; p < 3; ++p)
+    for (int q = 0; q < 3; ++q) a[p][q] = (p == q ? tr : 0.0) - a[p][q];
+  return smallest_eigenvector(a);
+}
+
 // Unit right singular vector of the smallest singular value of the m x 3 matrix whose rows are
 // r (one-sided Jacobi, M. R. Hestenes 1958; J. Demmel, K. Veselic, "Jacobi's method is more
 // accurate than QR", SIAM J. Matrix Anal. Appl. 13(4), 1992): plane rotations of column pairs

@@ -227,8 +227,7 @@ class Quickhull {
       if (!unrounded_flat(I.dimension, R.message)) return;  // status failed, with the message
       R.status = Status::Degenerate;
       R.dimension = I.dimension;
-      const char* what[3] = {"coincident", "collinear", "coplanar"};
-      R.message = std::string("all points are ") + what[I.dimension] + " within epsilon";
+      R.message = std::string("all points are ") + kFlatWhat[I.dimension] + " within epsilon";
       R.vertex_ids = I.ids;
       if (I.dimension == 2) R.outline = I.ids;
       std::sort(R.vertex_ids.begin(), R.vertex_ids.end());
@@ -322,11 +321,10 @@ class Quickhull {
   bool reflex_free(std::string& msg) {
     const double eps = double(S.eps);
     const InputPoints ip{in_, in_k_, in_ex_};
-    auto work = [&](int32_t v) { return convert<double>(S.p[v]); };
     for (int32_t f = 0; f < S.ffree.bump; ++f) {
       if (!S.f_alive[f]) continue;
       int32_t v = -1;
-      const double r = in_ ? fitted_reflex(S, f, eps, ip, &v) : fitted_reflex(S, f, eps, work, &v);
+      const double r = input_reflex(S, f, ip, &v);
       if (r > kReflexFinal * eps) {
         msg = "face " + std::to_string(f) + " is not convex at vertex " + std::to_string(v) + " (" + std::to_string(r / eps) + " eps reflex in its fitted plane)";
         return false;
@@ -505,14 +503,14 @@ class Quickhull {
     return {std::ldexp(x[0], -in_ex_), std::ldexp(x[1], -in_ex_), std::ldexp(x[2], -in_ex_)};
   }
 
-  // A flat verdict of the initial hull (dimension < 3) is made on the working points. Where
-  // float32 rounding moved an input point by more than a quarter eps (eps below the input's
-  // float32 resolution: `extent` or `absolute` far off the origin), the unrounded input is
-  // measured too: its half-width about its least-squares point, line or plane (mid-range along
-  // the normal for a plane), and beyond 2 eps -- where the degenerate_status oracle refutes a
-  // flat verdict -- the build fails rather than call a solid flat (fuzz seed 7, float32, 1500
-  // each: 31 `extent` and 26 `absolute` verdicts refuted). The least-squares witness is not the
-  // thinnest, so this can fail an input the oracle would call flat, never the reverse.
+  // the flat verdicts' names, by dimension
+  static constexpr const char* kFlatWhat[3] = {"coincident", "collinear", "coplanar"};
+  // How far rounding to T moved input point i (largest coordinate difference); 0 without input.
+  double rounding_move(int32_t i) const {
+    if (!in_) return 0;
+    const Vec3<double> d = input_point(i) - convert<double>(S.p[i]);
+    return std::max(std::fabs(d.x), std::max(std::fabs(d.y), std::fabs(d.z)));
+  }
   // Did float32 rounding move some input point by more than a quarter eps (per coordinate)?
   bool rounding_moved() const {
     if (sizeof(T) != 4 || !in_) return false;
@@ -521,12 +519,18 @@ class Quickhull {
     // the rescaled extremes' own rounding, ~1e-7 of it): `talk`'s eps is 6 of those, so the scan
     // below never runs for it
     if (std::ldexp(max_coord_, -24) * (1 + 1e-6) <= q) return false;
-    for (int32_t i = 0; i < S.n; ++i) {
-      const Vec3<double> d = input_point(i) - convert<double>(S.p[i]);
-      if (std::fabs(d.x) > q || std::fabs(d.y) > q || std::fabs(d.z) > q) return true;
-    }
+    for (int32_t i = 0; i < S.n; ++i)
+      if (rounding_move(i) > q) return true;
     return false;
   }
+  // A flat verdict of the initial hull (dimension < 3) is made on the working points. Where
+  // float32 rounding moved an input point by more than a quarter eps (eps below the input's
+  // float32 resolution: `extent` or `absolute` far off the origin), the unrounded input is
+  // measured too: its half-width about its least-squares point, line or plane (mid-range along
+  // the normal for a plane), and beyond 2 eps -- where the degenerate_status oracle refutes a
+  // flat verdict -- the build fails rather than call a solid flat (fuzz seed 7, float32, 1500
+  // each: 31 `extent` and 26 `absolute` verdicts refuted). The least-squares witness is not the
+  // thinnest, so this can fail an input the oracle would call flat, never the reverse.
   bool unrounded_flat(int dim, std::string& msg) {
     if (!S.safety_nets || S.n < 2 || !rounding_moved()) return true;
     const double eps = judge_eps();
@@ -539,12 +543,7 @@ class Quickhull {
       for (int32_t i = 0; i < S.n; ++i) { const double t = dot(n, input_point(i)); l = std::min(l, t); h = std::max(h, t); }
       half = 0.5 * (h - l);
     } else if (dim == 1) {
-      // the largest eigenvector: the smallest of trace * I - A
-      double b[3][3];
-      const double tr = sc.a[0][0] + sc.a[1][1] + sc.a[2][2];
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) b[r][c] = (r == c ? tr : 0.0) - sc.a[r][c];
-      Vec3<double> d = smallest_eigenvector(b);
+      Vec3<double> d = largest_eigenvector(sc.a);
       d = d * (1.0 / length(d));
       for (int32_t i = 0; i < S.n; ++i) {
         const Vec3<double> x = input_point(i) - sc.c;
@@ -554,8 +553,7 @@ class Quickhull {
       for (int32_t i = 0; i < S.n; ++i) half = std::max(half, length(input_point(i) - sc.c));
     }
     if (!(half > 2 * eps)) return true;
-    const char* what[3] = {"coincident", "collinear", "coplanar"};
-    msg = std::string("all points are ") + what[dim] + " within epsilon after float32 rounding only: the unrounded input is " + std::to_string(half / eps) + " eps off its least-squares " + (dim == 2 ? "plane" : dim == 1 ? "line" : "centre") + " (eps is below the input's float32 resolution)";
+    msg = std::string("all points are ") + kFlatWhat[dim] + " within epsilon after float32 rounding only: the unrounded input is " + std::to_string(half / eps) + " eps off its least-squares " + (dim == 2 ? "plane" : dim == 1 ? "line" : "centre") + " (eps is below the input's float32 resolution)";
     return false;
   }
 
@@ -567,11 +565,7 @@ class Quickhull {
   // rounding) every point re-inserted, round after round, until "conflict buffer full" (fuzz: 23
   // of 1500 such builds). Then the working point.
   Vec3<double> measured_point(int32_t i) const {
-    const Vec3<double> qr = convert<double>(S.p[i]);
-    if (!in_) return qr;
-    const Vec3<double> qi = input_point(i);
-    const double moved = std::max(std::fabs(qi.x - qr.x), std::max(std::fabs(qi.y - qr.y), std::fabs(qi.z - qr.z)));
-    return moved <= 0.25 * double(S.eps) ? qi : qr;
+    return in_ && rounding_move(i) <= 0.25 * double(S.eps) ? input_point(i) : convert<double>(S.p[i]);
   }
 
   // Height of q over face f's plane o (n, d), for a float64 build's verdicts at 2 eps: there
@@ -1073,8 +1067,7 @@ class Quickhull {
     const double lift = walk ? 2 * eps : eps;
     int32_t added = 0;
     // One point: 0 inside (or left as it is), 1 re-inserted, -1 failed (msg).
-    auto check_one = [&](int32_t i, int32_t hint) -> int {
-      const Vec3<double> q = measured_point(i);
+    auto check_one = [&](int32_t i, const Vec3<double>& q, int32_t hint) -> int {
       // Outside: more than eps above an output plane (the fat-plane rule), or more than
       // kOracleReinsert eps above a plane the oracle measures by. Re-inserting on the second
       // measure alone from eps up re-inserted points the output planes keep inside, and those
@@ -1181,10 +1174,11 @@ class Quickhull {
     // allows a quarter eps.
     std::string unrounded_msg;
     auto check = [&](int32_t i, int32_t hint) -> int {
-      const int r = check_one(i, hint);
+      const Vec3<double> q = measured_point(i);
+      const int r = check_one(i, q, hint);
       if (r != 0 || !in_ || walk || !unrounded_msg.empty()) return r;
-      const Vec3<double> q = measured_point(i), qi = input_point(i);
-      if (qi.x == q.x && qi.y == q.y && qi.z == q.z) return r;
+      const Vec3<double> qi = input_point(i);
+      if (qi.x == q.x && qi.y == q.y && qi.z == q.z) return r;  // measured_point took the input
       if (X[0].empty()) unrounded_planes(faces, P[1], fitted, X);
       double hi = -INFINITY;
       int32_t ki = -1;
